@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.18)
+project(mimic VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the caller asks for something else: the filter must run at camera rate.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(MIMIC_WERROR "Treat compiler warnings as errors" ON)
+add_compile_options(-Wall -Wextra)
+if(MIMIC_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Every dependency comes from a Debian package (scripts/setup.sh); nothing is downloaded here.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio highgui)
+find_package(Ceres 2.0 REQUIRED)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Sources include each other by folder: #include "core/rotation.h".
+set(MIMIC_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(core)
+add_subdirectory(frontend)
+add_subdirectory(backend)
+add_subdirectory(robot)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

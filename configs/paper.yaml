@@ -1,0 +1,85 @@
+%YAML:1.0
+# mimic: the parameters of the paper (Development of a Vision-Based Interface for Instructing
+# Robot Motion, reference/paper.txt) and of MonoSLAM where the paper relies on it.
+# Every key is optional: an absent key takes the default written here, which is also the
+# default in the code. Misspelt keys are rejected. Units are in the key names:
+# _m metres, _mps metres/second, _mps2 m/s^2, _mps3 m/s^3, _rad radians, _radps rad/s,
+# _radps2 rad/s^2, _px pixels, _s seconds.
+#
+# Frames (DESIGN.md): W is right-handed with y up, z toward the screen and x = y × z, to the
+# user's left; the interface frame I is the camera frame (x left, y up, z optical axis).
+
+frontend:
+  detection:
+    patch_size_px: 11               # side of the square image patch saved at detection
+    min_eigenvalue: 1.0e-3          # Shi-Tomasi: corner quality relative to the best corner
+    search_box_width_px: 80         # image region searched for a new corner (MonoSLAM: 80x60)
+    search_box_height_px: 60
+    image_margin_px: 10             # no new corner this close to the image border
+    max_initializing_features: 2    # features in depth initialization at the same time
+  matching:
+    search_sigma: 3.0               # active search inside the 3-sigma innovation ellipse
+    max_normalized_ssd: 0.4         # accept the best match when its normalized SSD is below
+    min_patch_stddev: 10.0          # grey levels; flatter (textureless) candidates are skipped
+    max_search_area_px2: 10000      # ellipses larger than this are not searched this frame
+  selection:
+    max_measured_per_frame: 10      # MonoSLAM measures about 10 features per frame
+    min_visible_features: 12        # new features are added while fewer are visible
+  depth_init:
+    num_particles: 100              # paper: 100 depth hypotheses along the ray
+    min_depth_m: 0.5                # paper: uniform prior from 0.5 m ...
+    max_depth_m: 5.0                # ... to 5.0 m
+    max_std_over_mean: 0.3          # promote once depth std/mean is below this (Davison)
+    max_frames: 30                  # abandon a feature not promoted within this many frames
+
+filter:
+  process_noise:
+    sigma_jerk_mps3: 6.0            # Q_j = 6.0^2 I (translational jerk)
+    sigma_angular_accel_radps2: 9.0 # Q_alpha = 9.0^2 I (angular acceleration)
+    sigma_bias_rate_mps3: 1.0e-5    # Q_b' = (1.0e-5)^2 I (variation of the accelerometer bias)
+  measurement_noise:
+    sigma_orientation: 3.0e-3       # R_q = (3.0e-3)^2 I on the measured quaternion's components
+    sigma_accel_mps2: 0.5           # R_a = 0.5^2 I on the world-frame acceleration
+    sigma_pixel_px: 1.0             # R_y = 1.0^2 I on a feature's image position
+  map:
+    min_attempts_before_deletion: 10  # a feature is judged after 10 match attempts ...
+    min_success_ratio: 0.5            # ... and deleted when fewer than 50 % succeeded
+    known_feature_sigma_m: 0.0        # known features are fixed (zero covariance)
+  sensors:
+    use_vision: true                # camera measurements
+    use_orientation: true           # orientation sensor (InertiaCube3 in the paper)
+    use_accelerometer: true         # accelerometer
+  gravity_mps2: 9.81                # g^W = (0, -9.81, 0)
+  q_IS_wxyz: [1.0, 0.0, 0.0, 0.0]   # mounting of the inertial sensor S in the interface I
+  initial_sigma_velocity_mps: 0.1   # standard deviations of the state at bootstrap
+  initial_sigma_angular_velocity_radps: 0.1
+  initial_sigma_accel_mps2: 1.0
+  initial_sigma_bias_mps2: 0.1
+  # The four corners of the screen (paper Sec. IV.A): 1.22 m wide, 0.91 m high, 2.0 m ahead
+  # of the origin, its centre at the interface's start height. x^W is to the user's left.
+  known_features:
+    -
+      name: screen_top_left
+      p_W_m: [0.61, 0.455, 2.0]
+    -
+      name: screen_top_right
+      p_W_m: [-0.61, 0.455, 2.0]
+    -
+      name: screen_bottom_right
+      p_W_m: [-0.61, -0.455, 2.0]
+    -
+      name: screen_bottom_left
+      p_W_m: [0.61, -0.455, 2.0]
+
+robot:
+  move_period_s: 1.0666667          # a move target every 32 frames at 30 Hz
+  head_period_s: 0.5333333          # a head target every 16 frames at 30 Hz
+  min_longitudinal_move_m: 0.2      # send a move only after 0.2 m along x^WE ...
+  min_lateral_move_m: 0.8           # ... or 0.8 m along y^WE (the base cannot move sideways)
+  max_speed_mps: 0.3                # maximum base speed sent with each move
+  pan_min_rad: -1.5708              # the head's movable range: pan -90..+90 deg (+ left)
+  pan_max_rad: 1.5708
+  tilt_min_rad: -0.5236             # tilt -30..+30 deg (+ up)
+  tilt_max_rad: 0.5236
+  p_W_WE_m: [-1.5, -1.5, 0.0]       # origin of the robot frame WE in W: 1.5 m to the user's
+                                    # right, on the floor (x^WE || z^W, y^WE || x^W)

@@ -1,0 +1,50 @@
+#include "core/camera_calibration.h"
+
+namespace mimic::core {
+
+namespace {
+const char* const kRadialTangential = "radial-tangential";
+const char* const kDavisonRadial = "davison-radial";
+const char* const kNoDistortion = "none";
+// Calibration files print rotations to about 1e-9; anything this far off is not a rotation.
+constexpr double kOrthonormalTolerance = 1e-5;
+}  // namespace
+
+CameraCalibration LoadCameraCalibration(const ConfigNode& node) {
+  CameraCalibration calib;
+  node.RequireString("camera_model", {"pinhole"});
+  const Eigen::VectorXd resolution = node.RequireVector("resolution", 2, Range::Positive());
+  calib.width_px = static_cast<int>(resolution[0]);
+  calib.height_px = static_cast<int>(resolution[1]);
+  const Eigen::VectorXd k = node.RequireVector("intrinsics", 4);
+  if (k[0] <= 0.0 || k[1] <= 0.0) node.Fail("intrinsics", "focal lengths must be positive");
+  calib.fu_px = k[0];
+  calib.fv_px = k[1];
+  calib.cu_px = k[2];
+  calib.cv_px = k[3];
+
+  const std::string model =
+      node.RequireString("distortion_model", {kRadialTangential, kDavisonRadial, kNoDistortion});
+  if (model == kRadialTangential) {
+    calib.distortion = DistortionModel::kRadialTangential;
+    calib.radtan = node.RequireVector("distortion_coefficients", 4);
+  } else if (model == kDavisonRadial) {
+    calib.distortion = DistortionModel::kDavisonRadial;
+    calib.kd1_per_px2 = node.RequireVector("distortion_coefficients", 1, Range::AtLeast(0.0))[0];
+  } else {
+    calib.distortion = DistortionModel::kNone;
+    if (node.Has("distortion_coefficients")) {
+      node.Fail("distortion_coefficients", "distortion_model 'none' takes no coefficients");
+    }
+  }
+
+  if (node.Has("T_BS")) {
+    calib.T_BS.matrix() = node.RequireMatrix("T_BS", 4, 4);
+    const Eigen::Matrix3d R = calib.T_BS.linear();
+    if (!(R.transpose() * R).isIdentity(kOrthonormalTolerance)) node.Fail("T_BS", "rotation part is not orthonormal");
+  }
+  calib.rate_hz = node.GetDouble("rate_hz", 0.0, Range::AtLeast(0.0));
+  return calib;
+}
+
+}  // namespace mimic::core

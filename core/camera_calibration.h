@@ -1,0 +1,42 @@
+#pragma once
+// Intrinsic and extrinsic calibration of the interface camera, as EuRoC's cam0/sensor.yaml
+// writes it (the same keys are used in mimic's own configs):
+//   camera_model: pinhole
+//   intrinsics: [fu, fv, cu, cv]              # px, OpenCV optical frame
+//   distortion_model: radial-tangential       # coefficients [k1, k2, p1, p2] (OpenCV)
+//                   | davison-radial          # coefficients [kd1] in px^-2 (SceneLib)
+//                   | none
+//   distortion_coefficients: [...]
+//   resolution: [width, height]               # px
+//   T_BS: {rows: 4, cols: 4, data: [...]}     # sensor (camera) pose in the body frame
+//   rate_hz: 20
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+
+#include "core/config.h"
+
+namespace mimic::core {
+
+enum class DistortionModel { kNone, kRadialTangential, kDavisonRadial };
+
+struct CameraCalibration {
+  int width_px = 0;
+  int height_px = 0;
+  double fu_px = 0.0;  // focal length times horizontal pixel density (the paper's f*ku)
+  double fv_px = 0.0;  // focal length times vertical pixel density (the paper's f*kv)
+  double cu_px = 0.0;  // principal point (the paper's u0, v0)
+  double cv_px = 0.0;
+  DistortionModel distortion = DistortionModel::kNone;
+  Eigen::Vector4d radtan = Eigen::Vector4d::Zero();  // k1, k2, p1, p2 (radial-tangential)
+  double kd1_per_px2 = 0.0;                          // Davison's one-parameter radial model
+  Eigen::Isometry3d T_BS = Eigen::Isometry3d::Identity();
+  double rate_hz = 0.0;  // 0 when unknown
+};
+
+// Reads the keys above from `node` (a sensor.yaml root or a config section). T_BS and rate_hz
+// are optional (identity, 0); the rest are required.
+CameraCalibration LoadCameraCalibration(const ConfigNode& node);
+
+}  // namespace mimic::core

@@ -1,0 +1,100 @@
+#pragma once
+// Typed, validated configuration read from YAML through cv::FileStorage.
+//
+// Modules never open files: a tool opens the file once (ConfigFile), hands each module its
+// section (ConfigNode), and each module fills its own options struct from it. Every getter
+// checks type and range and throws core::Error naming the file and the full key path
+// ("configs/paper.yaml: key 'filter.sigma_jerk_mps3': expected a number, got a string").
+// After all modules have read their sections, ConfigFile::CheckAllKeysUsed() rejects keys
+// nobody read, so a misspelt key cannot silently fall back to its default.
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <opencv2/core/persistence.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+
+namespace mimic::core {
+
+// Inclusive bounds for a numeric value.
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  static Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
+  static Range Positive() { return {std::numeric_limits<double>::min(), std::numeric_limits<double>::infinity()}; }
+  static Range Between(double lo, double hi) { return {lo, hi}; }
+};
+
+struct ConfigState;
+
+class ConfigNode {
+ public:
+  // True when the key is present (it counts as read only once a getter reads it).
+  bool Has(const std::string& key) const;
+
+  // A required nested map.
+  ConfigNode Section(const std::string& key) const;
+  // The elements of a required sequence of maps (e.g. the known features).
+  std::vector<ConfigNode> Sequence(const std::string& key) const;
+
+  // Values with a default used when the key is absent.
+  double GetDouble(const std::string& key, double default_value, Range range = {}) const;
+  int GetInt(const std::string& key, int default_value, Range range = {}) const;
+  bool GetBool(const std::string& key, bool default_value) const;
+  std::string GetString(const std::string& key, const std::string& default_value,
+                        const std::vector<std::string>& allowed = {}) const;
+  // A flat list of exactly `size` numbers.
+  Eigen::VectorXd GetVector(const std::string& key, const Eigen::VectorXd& default_value,
+                            Range range = {}) const;
+
+  // Required values: absence is an error.
+  double RequireDouble(const std::string& key, Range range = {}) const;
+  int RequireInt(const std::string& key, Range range = {}) const;
+  std::string RequireString(const std::string& key, const std::vector<std::string>& allowed = {}) const;
+  Eigen::VectorXd RequireVector(const std::string& key, int size, Range range = {}) const;
+  // A matrix written either as EuRoC does ({rows, cols, data: [...]}, row-major) or as a flat
+  // list of rows*cols numbers.
+  Eigen::MatrixXd RequireMatrix(const std::string& key, int rows, int cols) const;
+
+  // "FILE: key 'PATH.KEY': MESSAGE"; for callers that validate relations between keys.
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const;
+
+  const std::string& path() const { return path_; }  // dotted path of this node, "" at root
+  const std::string& file() const;
+
+ private:
+  friend class ConfigFile;
+  ConfigNode(std::shared_ptr<ConfigState> state, cv::FileNode node, std::string path);
+  // The child node; marks it read when `mark_used`.
+  cv::FileNode Child(const std::string& key, bool mark_used = true) const;
+  cv::FileNode RequireChild(const std::string& key) const;
+  std::string KeyPath(const std::string& key) const;
+  double ReadNumber(const std::string& key, const cv::FileNode& node, Range range) const;
+  Eigen::VectorXd ReadVector(const std::string& key, const cv::FileNode& node, int size,
+                             Range range) const;
+
+  std::shared_ptr<ConfigState> state_;
+  cv::FileNode node_;
+  std::string path_;
+};
+
+class ConfigFile {
+ public:
+  // Throws core::Error naming `path` when it is missing or does not parse.
+  static ConfigFile Open(const std::string& path);
+
+  ConfigNode Root() const;
+  const std::string& file() const;
+
+  // Throws core::Error naming the first key that no getter has read.
+  void CheckAllKeysUsed() const;
+
+ private:
+  explicit ConfigFile(std::shared_ptr<ConfigState> state) : state_(std::move(state)) {}
+  std::shared_ptr<ConfigState> state_;
+};
+
+}  // namespace mimic::core

@@ -1,0 +1,5 @@
+# mimic::robot — see ../DESIGN.md for what lives here.
+file(GLOB MIMIC_ROBOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(mimic_robot ${MIMIC_ROBOT_SOURCES})
+add_library(mimic::robot ALIAS mimic_robot)
+target_link_libraries(mimic_robot PUBLIC mimic::core)

@@ -1,0 +1,35 @@
+#pragma once
+// Options of the command policy that turns the interface's pose into robot commands
+// (paper Sec. IV.C). Defaults are the paper's; the config file's `robot:` section overrides
+// them (configs/paper.yaml documents each key).
+
+#include <Eigen/Core>
+
+#include "core/config.h"
+
+namespace mimic::robot {
+
+struct PolicyOptions {
+  // The paper sends a move every 32 frames at 30 Hz and a head command every 16 frames.
+  double move_period_s = 32.0 / 30.0;
+  double head_period_s = 16.0 / 30.0;
+  // A move is sent only when the interface has moved at least this far since the last target
+  // sent, along the robot's longitudinal (x^WE) or lateral (y^WE) axis.
+  double min_longitudinal_move_m = 0.2;
+  double min_lateral_move_m = 0.8;
+  double max_speed_mps = 0.3;  // maximum base speed sent with each move
+  // The head's movable range; targets outside it are clamped to the nearest reachable angle.
+  double pan_min_rad = -1.5708;   // -90 deg (right)
+  double pan_max_rad = 1.5708;    // +90 deg (left)
+  double tilt_min_rad = -0.5236;  // -30 deg (down)
+  double tilt_max_rad = 0.5236;   // +30 deg (up)
+  // Origin of the robot frame WE expressed in W (the robot starts 1.5 m to the user's right,
+  // on the floor); its axes are x^WE || z^W, y^WE || x^W.
+  Eigen::Vector3d p_W_WE_m = Eigen::Vector3d(-1.5, -1.5, 0.0);
+};
+
+// Fills and validates the options from the `robot:` section; throws core::Error naming the
+// file and key on a wrong type, an out-of-range value or inconsistent values.
+PolicyOptions LoadPolicyOptions(const core::ConfigNode& node);
+
+}  // namespace mimic::robot

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian packages mimic needs (when missing) and builds it into build/.
+# Idempotent: a second run installs nothing and only rebuilds what changed.
+#   bash scripts/setup.sh            # Release build
+#   BUILD_TYPE=Debug bash scripts/setup.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev libopencv-dev libceres-dev libgflags-dev libgoogle-glog-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+BUILD_TYPE="${BUILD_TYPE:-Release}"
+JOBS="${JOBS:-2}"
+cmake -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE"
+cmake --build build -j"$JOBS"

@@ -1,0 +1,26 @@
+# Each tests/<module>/test_*.cpp is one GoogleTest executable; ctest lists every test case.
+# Tests that read ../shared/data find it through MIMIC_DATA_DIR (tests/test_data.h).
+include(GoogleTest)
+
+add_library(mimic_test_support STATIC test_data.cpp)
+target_link_libraries(mimic_test_support PUBLIC GTest::gtest mimic::core)
+target_compile_definitions(mimic_test_support PRIVATE
+  MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+file(GLOB MIMIC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+foreach(source ${MIMIC_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(dir ${source} DIRECTORY)
+  get_filename_component(module ${dir} NAME)
+  set(target ${module}_${name})
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE mimic_test_support GTest::gtest_main GTest::gmock
+    mimic::core mimic::frontend mimic::backend mimic::robot mimic_tools_common
+    ${MIMIC_TOOL_LIBRARIES})
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  gtest_discover_tests(${target}
+    TEST_PREFIX "${module}."
+    PROPERTIES LABELS "${module}"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    DISCOVERY_TIMEOUT 60)
+endforeach()

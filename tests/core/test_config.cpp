@@ -1,0 +1,183 @@
+// The typed config loader: values, defaults, and errors that name the file and the key.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/camera_calibration.h"
+#include "core/config.h"
+#include "core/error.h"
+#include "tests/test_data.h"
+
+namespace mimic::core {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string WriteYaml(const test::ScopedTempDir& dir, const std::string& name, const std::string& body) {
+  const std::string path = dir.Join(name);
+  std::ofstream(path) << "%YAML:1.0\n" << body;
+  return path;
+}
+
+// The message of the core::Error that `f` throws ("" when it throws none).
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, ReadsTypedValuesAndDefaults) {
+  test::ScopedTempDir dir("config_values");
+  const std::string path = WriteYaml(dir, "a.yaml",
+                                     "filter:\n  sigma: 2.5\n  count: 7\n  name: abc\n"
+                                     "  flag: true\n  v: [1, 2.5, -3]\n");
+  const ConfigFile file = ConfigFile::Open(path);
+  const ConfigNode filter = file.Root().Section("filter");
+  EXPECT_DOUBLE_EQ(filter.GetDouble("sigma", 0.0), 2.5);
+  EXPECT_EQ(filter.GetInt("count", 0), 7);
+  EXPECT_EQ(filter.GetString("name", ""), "abc");
+  EXPECT_TRUE(filter.GetBool("flag", false));
+  EXPECT_EQ(filter.GetVector("v", Eigen::Vector3d::Zero()), Eigen::Vector3d(1, 2.5, -3));
+  EXPECT_DOUBLE_EQ(filter.GetDouble("absent", 4.25), 4.25);
+  EXPECT_NO_THROW(file.CheckAllKeysUsed());
+}
+
+TEST(Config, TrailingCommentsAreNotPartOfStrings) {
+  // cv::FileStorage would read `flag: true  # c` as the string "true  # c".
+  test::ScopedTempDir dir("config_comments");
+  const std::string path =
+      WriteYaml(dir, "c.yaml", "flag: true    # on\nname: abc  # the name\nhash: a#b\n");
+  const ConfigNode root = ConfigFile::Open(path).Root();
+  EXPECT_TRUE(root.GetBool("flag", false));
+  EXPECT_EQ(root.RequireString("name"), "abc");
+  EXPECT_EQ(root.RequireString("hash"), "a#b");
+}
+
+TEST(Config, UnknownKeyIsNamed) {
+  test::ScopedTempDir dir("config_unknown");
+  const std::string path = WriteYaml(dir, "b.yaml", "filter:\n  sigma: 2.5\n  sigmma: 3.0\n");
+  const ConfigFile file = ConfigFile::Open(path);
+  file.Root().Section("filter").GetDouble("sigma", 0.0);
+  const std::string message = ErrorOf([&] { file.CheckAllKeysUsed(); });
+  EXPECT_THAT(message, HasSubstr(path));
+  EXPECT_THAT(message, HasSubstr("unknown key 'filter.sigmma'"));
+}
+
+TEST(Config, WrongTypeIsNamed) {
+  test::ScopedTempDir dir("config_type");
+  const std::string path = WriteYaml(dir, "c.yaml", "filter:\n  sigma: fast\n  n: 2.5\n");
+  const ConfigNode filter = ConfigFile::Open(path).Root().Section("filter");
+  std::string message = ErrorOf([&] { filter.GetDouble("sigma", 0.0); });
+  EXPECT_THAT(message, HasSubstr(path));
+  EXPECT_THAT(message, HasSubstr("'filter.sigma'"));
+  EXPECT_THAT(message, HasSubstr("expected a number"));
+  message = ErrorOf([&] { filter.GetInt("n", 0); });
+  EXPECT_THAT(message, HasSubstr("'filter.n'"));
+  EXPECT_THAT(message, HasSubstr("expected an integer"));
+}
+
+TEST(Config, OutOfRangeIsNamed) {
+  test::ScopedTempDir dir("config_range");
+  const std::string path = WriteYaml(dir, "d.yaml", "sigma: -1.0\nv: [1, 2]\n");
+  const ConfigNode root = ConfigFile::Open(path).Root();
+  std::string message = ErrorOf([&] { root.GetDouble("sigma", 1.0, Range::Positive()); });
+  EXPECT_THAT(message, HasSubstr("'sigma'"));
+  EXPECT_THAT(message, HasSubstr("out of range"));
+  message = ErrorOf([&] { root.GetVector("v", Eigen::Vector3d::Zero()); });
+  EXPECT_THAT(message, HasSubstr("'v'"));
+  EXPECT_THAT(message, HasSubstr("expected 3 numbers, got 2"));
+}
+
+TEST(Config, MissingAndMalformedFilesAreNamed) {
+  test::ScopedTempDir dir("config_files");
+  const std::string missing = dir.Join("missing.yaml");
+  EXPECT_THAT(ErrorOf([&] { ConfigFile::Open(missing); }), HasSubstr(missing));
+  const std::string broken = WriteYaml(dir, "broken.yaml", "filter: [1, 2\n  x: {\n");
+  const std::string message = ErrorOf([&] { ConfigFile::Open(broken); });
+  EXPECT_THAT(message, HasSubstr(broken));
+  EXPECT_THAT(message, HasSubstr("cannot parse"));
+}
+
+TEST(Config, RequiredKeysAndSections) {
+  test::ScopedTempDir dir("config_required");
+  const std::string path = WriteYaml(dir, "e.yaml", "a:\n  b: 1\n");
+  const ConfigNode root = ConfigFile::Open(path).Root();
+  EXPECT_THAT(ErrorOf([&] { root.Section("filter"); }), HasSubstr("'filter': missing section"));
+  EXPECT_THAT(ErrorOf([&] { root.Section("a").RequireDouble("c"); }), HasSubstr("'a.c': missing"));
+  EXPECT_THAT(ErrorOf([&] { root.Section("a").Section("b"); }), HasSubstr("expected a map"));
+}
+
+TEST(Config, MatricesInEurocAndFlatForm) {
+  test::ScopedTempDir dir("config_matrix");
+  const std::string path = WriteYaml(
+      dir, "f.yaml",
+      "T:\n  cols: 2\n  rows: 2\n  data: [1, 2, 3, 4]\nF: [5, 6, 7, 8]\nBad:\n  cols: 3\n  rows: 2\n"
+      "  data: [1, 2, 3, 4, 5, 6]\n");
+  const ConfigNode root = ConfigFile::Open(path).Root();
+  Eigen::Matrix2d expected;
+  expected << 1, 2, 3, 4;
+  EXPECT_EQ(root.RequireMatrix("T", 2, 2), Eigen::MatrixXd(expected));
+  expected << 5, 6, 7, 8;
+  EXPECT_EQ(root.RequireMatrix("F", 2, 2), Eigen::MatrixXd(expected));
+  EXPECT_THAT(ErrorOf([&] { root.RequireMatrix("Bad", 2, 2); }), HasSubstr("expected a 2x2 matrix"));
+}
+
+TEST(Config, SequencesOfMapsTrackTheirKeys) {
+  test::ScopedTempDir dir("config_seq");
+  const std::string path =
+      WriteYaml(dir, "g.yaml", "items:\n  -\n    name: a\n  -\n    name: b\n    extra: 1\n");
+  const ConfigFile file = ConfigFile::Open(path);
+  const auto items = file.Root().Sequence("items");
+  ASSERT_EQ(items.size(), 2u);
+  EXPECT_EQ(items[0].RequireString("name"), "a");
+  EXPECT_EQ(items[1].RequireString("name"), "b");
+  EXPECT_THAT(ErrorOf([&] { file.CheckAllKeysUsed(); }), HasSubstr("unknown key 'items[1].extra'"));
+}
+
+TEST(Config, StringChoicesAreChecked) {
+  test::ScopedTempDir dir("config_choice");
+  const std::string path = WriteYaml(dir, "h.yaml", "mode: sideways\n");
+  const ConfigNode root = ConfigFile::Open(path).Root();
+  const std::string message = ErrorOf([&] { root.GetString("mode", "none", {"se3", "sim3"}); });
+  EXPECT_THAT(message, HasSubstr("'mode'"));
+  EXPECT_THAT(message, HasSubstr("'sideways' is not one of 'se3', 'sim3'"));
+}
+
+TEST(CameraCalibration, ReadsEurocSensorYaml) {
+  MIMIC_REQUIRE_DATA();
+  const std::string path = test::DataPath("euroc_v1_01_micro/mav0/cam0/sensor.yaml");
+  const CameraCalibration calib = LoadCameraCalibration(ConfigFile::Open(path).Root());
+  EXPECT_EQ(calib.width_px, 752);
+  EXPECT_EQ(calib.height_px, 480);
+  EXPECT_DOUBLE_EQ(calib.fu_px, 458.654);
+  EXPECT_DOUBLE_EQ(calib.fv_px, 457.296);
+  EXPECT_DOUBLE_EQ(calib.cu_px, 367.215);
+  EXPECT_DOUBLE_EQ(calib.cv_px, 248.375);
+  EXPECT_EQ(calib.distortion, DistortionModel::kRadialTangential);
+  EXPECT_DOUBLE_EQ(calib.radtan[0], -0.28340811);
+  EXPECT_DOUBLE_EQ(calib.radtan[3], 1.76187114e-05);
+  EXPECT_DOUBLE_EQ(calib.T_BS(0, 3), -0.0216401454975);
+  EXPECT_DOUBLE_EQ(calib.T_BS(1, 0), 0.999557249008);
+  EXPECT_DOUBLE_EQ(calib.rate_hz, 20.0);
+}
+
+TEST(CameraCalibration, RejectsUnknownDistortionModel) {
+  test::ScopedTempDir dir("calib_bad");
+  const std::string path = WriteYaml(
+      dir, "cam.yaml",
+      "camera_model: pinhole\nresolution: [320, 240]\nintrinsics: [195, 195, 162, 125]\n"
+      "distortion_model: fisheye\ndistortion_coefficients: [1, 2, 3, 4]\n");
+  const std::string message =
+      ErrorOf([&] { LoadCameraCalibration(ConfigFile::Open(path).Root()); });
+  EXPECT_THAT(message, HasSubstr(path));
+  EXPECT_THAT(message, HasSubstr("'distortion_model'"));
+}
+
+}  // namespace
+}  // namespace mimic::core

@@ -1,0 +1,27 @@
+# mimic tools: the executables (build/bin/) and the code only they use.
+# tools/common: what several tools share (loading the whole config, exit codes, flags).
+# tools/<name>/: main.cpp becomes build/bin/mimic_<name>; the folder's other .cpp files form
+# the library mimic_tool_<name>, so tests can exercise the tool's logic without a process.
+file(GLOB MIMIC_TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+add_library(mimic_tools_common ${MIMIC_TOOLS_COMMON_SOURCES})
+target_link_libraries(mimic_tools_common PUBLIC mimic::core mimic::frontend mimic::backend
+  mimic::robot gflags glog::glog)
+
+set(MIMIC_TOOL_LIBRARIES "")
+file(GLOB MIMIC_TOOL_MAINS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/main.cpp)
+foreach(main ${MIMIC_TOOL_MAINS})
+  get_filename_component(dir ${main} DIRECTORY)
+  get_filename_component(name ${dir} NAME)
+  file(GLOB tool_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  list(REMOVE_ITEM tool_sources ${main})
+  add_executable(mimic_${name} ${main})
+  if(tool_sources)
+    add_library(mimic_tool_${name} ${tool_sources})
+    target_link_libraries(mimic_tool_${name} PUBLIC mimic_tools_common)
+    target_link_libraries(mimic_${name} PRIVATE mimic_tool_${name})
+    list(APPEND MIMIC_TOOL_LIBRARIES mimic_tool_${name})
+  else()
+    target_link_libraries(mimic_${name} PRIVATE mimic_tools_common)
+  endif()
+endforeach()
+set(MIMIC_TOOL_LIBRARIES ${MIMIC_TOOL_LIBRARIES} PARENT_SCOPE)

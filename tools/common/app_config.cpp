@@ -1,0 +1,18 @@
+#include "tools/common/app_config.h"
+
+namespace mimic::tools {
+
+AppConfig LoadAppConfig(const std::string& path) {
+  const core::ConfigFile file = core::ConfigFile::Open(path);
+  const core::ConfigNode root = file.Root();
+  AppConfig config;
+  config.file = path;
+  if (root.Has("camera")) config.camera = core::LoadCameraCalibration(root.Section("camera"));
+  if (root.Has("frontend")) config.frontend = frontend::LoadFrontendOptions(root.Section("frontend"));
+  if (root.Has("filter")) config.filter = backend::LoadFilterOptions(root.Section("filter"));
+  if (root.Has("robot")) config.robot = robot::LoadPolicyOptions(root.Section("robot"));
+  file.CheckAllKeysUsed();
+  return config;
+}
+
+}  // namespace mimic::tools

@@ -1,0 +1,28 @@
+#pragma once
+// The whole configuration of a mimic run, read once from one YAML file (configs/paper.yaml
+// and its siblings). Each module's section is handed to that module's loader; keys that no
+// loader reads are rejected, so a misspelt key is an error rather than a silent default.
+
+#include <optional>
+#include <string>
+
+#include "backend/filter_options.h"
+#include "core/camera_calibration.h"
+#include "frontend/frontend_options.h"
+#include "robot/policy_options.h"
+
+namespace mimic::tools {
+
+struct AppConfig {
+  std::string file;
+  // The camera; when absent the dataset's cam0/sensor.yaml is used.
+  std::optional<core::CameraCalibration> camera;
+  frontend::FrontendOptions frontend;
+  backend::FilterOptions filter;
+  robot::PolicyOptions robot;
+};
+
+// Throws core::Error naming the file and key on any problem.
+AppConfig LoadAppConfig(const std::string& path);
+
+}  // namespace mimic::tools
