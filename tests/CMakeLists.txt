@@ -24,3 +24,18 @@ foreach(source ${MIMIC_TEST_SOURCES})
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Each tests/<module>/bench_*.cpp is a Google Benchmark executable in build/bench/. They are
+# not part of ctest: speed targets are measured by running them (docs/ records the figures).
+file(GLOB MIMIC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/bench_*.cpp)
+foreach(source ${MIMIC_BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(dir ${source} DIRECTORY)
+  get_filename_component(module ${dir} NAME)
+  set(target ${module}_${name})
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE mimic_test_support benchmark::benchmark_main
+    mimic::core mimic::frontend mimic::backend mimic::robot mimic_tools_common
+    ${MIMIC_TOOL_LIBRARIES})
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endforeach()
