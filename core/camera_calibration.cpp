@@ -1,5 +1,7 @@
 #include "core/camera_calibration.h"
 
+#include <cmath>
+
 namespace mimic::core {
 
 namespace {
@@ -14,6 +16,9 @@ CameraCalibration LoadCameraCalibration(const ConfigNode& node) {
   CameraCalibration calib;
   node.RequireString("camera_model", {"pinhole"});
   const Eigen::VectorXd resolution = node.RequireVector("resolution", 2, Range::Positive());
+  if (resolution[0] != std::floor(resolution[0]) || resolution[1] != std::floor(resolution[1])) {
+    node.Fail("resolution", "expected whole numbers of pixels");
+  }
   calib.width_px = static_cast<int>(resolution[0]);
   calib.height_px = static_cast<int>(resolution[1]);
   const Eigen::VectorXd k = node.RequireVector("intrinsics", 4);
