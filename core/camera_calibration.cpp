@@ -2,14 +2,14 @@
 
 #include <cmath>
 
+#include "core/sensor_calibration.h"
+
 namespace mimic::core {
 
 namespace {
 const char* const kRadialTangential = "radial-tangential";
 const char* const kDavisonRadial = "davison-radial";
 const char* const kNoDistortion = "none";
-// Calibration files print rotations to about 1e-9; anything this far off is not a rotation.
-constexpr double kOrthonormalTolerance = 1e-5;
 }  // namespace
 
 CameraCalibration LoadCameraCalibration(const ConfigNode& node) {
@@ -43,11 +43,7 @@ CameraCalibration LoadCameraCalibration(const ConfigNode& node) {
     }
   }
 
-  if (node.Has("T_BS")) {
-    calib.T_BS.matrix() = node.RequireMatrix("T_BS", 4, 4);
-    const Eigen::Matrix3d R = calib.T_BS.linear();
-    if (!(R.transpose() * R).isIdentity(kOrthonormalTolerance)) node.Fail("T_BS", "rotation part is not orthonormal");
-  }
+  calib.T_BS = LoadSensorPose(node);
   calib.rate_hz = node.GetDouble("rate_hz", 0.0, Range::AtLeast(0.0));
   return calib;
 }

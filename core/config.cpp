@@ -65,7 +65,9 @@ std::string FirstUnused(const cv::FileNode& node, const std::string& path,
     return "";
   }
   if (node.isSeq() && !path.empty()) {
-    // A sequence of maps is read element by element; a list of numbers is read whole.
+    // A sequence of maps is read element by element; a list of numbers is read whole. An
+    // empty list nobody read is as unknown as any other key.
+    if (node.size() == 0) return path;
     int index = 0;
     for (auto it = node.begin(); it != node.end(); ++it, ++index) {
       if (!(*it).isMap()) return path;

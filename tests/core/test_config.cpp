@@ -69,6 +69,14 @@ TEST(Config, UnknownKeyIsNamed) {
   EXPECT_THAT(message, HasSubstr("unknown key 'filter.sigmma'"));
 }
 
+TEST(Config, UnreadEmptyListIsUnknown) {
+  test::ScopedTempDir dir("config_empty_list");
+  const std::string path = WriteYaml(dir, "e.yaml", "objects: []\nobjets: []\n");
+  const ConfigFile file = ConfigFile::Open(path);
+  EXPECT_TRUE(file.Root().Sequence("objects").empty());
+  EXPECT_THAT(ErrorOf([&] { file.CheckAllKeysUsed(); }), HasSubstr("unknown key 'objets'"));
+}
+
 TEST(Config, WrongTypeIsNamed) {
   test::ScopedTempDir dir("config_type");
   const std::string path = WriteYaml(dir, "c.yaml", "filter:\n  sigma: fast\n  n: 2.5\n");
