@@ -10,20 +10,31 @@
 # user's left; the interface frame I is the camera frame (x left, y up, z optical axis).
 
 frontend:
+  # The image side (docs/frontend.md). grey: 8-bit grey levels; _grey2: (grey levels/px)^2.
   detection:
     patch_size_px: 11               # side of the square image patch saved at detection
-    min_eigenvalue: 1.0e-3          # Shi-Tomasi: corner quality relative to the best corner
+    min_eigenvalue_grey2: 165.0     # Shi-Tomasi: smaller eigenvalue of the structure tensor
+                                    # averaged over the patch (central-difference gradients);
+                                    # SceneLib's 20000 summed over 11x11 px
     search_box_width_px: 80         # image region searched for a new corner (MonoSLAM: 80x60)
     search_box_height_px: 60
     image_margin_px: 10             # no new corner this close to the image border
+    feature_separation_px: 10       # a box is free when no predicted feature is this close
+    max_box_attempts: 5             # random boxes tried per detection (MonoSLAM: 5)
+    refine_corner: true             # centre the patch on the sub-pixel corner (Foerstner)
+    random_seed: 0                  # seed of the random box placement (repeatable runs)
     max_initializing_features: 2    # features in depth initialization at the same time
   matching:
     search_sigma: 3.0               # active search inside the 3-sigma innovation ellipse
-    max_normalized_ssd: 0.4         # accept the best match when its normalized SSD is below
-    min_patch_stddev: 10.0          # grey levels; flatter (textureless) candidates are skipped
+    max_normalized_ssd: 0.4         # accept the best match at or below this normalized SSD
+                                    # (mean squared difference of the zero-mean, unit-variance
+                                    # patches = 2 (1 - ncc); 0.4 is ncc >= 0.8, MonoSLAM's)
+    min_patch_stddev: 10.0          # grey; flatter (textureless) candidates are skipped
     max_search_area_px2: 10000      # ellipses larger than this are not searched this frame
+    refine_subpixel: true           # parabola fit of the NSSD around the best pixel
   selection:
-    max_measured_per_frame: 10      # MonoSLAM measures about 10 features per frame
+    max_measured_per_frame: 10      # MonoSLAM measures about 10 features per frame, those
+                                    # with the largest innovation covariance (trace S) first
     min_visible_features: 12        # new features are added while fewer are visible
   depth_init:
     num_particles: 100              # paper: 100 depth hypotheses along the ray
@@ -31,12 +42,19 @@ frontend:
     max_depth_m: 5.0                # ... to 5.0 m
     max_std_over_mean: 0.3          # promote once depth std/mean is below this (Davison)
     max_frames: 30                  # abandon a feature not promoted within this many frames
+    prune_weight_ratio: 0.05        # drop particles below this fraction of the mean weight
+                                    # 1/N (MonoSLAM's prune_probability_threshold)
+    gate_sigma: 3.0                 # a match farther than this (Mahalanobis) from every
+                                    # particle is inconsistent with the ray and not applied
 
 filter:
   process_noise:
     sigma_jerk_mps3: 6.0            # Q_j = 6.0^2 I (translational jerk)
     sigma_angular_accel_radps2: 9.0 # Q_alpha = 9.0^2 I (angular acceleration)
     sigma_bias_rate_mps3: 1.0e-5    # Q_b' = (1.0e-5)^2 I (variation of the accelerometer bias)
+    nominal_period_s: 0.033333333333333333  # the step these Q belong to (1/30 s, the paper's
+                                    # camera period); a step of dt uses Q * nominal_period_s / dt,
+                                    # so the uncertainty grown over a fixed time is rate-independent
   measurement_noise:
     sigma_orientation: 3.0e-3       # R_q = (3.0e-3)^2 I on the measured quaternion's components
     sigma_accel_mps2: 0.5           # R_a = 0.5^2 I on the world-frame acceleration
@@ -83,3 +101,29 @@ robot:
   tilt_max_rad: 0.5236
   p_W_WE_m: [-1.5, -1.5, 0.0]       # origin of the robot frame WE in W: 1.5 m to the user's
                                     # right, on the floor (x^WE || z^W, y^WE || x^W)
+  max_target_abs_m: 10.0            # the workspace: a move target beyond |x^WE| or |y^WE| of
+                                    # this is a diverged estimate; the robot is stopped instead
+  link:                             # the TCP link to the robot (docs/robot-protocol.md)
+    address: "tcp://127.0.0.1:7420" # where the robot listens (mimic_robot_sim's default)
+    connect_timeout_s: 0.5          # abandon a connection attempt after this long
+    reconnect_min_s: 0.1            # reconnect waits double from this ...
+    reconnect_max_s: 2.0            # ... up to this, after each failed attempt
+    heartbeat_period_s: 0.1         # a heartbeat this often (the robot stops after 0.5 s of silence)
+    response_timeout_s: 1.0         # nothing from the robot this long (it sends state at >= 10 Hz):
+                                    # the connection is dead, reconnect
+    shutdown_timeout_s: 0.3         # on shutdown, wait at most this long for the stop's ack
+    estimator_timeout_s: 0.5        # the estimator silent this long: the link stops the robot itself
+    max_write_buffer_bytes: 65536   # bytes queued for a robot that does not read; then reconnect
+
+# The orientation sensor's stand-in where a dataset has no orient0/: a Mahony AHRS on imu0
+# (core/ahrs.h). Tuned on EuRoC V1_02 (tilt within 2 deg of ground truth over 40 s).
+ahrs:
+  kp_per_s: 0.1                     # proportional gain of the accelerometer tilt correction
+  ki_per_s2: 0.015                  # integral gain (gyro bias estimate)
+  gravity_mps2: 9.81                # magnitude of gravity
+  accel_trust_fraction: 0.05        # correct tilt only when | |f| - g | <= this fraction of g
+  init_duration_s: 0.2              # initial tilt averaged over this window
+  init_gyro_bias_at_rest: true      # seed the gyro bias with the window's mean rate ...
+  init_rest_max_gyro_rms_radps: 0.05  # ... when the rate's spread shows the sensor at rest
+  max_gyro_bias_radps: 0.2          # bound on the bias estimate
+  max_dt_s: 0.1                     # a larger gap between inertial samples is an error

@@ -81,6 +81,9 @@ TEST(PaperConfig, DefaultsInCodeEqualThePaperFile) {
   EXPECT_EQ(defaults.filter.map.min_success_ratio, paper.filter.map.min_success_ratio);
   EXPECT_NEAR(defaults.robot.move_period_s, paper.robot.move_period_s, 1e-6);
   EXPECT_EQ(defaults.robot.tilt_max_rad, paper.robot.tilt_max_rad);
+  EXPECT_EQ(defaults.ahrs.kp_per_s, paper.ahrs.kp_per_s);
+  EXPECT_EQ(defaults.ahrs.ki_per_s2, paper.ahrs.ki_per_s2);
+  EXPECT_EQ(defaults.ahrs.accel_trust_fraction, paper.ahrs.accel_trust_fraction);
 }
 
 TEST(PaperConfig, MisspeltKeyIsRejectedByName) {

@@ -11,6 +11,7 @@ AppConfig LoadAppConfig(const std::string& path) {
   if (root.Has("frontend")) config.frontend = frontend::LoadFrontendOptions(root.Section("frontend"));
   if (root.Has("filter")) config.filter = backend::LoadFilterOptions(root.Section("filter"));
   if (root.Has("robot")) config.robot = robot::LoadPolicyOptions(root.Section("robot"));
+  if (root.Has("ahrs")) config.ahrs = core::LoadAhrsOptions(root.Section("ahrs"));
   file.CheckAllKeysUsed();
   return config;
 }

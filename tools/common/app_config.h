@@ -7,6 +7,7 @@
 #include <string>
 
 #include "backend/filter_options.h"
+#include "core/ahrs.h"
 #include "core/camera_calibration.h"
 #include "frontend/frontend_options.h"
 #include "robot/policy_options.h"
@@ -20,6 +21,8 @@ struct AppConfig {
   frontend::FrontendOptions frontend;
   backend::FilterOptions filter;
   robot::PolicyOptions robot;
+  // The orientation sensor's stand-in, used where a dataset has no orient0/.
+  core::AhrsOptions ahrs;
 };
 
 // Throws core::Error naming the file and key on any problem.
