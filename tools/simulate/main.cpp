@@ -1,0 +1,77 @@
+// mimic_simulate: renders a scenario (configs/scenarios/*.yaml) into a dataset with ground
+// truth, in the layout of DESIGN.md "Data on disk".
+//
+//   mimic_simulate --scenario configs/scenarios/paper_markers.yaml --out DIR [--seed N]
+//
+// Exit status 0 on success; 2 on bad input (a flag, the scenario, an existing --out), with a
+// message naming the flag, file or key, and nothing written.
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include <cstdint>
+#include <exception>
+#include <iostream>
+
+#include "core/error.h"
+#include "tools/common/exit_codes.h"
+#include "tools/simulate/scenario.h"
+#include "tools/simulate/simulation.h"
+
+DEFINE_string(scenario, "", "scenario file (configs/scenarios/*.yaml)");
+DEFINE_string(out, "", "dataset folder to create (must not exist, or be empty)");
+DEFINE_int64(seed, -1, "random seed for textures and noise; -1: the scenario's `seed`");
+DEFINE_bool(overwrite, false, "replace an existing dataset (a folder with mav0/) at --out");
+
+namespace {
+
+int Run() {
+  using mimic::tools::kExitBadInput;
+  if (FLAGS_scenario.empty()) {
+    std::cerr << "--scenario: required (a file in configs/scenarios/)\n";
+    return kExitBadInput;
+  }
+  if (FLAGS_out.empty()) {
+    std::cerr << "--out: required (the dataset folder to create)\n";
+    return kExitBadInput;
+  }
+  if (FLAGS_seed < -1) {
+    std::cerr << "--seed: must be >= 0 (or -1 for the scenario's seed), got " << FLAGS_seed << "\n";
+    return kExitBadInput;
+  }
+  namespace sim = mimic::tools::simulate;
+  const sim::Scenario scenario = sim::LoadScenario(FLAGS_scenario);
+  const std::uint64_t seed = FLAGS_seed >= 0 ? static_cast<std::uint64_t>(FLAGS_seed) : scenario.seed;
+  LOG(INFO) << "simulating " << FLAGS_scenario << " (" << scenario.duration_s << " s, seed " << seed
+            << ") into " << FLAGS_out;
+  const sim::SimulationSummary s = sim::Simulate(scenario, seed, FLAGS_out, FLAGS_overwrite);
+  LOG(INFO) << "wrote " << FLAGS_out << ": " << s.frames << " frames (" << s.blurred_frames
+            << " motion-blurred, up to " << s.max_subframes << " sub-frames, image motion up to "
+            << s.max_image_motion_px << " px), " << s.inertial_samples << " imu0, "
+            << s.orientation_samples << " orient0, " << s.ground_truth_samples
+            << " ground-truth samples; " << s.render_seconds << " s rendering, " << s.total_seconds
+            << " s in all";
+  return mimic::tools::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage("mimic_simulate --scenario configs/scenarios/NAME.yaml --out DIR [--seed N]");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
+  if (argc > 1) {
+    std::cerr << "unexpected argument '" << argv[1] << "' (all inputs are flags; see --help)\n";
+    return mimic::tools::kExitBadInput;
+  }
+  try {
+    return Run();
+  } catch (const mimic::core::Error& e) {
+    std::cerr << e.what() << "\n";
+    return mimic::tools::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "mimic_simulate: " << e.what() << "\n";
+    return mimic::tools::kExitFailure;
+  }
+}

@@ -1,0 +1,54 @@
+#pragma once
+// Renders camera frames of the scene: exact perspective through the camera model by ray
+// casting, super-sampled anti-aliasing, motion blur integrated over the exposure, additive
+// Gaussian sensor noise and 8-bit quantization.
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "core/camera.h"
+#include "tools/simulate/camera_rays.h"
+#include "tools/simulate/pose.h"
+#include "tools/simulate/render_options.h"
+#include "tools/simulate/scene.h"
+
+namespace mimic::tools::simulate {
+
+// What one frame took.
+struct FrameRenderInfo {
+  int subframes = 1;           // renders averaged for motion blur
+  double image_motion_px = 0;  // largest image path of a scene point during the exposure
+};
+
+// Not thread-safe: one renderer reuses one scratch buffer (use one renderer per thread).
+class Renderer {
+ public:
+  // Keeps references to scene and camera, which must outlive the renderer.
+  Renderer(const Scene& scene, const core::CameraModel& camera, const RenderOptions& options);
+
+  // The noise-free image (CV_32FC1, grey levels) seen at one instant, anti-aliased.
+  cv::Mat RenderInstant(const Pose& pose) const;
+
+  // The frame with timestamp t_s: the mean of the instants of its exposure (see
+  // RenderOptions), plus noise from Rng(noise_seed), rounded and clamped to 8 bits.
+  cv::Mat RenderFrame(const PoseFunction& pose_at, double t_s, std::uint64_t noise_seed,
+                      FrameRenderInfo* info = nullptr) const;
+
+  // How many sub-frames the exposure around t_s needs, and the image motion that decided it.
+  FrameRenderInfo PlanExposure(const PoseFunction& pose_at, double t_s) const;
+
+  const RenderOptions& options() const { return options_; }
+
+ private:
+  // Adds the anti-aliased radiance at `pose`, times `weight`, to `accumulator` (CV_32FC1).
+  void Accumulate(const Pose& pose, float weight, cv::Mat* accumulator) const;
+
+  const Scene& scene_;
+  const core::CameraModel& camera_;
+  RenderOptions options_;
+  CameraRays rays_;
+  mutable std::vector<float> sample_radiance_;  // scratch for one instant's ray samples
+};
+
+}  // namespace mimic::tools::simulate

@@ -1,0 +1,34 @@
+#pragma once
+// One scenario rendered into one dataset (DESIGN.md "Data on disk"): camera frames, imu0,
+// orient0, ground truth, markers.csv and markers.yaml, all from the scenario and the seed.
+
+#include <cstdint>
+#include <string>
+
+#include "tools/simulate/scenario.h"
+
+namespace mimic::tools::simulate {
+
+struct SimulationSummary {
+  int frames = 0;
+  int blurred_frames = 0;        // frames averaged from more than one sub-frame
+  int max_subframes = 0;
+  double max_image_motion_px = 0.0;
+  int inertial_samples = 0;
+  int orientation_samples = 0;
+  int ground_truth_samples = 0;
+  double render_seconds = 0.0;   // wall time spent rendering and encoding frames
+  double total_seconds = 0.0;
+};
+
+// Writes the dataset into `out_dir` through a staging folder renamed into place at the end
+// (StagedFolder), so a failed run leaves nothing. `replace_dataset` allows replacing an
+// existing dataset there. Throws core::Error naming the file on any problem.
+SimulationSummary Simulate(const Scenario& scenario, std::uint64_t seed, const std::string& out_dir,
+                           bool replace_dataset = false);
+
+// Writes the dataset into `dir` directly (which DatasetWriter creates); Simulate's core.
+SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t seed,
+                                        const std::string& dir);
+
+}  // namespace mimic::tools::simulate
