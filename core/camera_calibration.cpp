@@ -45,6 +45,8 @@ CameraCalibration LoadCameraCalibration(const ConfigNode& node) {
 
   calib.T_BS = LoadSensorPose(node);
   calib.rate_hz = node.GetDouble("rate_hz", 0.0, Range::AtLeast(0.0));
+  calib.exposure_s = node.GetDouble("exposure_s", 0.0, Range::AtLeast(0.0));
+  calib.noise_sigma_grey = node.GetDouble("noise_sigma_grey", 0.0, Range::AtLeast(0.0));
   return calib;
 }
 

@@ -10,6 +10,8 @@
 //   resolution: [width, height]               # px
 //   T_BS: {rows: 4, cols: 4, data: [...]}     # sensor (camera) pose in the body frame
 //   rate_hz: 20
+//   exposure_s: 0.02                          # optional: shutter time (0 = unknown)
+//   noise_sigma_grey: 2.0                     # optional: image noise std in grey levels
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -33,6 +35,10 @@ struct CameraCalibration {
   double kd1_per_px2 = 0.0;                          // Davison's one-parameter radial model
   Eigen::Isometry3d T_BS = Eigen::Isometry3d::Identity();
   double rate_hz = 0.0;  // 0 when unknown
+  // How the images were formed, where known (simulated data writes them): the shutter time,
+  // over which motion blurs, and the std of the additive image noise. 0 when unknown.
+  double exposure_s = 0.0;
+  double noise_sigma_grey = 0.0;
 };
 
 // Reads the keys above from `node` (a sensor.yaml root or a config section). T_BS and rate_hz

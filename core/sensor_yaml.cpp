@@ -121,6 +121,9 @@ void WriteCameraSensorYaml(const std::string& path, const CameraCalibration& cal
     yaml.Reals("distortion_coefficients", Eigen::Matrix<double, 1, 1>(calib.kd1_per_px2),
                "kd1 [px^-2]");
   }
+  yaml.Comment("Image formation (0 = unknown).");
+  yaml.Real("exposure_s", calib.exposure_s, "shutter time [s]");
+  yaml.Real("noise_sigma_grey", calib.noise_sigma_grey, "additive image noise std [grey levels]");
   yaml.Commit();
 }
 

@@ -27,7 +27,20 @@ PolicyOptions LoadPolicyOptions(const core::ConfigNode& node) {
   if (o.pan_min_rad >= o.pan_max_rad) node.Fail("pan_max_rad", "must exceed pan_min_rad");
   if (o.tilt_min_rad >= o.tilt_max_rad) node.Fail("tilt_max_rad", "must exceed tilt_min_rad");
   o.p_W_WE_m = node.GetVector("p_W_WE_m", o.p_W_WE_m);
+  o.max_target_abs_m = node.GetDouble("max_target_abs_m", o.max_target_abs_m, Range::Positive());
+  if (node.Has("link")) o.link = LoadLinkOptions(node.Section("link"));
   return o;
+}
+
+CommandLimits PolicyCommandLimits(const PolicyOptions& options) {
+  CommandLimits limits;
+  limits.max_target_abs_m = options.max_target_abs_m;
+  limits.max_speed_mps = options.max_speed_mps;
+  limits.pan_min_rad = options.pan_min_rad;
+  limits.pan_max_rad = options.pan_max_rad;
+  limits.tilt_min_rad = options.tilt_min_rad;
+  limits.tilt_max_rad = options.tilt_max_rad;
+  return limits;
 }
 
 }  // namespace mimic::robot

@@ -6,6 +6,8 @@
 #include <Eigen/Core>
 
 #include "core/config.h"
+#include "robot/link_options.h"
+#include "robot/robot_command.h"
 
 namespace mimic::robot {
 
@@ -26,7 +28,16 @@ struct PolicyOptions {
   // Origin of the robot frame WE expressed in W (the robot starts 1.5 m to the user's right,
   // on the floor); its axes are x^WE || z^W, y^WE || x^W.
   Eigen::Vector3d p_W_WE_m = Eigen::Vector3d(-1.5, -1.5, 0.0);
+  // The workspace: a move target beyond this along x^WE or y^WE is not a user walking but a
+  // diverged estimate, so the policy stops the robot instead (docs/robot.md).
+  double max_target_abs_m = 10.0;
+  // The network link to the robot (`robot: link:` in the config).
+  LinkOptions link;
 };
+
+// The limits the client checks every command against before it leaves: the policy's own
+// ranges (the robot announces its own in its hello; docs/robot-protocol.md).
+CommandLimits PolicyCommandLimits(const PolicyOptions& options);
 
 // Fills and validates the options from the `robot:` section; throws core::Error naming the
 // file and key on a wrong type, an out-of-range value or inconsistent values.

@@ -131,6 +131,8 @@ struct SyntheticDataset {
     camera.radtan = Eigen::Vector4d(-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05);
     camera.T_BS = Pose(0.3, Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0.1, -0.2, 1.0 / 3.0));
     camera.rate_hz = 30.0;
+    camera.exposure_s = 0.02;
+    camera.noise_sigma_grey = 2.5;
 
     inertial_calibration.T_BS =
         Pose(-1.1, Eigen::Vector3d(0, 1, 1), Eigen::Vector3d(1e-3, 0, -0.05));
@@ -413,6 +415,8 @@ TEST(DatasetWriterTest, RoundTripKeepsEveryValue) {
   EXPECT_EQ(cam.distortion, expected.camera.distortion);
   EXPECT_EQ(cam.radtan, expected.camera.radtan);
   EXPECT_EQ(cam.rate_hz, expected.camera.rate_hz);
+  EXPECT_EQ(cam.exposure_s, expected.camera.exposure_s);
+  EXPECT_EQ(cam.noise_sigma_grey, expected.camera.noise_sigma_grey);
   ExpectExactlyEqual(expected.camera.T_BS.matrix(), cam.T_BS.matrix());
 
   const InertialCalibration& imu = back.inertial_calibration;

@@ -43,7 +43,10 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
   const PoseFunction pose_at = [&motion](double t_s) { return motion.PoseAt(t_s); };
 
   core::DatasetWriter writer(dir);
-  writer.SetCameraCalibration(scenario.camera);
+  core::CameraCalibration camera_calibration = scenario.camera;
+  camera_calibration.exposure_s = scenario.render.exposure_s;
+  camera_calibration.noise_sigma_grey = scenario.render.noise_sigma_grey;
+  writer.SetCameraCalibration(camera_calibration);
   writer.SetInertialCalibration(InertialCalibrationOf(scenario.inertial_unit));
   writer.SetOrientationCalibration(OrientationCalibrationOf(scenario.inertial_unit));
   writer.SetMarkers(scenario.markers.map);

@@ -1,0 +1,241 @@
+#include "robot/command_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "core/error.h"
+#include "core/number_format.h"
+#include "robot/command_log.h"
+
+namespace mimic::robot {
+
+namespace {
+
+using core::FormatExact;
+using core::Timestamp_ns;
+
+bool IsFaultReason(DecisionReason r) { return IsStopReason(r) && r != DecisionReason::kShutdown; }
+
+// Replays the rows with the policy's state, collecting what does not fit.
+class Checker {
+ public:
+  explicit Checker(const PolicyOptions& options)
+      : options_(options),
+        limits_(PolicyCommandLimits(options)),
+        move_period_ns_(core::SecondsToNanoseconds(options.move_period_s)),
+        head_period_ns_(core::SecondsToNanoseconds(options.head_period_s)) {}
+
+  void Row(int row, const CommandDecision& d) {
+    row_ = row;
+    t_ns_ = d.t_ns;
+    if (d.reason == DecisionReason::kLinkRejected) {
+      Violation("the link refused a " + CommandKindName(d.command.kind) +
+                " the policy sent (the policy's limits exceed the robot's)");
+      return;
+    }
+    if (d.reason == DecisionReason::kTimeBackwards) {
+      if (d.sent || d.command.kind == CommandKind::kStop)
+        Violation("time_backwards must be a suppressed move or head");
+      if (!last_t_ns_ || d.t_ns >= *last_t_ns_)
+        Violation("reason time_backwards, but the time did not go back");
+      return;
+    }
+    if (last_t_ns_ && d.t_ns < *last_t_ns_) {
+      Violation("timestamp goes backwards from " + std::to_string(*last_t_ns_));
+    }
+    last_t_ns_ = std::max(last_t_ns_.value_or(d.t_ns), d.t_ns);
+    if (d.has_values && !ValuesFinite(d.command)) Violation("a value is not finite");
+    if (shut_down_) {
+      if (d.sent)
+        Violation("a " + CommandKindName(d.command.kind) + " was sent after the shutdown stop");
+      if (d.reason != DecisionReason::kShutdown)
+        Violation("after shutdown every decision has reason shutdown");
+      return;
+    }
+    switch (d.command.kind) {
+      case CommandKind::kStop: Stop(d); break;
+      case CommandKind::kMove: Move(d); break;
+      case CommandKind::kHead: Head(d); break;
+    }
+  }
+
+  std::vector<std::string> TakeViolations() { return std::move(violations_); }
+
+ private:
+  static bool ValuesFinite(const RobotCommand& c) {
+    return std::isfinite(c.x_m) && std::isfinite(c.y_m) && std::isfinite(c.max_speed_mps) &&
+           std::isfinite(c.pan_rad) && std::isfinite(c.tilt_rad);
+  }
+
+  void Violation(const std::string& message) {
+    violations_.push_back("row " + std::to_string(row_) + " (t_ns " + std::to_string(t_ns_) +
+                          "): " + message);
+  }
+
+  void Stop(const CommandDecision& d) {
+    if (!IsStopReason(d.reason)) {
+      Violation("a stop with reason " + DecisionReasonName(d.reason));
+      return;
+    }
+    if (d.reason == DecisionReason::kShutdown) {
+      shut_down_ = true;
+      return;
+    }
+    if (in_fault_) Violation("a second stop in the same fault");
+    in_fault_ = true;
+    resume_pending_ = true;
+  }
+
+  // Rows whose reason is a fault: nothing sent, and a stop must have begun the fault. True when
+  // the row was one.
+  bool FaultRow(const CommandDecision& d) {
+    if (d.reason == DecisionReason::kShutdown) {
+      Violation("reason shutdown before the shutdown stop");
+      return true;
+    }
+    if (!IsFaultReason(d.reason)) return false;
+    if (d.sent)
+      Violation("a " + CommandKindName(d.command.kind) + " sent during " +
+                DecisionReasonName(d.reason));
+    if (!in_fault_) Violation(DecisionReasonName(d.reason) + " without a stop before it");
+    return true;
+  }
+
+  bool RateAllows(const std::optional<Timestamp_ns>& last_sent_ns, Timestamp_ns period_ns) const {
+    return RatePermits(t_ns_, last_sent_ns, period_ns);
+  }
+
+  std::string SinceText(const std::optional<Timestamp_ns>& last_sent_ns) const {
+    return FormatExact(core::NanosecondsToSeconds(t_ns_ - *last_sent_ns)) + " s";
+  }
+
+  void Move(const CommandDecision& d) {
+    if (FaultRow(d)) return;
+    in_fault_ = false;
+    const bool rate_ok = RateAllows(last_move_sent_ns_, move_period_ns_);
+    const Eigen::Vector2d target(d.command.x_m, d.command.y_m);
+    const ThresholdCrossed crossed =
+        d.has_values ? MoveThresholdCrossed(target - last_target_WE_m_, options_)
+                     : ThresholdCrossed::kNone;
+    if (!d.sent) {
+      if (d.reason == DecisionReason::kRateLimit) {
+        if (rate_ok) Violation("move suppressed for rate_limit, but move_period_s had elapsed");
+      } else if (d.reason == DecisionReason::kBelowThreshold) {
+        if (!rate_ok)
+          Violation("move suppressed below_threshold inside move_period_s (reason is rate_limit)");
+        if (resume_pending_)
+          Violation(
+              "move suppressed below_threshold, but the first move after a stop is always sent");
+        if (!d.has_values) Violation("move suppressed below_threshold without its target");
+        if (crossed != ThresholdCrossed::kNone)
+          Violation("move suppressed below_threshold, but a threshold was crossed");
+      } else {
+        Violation("a suppressed move with reason " + DecisionReasonName(d.reason));
+      }
+      return;
+    }
+    const std::string invalid = ValidateCommand(d.command, limits_);
+    if (!invalid.empty()) Violation("sent move is invalid: " + invalid);
+    if (d.command.max_speed_mps != options_.max_speed_mps) {
+      Violation("sent move has max_speed_mps " + FormatExact(d.command.max_speed_mps) +
+                ", expected " + FormatExact(options_.max_speed_mps));
+    }
+    if (!rate_ok) {
+      Violation("move sent " + SinceText(last_move_sent_ns_) +
+                " after the previous one, below move_period_s " +
+                FormatExact(options_.move_period_s));
+    }
+    switch (d.reason) {
+      case DecisionReason::kResumeAfterStop:
+        if (!resume_pending_) Violation("move sent as resume_after_stop without a stop before it");
+        break;
+      case DecisionReason::kMovedLongitudinal:
+      case DecisionReason::kMovedLateral: {
+        if (resume_pending_)
+          Violation("the first move after a stop must have reason resume_after_stop");
+        const ThresholdCrossed claimed = d.reason == DecisionReason::kMovedLongitudinal
+                                             ? ThresholdCrossed::kLongitudinal
+                                             : ThresholdCrossed::kLateral;
+        if (crossed != claimed) {
+          const Eigen::Vector2d delta = target - last_target_WE_m_;
+          Violation("move sent as " + DecisionReasonName(d.reason) + " after moving (" +
+                    FormatExact(delta.x()) + ", " + FormatExact(delta.y()) +
+                    ") m since the last target (thresholds " +
+                    FormatExact(options_.min_longitudinal_move_m) + ", " +
+                    FormatExact(options_.min_lateral_move_m) + " m)");
+        }
+        break;
+      }
+      default: Violation("a sent move with reason " + DecisionReasonName(d.reason));
+    }
+    last_move_sent_ns_ = t_ns_;
+    last_target_WE_m_ = target;
+    resume_pending_ = false;
+  }
+
+  void Head(const CommandDecision& d) {
+    if (FaultRow(d)) return;
+    in_fault_ = false;
+    const bool rate_ok = RateAllows(last_head_sent_ns_, head_period_ns_);
+    if (d.has_values) {
+      const std::string invalid = ValidateCommand(d.command, limits_);
+      if (!invalid.empty()) Violation("head target outside the head's range: " + invalid);
+    }
+    if (!d.sent) {
+      if (d.reason != DecisionReason::kRateLimit) {
+        Violation("a suppressed head with reason " + DecisionReasonName(d.reason));
+      } else if (rate_ok) {
+        Violation("head suppressed for rate_limit, but head_period_s had elapsed");
+      }
+      return;
+    }
+    if (!rate_ok) {
+      Violation("head sent " + SinceText(last_head_sent_ns_) +
+                " after the previous one, below head_period_s " +
+                FormatExact(options_.head_period_s));
+    }
+    if (d.reason != DecisionReason::kHeadPeriod && d.reason != DecisionReason::kHeadClamped) {
+      Violation("a sent head with reason " + DecisionReasonName(d.reason));
+    }
+    last_head_sent_ns_ = t_ns_;
+  }
+
+  const PolicyOptions& options_;
+  const CommandLimits limits_;
+  const Timestamp_ns move_period_ns_;
+  const Timestamp_ns head_period_ns_;
+
+  int row_ = 0;
+  Timestamp_ns t_ns_ = 0;
+  std::optional<Timestamp_ns> last_t_ns_;
+  std::optional<Timestamp_ns> last_move_sent_ns_;
+  std::optional<Timestamp_ns> last_head_sent_ns_;
+  Eigen::Vector2d last_target_WE_m_ = Eigen::Vector2d::Zero();
+  bool in_fault_ = false;
+  bool resume_pending_ = false;
+  bool shut_down_ = false;
+  std::vector<std::string> violations_;
+};
+
+}  // namespace
+
+std::vector<std::string> CheckCommands(const std::vector<CommandDecision>& decisions,
+                                       const PolicyOptions& options) {
+  Checker checker(options);
+  for (std::size_t i = 0; i < decisions.size(); ++i)
+    checker.Row(static_cast<int>(i) + 1, decisions[i]);
+  return checker.TakeViolations();
+}
+
+std::vector<std::string> CheckCommandsCsv(const std::string& path, const PolicyOptions& options) {
+  std::vector<CommandDecision> decisions;
+  try {
+    decisions = ReadCommandsCsv(path);
+  } catch (const core::Error& e) {
+    return {e.what()};
+  }
+  return CheckCommands(decisions, options);
+}
+
+}  // namespace mimic::robot

@@ -1,0 +1,132 @@
+#pragma once
+// The command policy (paper Sec. IV.C): from the stream of estimated interface poses to move,
+// head and stop commands, each decision sent or suppressed with its reason (docs/robot.md
+// defines every rule and reason; commands.csv records every decision).
+//
+// A deterministic state machine: its decisions depend only on the sequence of poses (and
+// their timestamps) it has been given, never on the wall clock or the link, so a recorded
+// run replays to the same commands and the rules can be tested frame by frame.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/time.h"
+#include "robot/policy_options.h"
+#include "robot/robot_command.h"
+
+namespace mimic::robot {
+
+// What the estimator says about the pose it hands over.
+enum class EstimateHealth {
+  kTracking,         // a usable estimate
+  kTrackingLost,     // vision lost the map (too few features matched)
+  kFilterUnhealthy,  // the filter's own checks failed (covariance, innovations)
+};
+
+struct PoseInput {
+  core::Timestamp_ns t_ns = 0;  // the camera frame's timestamp
+  Eigen::Vector3d p_WI_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WI = Eigen::Quaterniond::Identity();
+  EstimateHealth health = EstimateHealth::kTracking;
+};
+
+enum class DecisionReason {
+  // Why a command was sent.
+  kMovedLongitudinal,  // move: at least min_longitudinal_move_m along x^WE since the last target
+  kMovedLateral,       // move: at least min_lateral_move_m along y^WE since the last target
+  kResumeAfterStop,    // move: the first target after a stop (the robot halted short of the last)
+  kHeadPeriod,         // head: head_period_s since the last head command, target inside the range
+  kHeadClamped,        // head: as kHeadPeriod, target clamped into the head's movable range
+  // Why a stop was sent, or (suppressed) why no move or head command was.
+  kTrackingLost,
+  kFilterUnhealthy,
+  kNonFinitePose,     // the pose holds a NaN or infinity, or a zero quaternion
+  kOutsideWorkspace,  // the move target lies beyond max_target_abs_m
+  kShutdown,          // the policy was shut down (a stop, then nothing)
+  // Why a move or head command was suppressed.
+  kRateLimit,       // less than move_period_s (head_period_s) since the last one sent
+  kBelowThreshold,  // move: not moved enough along either axis since the last target
+  kTimeBackwards,   // the pose is older than one already decided on
+  kLinkRejected,    // the policy sent it, the link refused it (policy and robot limits
+                    // disagree: a configuration error, which the check reports)
+};
+
+std::string DecisionReasonName(DecisionReason reason);  // "moved_longitudinal", ...
+bool ParseDecisionReason(const std::string& name, DecisionReason* reason);
+// True for the reasons that stop the robot: tracking lost, filter unhealthy, non-finite pose,
+// outside the workspace, shutdown.
+bool IsStopReason(DecisionReason reason);
+
+struct CommandDecision {
+  core::Timestamp_ns t_ns = 0;  // of the pose that caused it
+  // The command's kind, and its values when has_values (a stop has none; nor has a move or
+  // head decision suppressed because the pose itself was unusable).
+  RobotCommand command;
+  bool has_values = false;
+  bool sent = false;  // handed to the robot link (true) or suppressed (false)
+  DecisionReason reason = DecisionReason::kRateLimit;
+};
+
+// The paper's mapping: (x^WE, y^WE) = (z^W, x^W). W's origin is the interface's start and WE's
+// origin the robot's start, so the robot repeats the user's displacement, offset by where it
+// started: 1.5 m to the user's right (docs/robot.md).
+Eigen::Vector2d MoveTargetOf(const Eigen::Vector3d& p_WI_m);
+// Where in W the robot stands (on the floor) when it is at (x^WE, y^WE): p_W_WE + (y, 0, x).
+Eigen::Vector3d RobotPositionInW(const Eigen::Vector2d& p_WE_m, const PolicyOptions& options);
+
+// Which threshold a displacement (in WE, since the last target sent) crosses. Both compare with
+// ">=" (the paper: "larger than or equal to"), allowing kThresholdTolerance_m for rounding
+// (0.3 - 0.1 is 0.19999999999999998).
+enum class ThresholdCrossed { kNone, kLongitudinal, kLateral };
+inline constexpr double kThresholdTolerance_m = 1e-9;
+ThresholdCrossed MoveThresholdCrossed(const Eigen::Vector2d& displacement_WE_m,
+                                      const PolicyOptions& options);
+
+// Frame timestamps jitter (and 30 Hz does not divide a second into whole nanoseconds), so a
+// rate limit accepts a decision this much early: 32 frames at 30 Hz are one move period even
+// when they span 1 ns less than 32/30 s. "At most once per period" holds to within this.
+inline constexpr core::Timestamp_ns kRateTolerance_ns = 1000000;  // 1 ms
+// True when a command last sent at `last_sent_ns` may be sent again at `t_ns`.
+bool RatePermits(core::Timestamp_ns t_ns, const std::optional<core::Timestamp_ns>& last_sent_ns,
+                 core::Timestamp_ns period_ns);
+
+class CommandPolicy {
+ public:
+  // `options` as validated by LoadPolicyOptions.
+  explicit CommandPolicy(const PolicyOptions& options);
+
+  // The decisions for one pose, appended to *decisions, in this order: a stop (only when the
+  // pose starts a fault), then one move decision, then one head decision.
+  void Decide(const PoseInput& pose, std::vector<CommandDecision>* decisions);
+  std::vector<CommandDecision> Decide(const PoseInput& pose);
+
+  // A stop (reason shutdown); every later decision is suppressed with reason shutdown.
+  CommandDecision Shutdown(core::Timestamp_ns t_ns);
+
+  const PolicyOptions& options() const { return options_; }
+
+ private:
+  // The fault that makes `pose` unusable, if any.
+  std::optional<DecisionReason> FaultOf(const PoseInput& pose, const Eigen::Vector2d& target) const;
+  CommandDecision DecideMove(core::Timestamp_ns t_ns, const Eigen::Vector2d& target_WE_m);
+  CommandDecision DecideHead(core::Timestamp_ns t_ns, const Eigen::Quaterniond& q_WI);
+
+  PolicyOptions options_;
+  core::Timestamp_ns move_period_ns_;
+  core::Timestamp_ns head_period_ns_;
+
+  std::optional<core::Timestamp_ns> last_t_ns_;
+  std::optional<core::Timestamp_ns> last_move_sent_ns_;
+  std::optional<core::Timestamp_ns> last_head_sent_ns_;
+  // The robot starts at WE's origin, which is where the user's start maps to: that is the
+  // "last target" until the first move is sent.
+  Eigen::Vector2d last_target_WE_m_ = Eigen::Vector2d::Zero();
+  bool in_fault_ = false;        // a stop has been sent and no usable pose has arrived since
+  bool resume_pending_ = false;  // a stop has been sent and no move since
+  bool shut_down_ = false;
+};
+
+}  // namespace mimic::robot

@@ -1,0 +1,356 @@
+#include "robot/protocol.h"
+
+#include <set>
+
+#include "robot/json_line.h"
+
+namespace mimic::robot {
+
+namespace {
+
+// Field names on the wire (docs/robot-protocol.md).
+constexpr char kType[] = "type";
+constexpr char kSeq[] = "seq";
+constexpr char kProtocol[] = "protocol";
+constexpr char kVersion[] = "version";
+constexpr char kClient[] = "client";
+constexpr char kRobot[] = "robot";
+constexpr char kX[] = "x";
+constexpr char kY[] = "y";
+constexpr char kMaxSpeed[] = "max_speed";
+constexpr char kPan[] = "pan";
+constexpr char kTilt[] = "tilt";
+constexpr char kReason[] = "reason";
+constexpr char kMaxTarget[] = "max_target";
+constexpr char kPanMin[] = "pan_min";
+constexpr char kPanMax[] = "pan_max";
+constexpr char kTiltMin[] = "tilt_min";
+constexpr char kTiltMax[] = "tilt_max";
+constexpr char kHeartbeatTimeout[] = "heartbeat_timeout";
+constexpr char kStatePeriod[] = "state_period";
+constexpr char kTime[] = "t_ns";
+constexpr char kYaw[] = "yaw";
+constexpr char kSpeed[] = "v";
+constexpr char kOmega[] = "omega";
+constexpr char kMoving[] = "moving";
+constexpr char kMode[] = "mode";
+
+constexpr MessageType kAllTypes[] = {
+    MessageType::kHello,     MessageType::kMoveTo, MessageType::kHead, MessageType::kStop,
+    MessageType::kHeartbeat, MessageType::kAck,    MessageType::kNack, MessageType::kState};
+
+// Typed, strict access to a parsed object: the first problem becomes the reason, and
+// NoOtherFields() rejects any key no getter asked for.
+class FieldReader {
+ public:
+  explicit FieldReader(const JsonObject& object) : object_(object) {}
+
+  bool String(const char* key, std::string* out) {
+    const JsonValue* v = Get(key, JsonValue::Type::kString);
+    if (v == nullptr) return false;
+    *out = v->string_value();
+    return true;
+  }
+  bool Number(const char* key, double* out) {
+    const JsonValue* v = Get(key, JsonValue::Type::kNumber);
+    if (v == nullptr) return false;
+    *out = v->number();
+    return true;
+  }
+  bool Bool(const char* key, bool* out) {
+    const JsonValue* v = Get(key, JsonValue::Type::kBool);
+    if (v == nullptr) return false;
+    *out = v->bool_value();
+    return true;
+  }
+  bool Integer(const char* key, std::int64_t* out) {
+    const JsonValue* v = Get(key, JsonValue::Type::kNumber);
+    if (v == nullptr) return false;
+    if (!v->AsInt64(out)) return Fail(kReasonWrongType, std::string(key) + " must be an integer");
+    return true;
+  }
+  // A non-negative integer (sequence numbers, versions, timestamps).
+  bool Count(const char* key, std::int64_t* out) {
+    std::int64_t value = 0;
+    if (!Integer(key, &value)) return false;
+    if (value < 0) return Fail(kReasonOutOfRange, std::string(key) + " must not be negative");
+    *out = value;
+    return true;
+  }
+  bool NoOtherFields() {
+    for (const auto& field : object_.fields()) {
+      if (read_.count(field.first) == 0) return Fail(kReasonUnknownField, field.first);
+    }
+    return true;
+  }
+  bool Fail(const char* code, const std::string& detail) {
+    if (reason_.empty()) reason_ = std::string(code) + ": " + detail;
+    return false;
+  }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  const JsonValue* Get(const char* key, JsonValue::Type type) {
+    read_.insert(key);
+    const JsonValue* v = object_.Find(key);
+    if (v == nullptr) {
+      Fail(kReasonMissingField, key);
+      return nullptr;
+    }
+    if (v->type() != type) {
+      Fail(kReasonWrongType, std::string(key) + " must be " + JsonTypeName(type) + ", got " +
+                                 JsonTypeName(v->type()));
+      return nullptr;
+    }
+    return v;
+  }
+
+  const JsonObject& object_;
+  std::set<std::string> read_;
+  std::string reason_;
+};
+
+bool TypeFromName(const std::string& name, MessageType* type) {
+  for (MessageType t : kAllTypes) {
+    if (MessageTypeName(t) == name) {
+      *type = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Parses the line and reads its "type"; false with *reason set otherwise.
+bool ParseTyped(std::string_view line, JsonObject* object, MessageType* type, std::string* reason) {
+  std::string error;
+  if (!ParseJsonObject(line, object, &error)) {
+    *reason = std::string(kReasonMalformed) + ": " + error;
+    return false;
+  }
+  FieldReader fields(*object);
+  std::string name;
+  if (!fields.String(kType, &name)) {
+    *reason = fields.reason();
+    return false;
+  }
+  if (!TypeFromName(name, type)) {
+    *reason = std::string(kReasonUnknownType) + ": '" + name + "'";
+    return false;
+  }
+  return true;
+}
+
+// The protocol name and version of a hello.
+bool ReadProtocol(FieldReader* fields) {
+  std::string protocol;
+  std::int64_t version = 0;
+  if (!fields->String(kProtocol, &protocol) || !fields->Count(kVersion, &version)) return false;
+  if (protocol != kProtocolName) {
+    return fields->Fail(kReasonUnsupportedProtocol,
+                        "protocol '" + protocol + "', expected '" + kProtocolName + "'");
+  }
+  if (version != kProtocolVersion) {
+    return fields->Fail(
+        kReasonUnsupportedProtocol,
+        "version " + std::to_string(version) + ", expected " + std::to_string(kProtocolVersion));
+  }
+  return true;
+}
+
+void WriteProtocol(JsonLineWriter* w) {
+  w->String(kProtocol, kProtocolName).Integer(kVersion, kProtocolVersion);
+}
+
+bool DecodeClientFields(MessageType type, FieldReader* f, ClientMessage* m) {
+  switch (type) {
+    case MessageType::kHello: return ReadProtocol(f) && f->String(kClient, &m->hello.client);
+    case MessageType::kMoveTo:
+      m->command.kind = CommandKind::kMove;
+      return f->Number(kX, &m->command.x_m) && f->Number(kY, &m->command.y_m) &&
+             f->Number(kMaxSpeed, &m->command.max_speed_mps);
+    case MessageType::kHead:
+      m->command.kind = CommandKind::kHead;
+      return f->Number(kPan, &m->command.pan_rad) && f->Number(kTilt, &m->command.tilt_rad);
+    case MessageType::kStop: m->command.kind = CommandKind::kStop; return true;
+    case MessageType::kHeartbeat: return true;
+    default:
+      return f->Fail(kReasonUnknownType, "'" + MessageTypeName(type) + "' is not a client message");
+  }
+}
+
+bool DecodeRobotFields(MessageType type, FieldReader* f, RobotMessage* m) {
+  switch (type) {
+    case MessageType::kHello: {
+      CommandLimits& l = m->hello.limits;
+      return ReadProtocol(f) && f->String(kRobot, &m->hello.robot) &&
+             f->Number(kMaxTarget, &l.max_target_abs_m) && f->Number(kMaxSpeed, &l.max_speed_mps) &&
+             f->Number(kPanMin, &l.pan_min_rad) && f->Number(kPanMax, &l.pan_max_rad) &&
+             f->Number(kTiltMin, &l.tilt_min_rad) && f->Number(kTiltMax, &l.tilt_max_rad) &&
+             f->Number(kHeartbeatTimeout, &m->hello.heartbeat_timeout_s) &&
+             f->Number(kStatePeriod, &m->hello.state_period_s);
+    }
+    case MessageType::kAck: return f->Count(kSeq, &m->seq);
+    case MessageType::kNack:
+      // A nack for an unreadable line carries seq -1 (kUnknownSeq), so any integer is valid.
+      return f->Integer(kSeq, &m->seq) && f->String(kReason, &m->reason);
+    case MessageType::kState: {
+      RobotStateMessage& s = m->state;
+      std::int64_t t_ns = 0;
+      const bool ok = f->Count(kTime, &t_ns) && f->Number(kX, &s.x_m) && f->Number(kY, &s.y_m) &&
+                      f->Number(kYaw, &s.yaw_rad) && f->Number(kSpeed, &s.v_mps) &&
+                      f->Number(kOmega, &s.omega_radps) && f->Number(kPan, &s.pan_rad) &&
+                      f->Number(kTilt, &s.tilt_rad) && f->Bool(kMoving, &s.moving) &&
+                      f->String(kMode, &s.mode);
+      s.t_ns = t_ns;
+      return ok;
+    }
+    default:
+      return f->Fail(kReasonUnknownType, "'" + MessageTypeName(type) + "' is not a robot message");
+  }
+}
+
+}  // namespace
+
+std::string MessageTypeName(MessageType type) {
+  switch (type) {
+    case MessageType::kHello: return "hello";
+    case MessageType::kMoveTo: return "move_to";
+    case MessageType::kHead: return "head";
+    case MessageType::kStop: return "stop";
+    case MessageType::kHeartbeat: return "heartbeat";
+    case MessageType::kAck: return "ack";
+    case MessageType::kNack: return "nack";
+    case MessageType::kState: return "state";
+  }
+  return "unknown";
+}
+
+std::string EncodeClientHello(const ClientHello& hello) {
+  JsonLineWriter w;
+  w.String(kType, MessageTypeName(MessageType::kHello));
+  WriteProtocol(&w);
+  w.String(kClient, hello.client);
+  std::string line;
+  w.Finish(&line);  // no numbers that could be non-finite
+  return line;
+}
+
+bool EncodeCommand(std::int64_t seq, const RobotCommand& command, std::string* line) {
+  JsonLineWriter w;
+  switch (command.kind) {
+    case CommandKind::kMove:
+      w.String(kType, MessageTypeName(MessageType::kMoveTo)).Integer(kSeq, seq);
+      w.Number(kX, command.x_m).Number(kY, command.y_m).Number(kMaxSpeed, command.max_speed_mps);
+      break;
+    case CommandKind::kHead:
+      w.String(kType, MessageTypeName(MessageType::kHead)).Integer(kSeq, seq);
+      w.Number(kPan, command.pan_rad).Number(kTilt, command.tilt_rad);
+      break;
+    case CommandKind::kStop:
+      w.String(kType, MessageTypeName(MessageType::kStop)).Integer(kSeq, seq);
+      break;
+  }
+  return w.Finish(line);
+}
+
+std::string EncodeHeartbeat(std::int64_t seq) {
+  JsonLineWriter w;
+  w.String(kType, MessageTypeName(MessageType::kHeartbeat)).Integer(kSeq, seq);
+  std::string line;
+  w.Finish(&line);
+  return line;
+}
+
+bool DecodeRobotMessage(std::string_view line, RobotMessage* message, std::string* error) {
+  JsonObject object;
+  RobotMessage m;
+  if (!ParseTyped(line, &object, &m.type, error)) return false;
+  FieldReader fields(object);
+  std::string type_name;
+  fields.String(kType, &type_name);
+  if (!DecodeRobotFields(m.type, &fields, &m) || !fields.NoOtherFields()) {
+    *error = fields.reason();
+    return false;
+  }
+  *message = std::move(m);
+  return true;
+}
+
+bool DecodeClientMessage(std::string_view line, ClientMessage* message, std::string* reason) {
+  message->seq = kUnknownSeq;
+  JsonObject object;
+  ClientMessage m;
+  if (!ParseTyped(line, &object, &m.type, reason)) {
+    // Echo the seq of a well-formed object with a bad type, so the client can match the nack.
+    const JsonValue* seq = object.Find(kSeq);
+    std::int64_t value = 0;
+    if (seq != nullptr && seq->AsInt64(&value) && value >= 0) message->seq = value;
+    return false;
+  }
+  FieldReader fields(object);
+  std::string type_name;
+  fields.String(kType, &type_name);
+  const bool has_seq = m.type != MessageType::kHello;
+  if (has_seq && !fields.Count(kSeq, &m.seq)) {
+    *reason = fields.reason();
+    return false;
+  }
+  message->seq = m.seq;
+  if (!DecodeClientFields(m.type, &fields, &m) || !fields.NoOtherFields()) {
+    *reason = fields.reason();
+    return false;
+  }
+  *message = std::move(m);
+  return true;
+}
+
+bool EncodeRobotHello(const RobotHello& hello, std::string* line) {
+  JsonLineWriter w;
+  w.String(kType, MessageTypeName(MessageType::kHello));
+  WriteProtocol(&w);
+  const CommandLimits& l = hello.limits;
+  w.String(kRobot, hello.robot)
+      .Number(kMaxTarget, l.max_target_abs_m)
+      .Number(kMaxSpeed, l.max_speed_mps)
+      .Number(kPanMin, l.pan_min_rad)
+      .Number(kPanMax, l.pan_max_rad)
+      .Number(kTiltMin, l.tilt_min_rad)
+      .Number(kTiltMax, l.tilt_max_rad)
+      .Number(kHeartbeatTimeout, hello.heartbeat_timeout_s)
+      .Number(kStatePeriod, hello.state_period_s);
+  return w.Finish(line);
+}
+
+std::string EncodeAck(std::int64_t seq) {
+  JsonLineWriter w;
+  w.String(kType, MessageTypeName(MessageType::kAck)).Integer(kSeq, seq);
+  std::string line;
+  w.Finish(&line);
+  return line;
+}
+
+std::string EncodeNack(std::int64_t seq, const std::string& reason) {
+  JsonLineWriter w;
+  w.String(kType, MessageTypeName(MessageType::kNack)).Integer(kSeq, seq).String(kReason, reason);
+  std::string line;
+  w.Finish(&line);
+  return line;
+}
+
+bool EncodeState(const RobotStateMessage& s, std::string* line) {
+  JsonLineWriter w;
+  w.String(kType, MessageTypeName(MessageType::kState))
+      .Integer(kTime, s.t_ns)
+      .Number(kX, s.x_m)
+      .Number(kY, s.y_m)
+      .Number(kYaw, s.yaw_rad)
+      .Number(kSpeed, s.v_mps)
+      .Number(kOmega, s.omega_radps)
+      .Number(kPan, s.pan_rad)
+      .Number(kTilt, s.tilt_rad)
+      .Bool(kMoving, s.moving)
+      .String(kMode, s.mode);
+  return w.Finish(line);
+}
+
+}  // namespace mimic::robot

@@ -1,0 +1,350 @@
+// TcpRobotLink against mimic_robot_sim's server, in-process on loopback: commands reach the
+// robot and are acknowledged, state flows at 10 Hz or more, nothing invalid leaves, Send never
+// blocks, the link reconnects when the robot returns, and every way of ending stops the robot.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "robot/clock.h"
+#include "robot/policy_options.h"
+#include "robot/socket.h"
+#include "robot/tcp_robot_link.h"
+#include "tools/robot_sim/robot_server.h"
+
+namespace mimic::robot {
+namespace {
+
+using ::testing::StartsWith;
+using tools::robot_sim::RobotServer;
+using tools::robot_sim::RobotSimOptions;
+
+// Every wait in these tests is bounded by this.
+constexpr double kMaxWait_s = 3.0;
+// The budget from a camera frame's arrival to its command leaving (issue 6); the link's share.
+constexpr double kLatencyBudget_ms = 5.0;
+
+double SecondsSince(core::Timestamp_ns start_ns) {
+  return core::NanosecondsToSeconds(SteadyNow_ns() - start_ns);
+}
+
+// Polls `done` every millisecond for at most `max_s`; true when it came true.
+template <typename Done>
+bool WaitFor(Done done, double max_s = kMaxWait_s) {
+  const core::Timestamp_ns start_ns = SteadyNow_ns();
+  while (!done()) {
+    if (SecondsSince(start_ns) > max_s) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+// Times the calling thread gave up the CPU by itself (waiting on a lock, a blocking system call,
+// a sleep). Preemption by other processes on a busy machine is counted separately by the
+// kernel (ru_nivcsw), so this counts blocking and nothing else.
+long VoluntaryContextSwitches() {
+  rusage usage{};
+  getrusage(RUSAGE_THREAD, &usage);
+  return usage.ru_nvcsw;
+}
+
+// A loopback port that nothing listens on (bound once, then released).
+int FreePort() {
+  std::string error;
+  UniqueFd fd = ListenTcp(RobotAddress{"127.0.0.1", 0}, &error);
+  return LocalPort(fd.get());
+}
+
+class RobotLinkTest : public ::testing::Test {
+ protected:
+  void SetUp() override { StartServer(0); }
+
+  void StartServer(int port) {
+    server_ = std::make_unique<RobotServer>(sim_options_, RobotAddress{"127.0.0.1", port}, nullptr);
+    server_->Start();
+    port_ = server_->port();
+  }
+
+  std::unique_ptr<TcpRobotLink> Connect() {
+    LinkOptions o = link_options_;
+    o.address = "tcp://127.0.0.1:" + std::to_string(port_);
+    auto link = std::make_unique<TcpRobotLink>(o, PolicyCommandLimits(policy_), "test");
+    EXPECT_TRUE(WaitFor([&] { return link->connected(); }));
+    return link;
+  }
+
+  void DriveAtFullSpeed(TcpRobotLink* link) {
+    ASSERT_TRUE(link->Send(RobotCommand::MoveTo(5.0, 0.0, 0.3), 0).queued);
+    ASSERT_TRUE(WaitFor([&] {
+      link->KeepAlive();
+      return server_->ModelState().v_mps >= 0.3;
+    }));
+  }
+
+  PolicyOptions policy_;
+  LinkOptions link_options_ = [] {
+    LinkOptions o;
+    o.reconnect_min_s = 0.05;  // quick reconnects keep the test short
+    o.reconnect_max_s = 0.2;
+    // The tests play the estimator only where they say so (ASilentEstimator...).
+    o.estimator_timeout_s = 10.0;
+    return o;
+  }();
+  RobotSimOptions sim_options_;
+  std::unique_ptr<RobotServer> server_;
+  int port_ = 0;
+};
+
+TEST_F(RobotLinkTest, CommandsReachTheRobotAndAreAcknowledged) {
+  auto link = Connect();
+  ASSERT_TRUE(link->robot_hello());
+  EXPECT_EQ(link->robot_hello()->robot, "mimic_robot_sim");
+  EXPECT_EQ(link->robot_hello()->limits.max_speed_mps, 0.3);
+  ASSERT_TRUE(link->Send(RobotCommand::MoveTo(1.0, 0.5, 0.3), 0).queued);
+  ASSERT_TRUE(link->Send(RobotCommand::Head(0.5, -0.1), 0).queued);
+  ASSERT_TRUE(WaitFor([&] {
+    const RobotModelState s = server_->ModelState();
+    return s.has_target && s.pan_target_rad == 0.5;
+  }));
+  EXPECT_EQ(server_->ModelState().target_WE_m, Eigen::Vector2d(1.0, 0.5));
+  EXPECT_EQ(server_->ModelState().tilt_target_rad, -0.1);
+  ASSERT_TRUE(WaitFor([&] { return link->Stats().acks >= 2; }));
+  EXPECT_EQ(link->Stats().nacks, 0);
+  // The robot's state comes back: it is turning toward (1, 0.5) or already driving.
+  ASSERT_TRUE(WaitFor([&] {
+    const auto state = link->LatestState();
+    return state && state->reported.moving;
+  }));
+}
+
+TEST_F(RobotLinkTest, StateArrivesAtTenHertzOrMore) {
+  auto link = Connect();
+  const std::int64_t before = link->Stats().states;
+  const core::Timestamp_ns start_ns = SteadyNow_ns();
+  WaitFor([] { return false; }, 1.0);
+  const double rate_hz = (link->Stats().states - before) / SecondsSince(start_ns);
+  std::cout << "[ measured ] state rate at the link: " << rate_hz << " Hz\n";
+  RecordProperty("state_rate_hz", std::to_string(rate_hz));
+  EXPECT_GE(rate_hz, 10.0);
+}
+
+TEST_F(RobotLinkTest, SendLatencyIsWellInsideTheBudget) {
+  auto link = Connect();
+  // A camera-rate stream of commands: each "frame" arrived 0.1 ms before its command is sent.
+  constexpr int kCommands = 150;
+  for (int i = 0; i < kCommands; ++i) {
+    const core::Timestamp_ns frame_arrival_ns = SteadyNow_ns() - 100000;
+    const RobotCommand c =
+        i % 2 == 0 ? RobotCommand::Head(0.001 * i, 0.0) : RobotCommand::MoveTo(0.01 * i, 0.0, 0.3);
+    ASSERT_TRUE(link->Send(c, frame_arrival_ns).queued);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(WaitFor([&] { return link->Stats().commands_written >= kCommands; }));
+  const LinkStats stats = link->Stats();
+  std::cout << "[ measured ] Send -> written: p50 " << stats.send_latency.p50_ms << " ms, p99 "
+            << stats.send_latency.p99_ms << " ms, max " << stats.send_latency.max_ms
+            << " ms (n=" << stats.send_latency.count << ")\n"
+            << "[ measured ] frame -> written: p50 " << stats.origin_latency.p50_ms << " ms, p99 "
+            << stats.origin_latency.p99_ms << " ms, max " << stats.origin_latency.max_ms << " ms\n"
+            << "[ measured ] ack round trip: p50 " << stats.ack_rtt.p50_ms << " ms, p99 "
+            << stats.ack_rtt.p99_ms << " ms\n";
+  RecordProperty("send_latency_p99_ms", std::to_string(stats.send_latency.p99_ms));
+  RecordProperty("send_latency_max_ms", std::to_string(stats.send_latency.max_ms));
+  EXPECT_EQ(stats.send_latency.count, kCommands);
+  EXPECT_EQ(stats.origin_latency.count, kCommands);
+  EXPECT_LT(stats.send_latency.p99_ms, kLatencyBudget_ms);
+  EXPECT_LT(stats.origin_latency.p99_ms, kLatencyBudget_ms);
+  EXPECT_EQ(stats.nacks, 0);
+}
+
+TEST_F(RobotLinkTest, NothingNonFiniteOrOutOfRangeEverLeaves) {
+  auto link = Connect();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const RobotCommand bad[] = {
+      RobotCommand::MoveTo(nan, 0.0, 0.3), RobotCommand::MoveTo(0.0, inf, 0.3),
+      RobotCommand::MoveTo(0.0, 0.0, nan), RobotCommand::MoveTo(0.0, 0.0, 0.5),
+      RobotCommand::MoveTo(0.0, 0.0, 0.0), RobotCommand::MoveTo(11.0, 0.0, 0.3),
+      RobotCommand::Head(nan, 0.0),        RobotCommand::Head(0.0, -inf),
+      RobotCommand::Head(1.6, 0.0),        RobotCommand::Head(0.0, 0.53),
+  };
+  for (const RobotCommand& c : bad) {
+    const SendResult r = link->Send(c, 0);
+    EXPECT_FALSE(r.queued);
+    EXPECT_FALSE(r.reason.empty());
+  }
+  WaitFor([] { return false; }, 0.2);
+  EXPECT_EQ(link->Stats().commands_rejected, static_cast<std::int64_t>(std::size(bad)));
+  EXPECT_EQ(link->Stats().commands_written, 0);
+  EXPECT_EQ(server_->Stats().nacks, 0);
+  EXPECT_FALSE(server_->ModelState().has_target);
+}
+
+TEST_F(RobotLinkTest, CommandsBeyondTheRobotsAnnouncedLimitsAreRefusedLocally) {
+  sim_options_.model.pan_max_rad = 0.5;  // a robot with a narrower head than the config says
+  server_.reset();
+  StartServer(0);
+  auto link = Connect();
+  const SendResult r = link->Send(RobotCommand::Head(1.0, 0.0), 0);
+  EXPECT_FALSE(r.queued);
+  EXPECT_THAT(r.reason, StartsWith("robot limits: out_of_range: pan 1"));
+  EXPECT_TRUE(link->Send(RobotCommand::Head(0.4, 0.0), 0).queued);
+}
+
+TEST_F(RobotLinkTest, ReconnectsWhenTheRobotReturnsAndResendsTheLatestTargets) {
+  auto link = Connect();
+  ASSERT_TRUE(link->Send(RobotCommand::MoveTo(1.0, 0.0, 0.3), 0).queued);
+  ASSERT_TRUE(WaitFor([&] { return server_->ModelState().has_target; }));
+  // The robot goes away mid-run.
+  server_.reset();
+  ASSERT_TRUE(WaitFor([&] { return !link->connected(); }));
+  // The estimator carries on: every Send returns at once, however long the robot is gone.
+  double max_send_ms = 0.0;
+  long blocked = 0;
+  for (int i = 0; i < 200; ++i) {
+    const core::Timestamp_ns t0 = SteadyNow_ns();
+    const long switches_before = VoluntaryContextSwitches();
+    ASSERT_TRUE(link->Send(RobotCommand::MoveTo(1.0 + 0.005 * i, 0.2, 0.3), t0).queued);
+    ASSERT_TRUE(link->Send(RobotCommand::Head(0.3, 0.1), t0).queued);
+    blocked += VoluntaryContextSwitches() - switches_before;
+    max_send_ms = std::max(max_send_ms, 1e3 * SecondsSince(t0));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::cout << "[ measured ] slowest Send (two commands) while the robot was away: " << max_send_ms
+            << " ms wall time (preemption included), blocked " << blocked << " times\n";
+  EXPECT_EQ(blocked, 0);
+  // It comes back on the same port; the link finds it and sends the latest targets again.
+  StartServer(port_);
+  const core::Timestamp_ns back_ns = SteadyNow_ns();
+  ASSERT_TRUE(WaitFor([&] { return link->connected(); }));
+  const double reconnect_s = SecondsSince(back_ns);
+  std::cout << "[ measured ] reconnected " << reconnect_s << " s after the robot returned\n";
+  EXPECT_LE(reconnect_s, link_options_.reconnect_max_s + link_options_.connect_timeout_s);
+  ASSERT_TRUE(WaitFor([&] {
+    const RobotModelState s = server_->ModelState();
+    return s.has_target && s.pan_target_rad == 0.3;
+  }));
+  EXPECT_EQ(server_->ModelState().target_WE_m, Eigen::Vector2d(1.0 + 0.005 * 199, 0.2));
+  const LinkStats stats = link->Stats();
+  EXPECT_EQ(stats.connections, 2);
+  EXPECT_EQ(stats.commands_resent, 0);  // both were still queued: sent, not resent
+  EXPECT_GT(stats.commands_replaced, 300);
+}
+
+TEST_F(RobotLinkTest, AfterAReconnectTheLatestTargetIsResent) {
+  auto link = Connect();
+  ASSERT_TRUE(link->Send(RobotCommand::MoveTo(2.0, -1.0, 0.3), 0).queued);
+  ASSERT_TRUE(WaitFor([&] { return link->Stats().commands_written == 1; }));
+  server_.reset();  // the robot stops when its client goes; here the robot itself goes
+  ASSERT_TRUE(WaitFor([&] { return !link->connected(); }));
+  StartServer(port_);
+  ASSERT_TRUE(WaitFor([&] { return server_->ModelState().has_target; }));
+  EXPECT_EQ(server_->ModelState().target_WE_m, Eigen::Vector2d(2.0, -1.0));
+  EXPECT_EQ(link->Stats().commands_resent, 1);
+}
+
+TEST_F(RobotLinkTest, AStopCancelsTheResend) {
+  auto link = Connect();
+  ASSERT_TRUE(link->Send(RobotCommand::MoveTo(2.0, -1.0, 0.3), 0).queued);
+  ASSERT_TRUE(link->Send(RobotCommand::Stop(), 0).queued);  // e.g. tracking lost
+  ASSERT_TRUE(
+      WaitFor([&] { return link->Stats().acks >= 1 && !server_->ModelState().has_target; }));
+  server_.reset();
+  ASSERT_TRUE(WaitFor([&] { return !link->connected(); }));
+  StartServer(port_);
+  ASSERT_TRUE(WaitFor([&] { return link->connected(); }));
+  WaitFor([] { return false; }, 0.2);
+  EXPECT_FALSE(server_->ModelState().has_target);
+  EXPECT_EQ(link->Stats().commands_resent, 0);
+}
+
+TEST_F(RobotLinkTest, ShutdownStopsTheRobotWithinHalfASecond) {
+  auto link = Connect();
+  DriveAtFullSpeed(link.get());
+  const core::Timestamp_ns start_ns = SteadyNow_ns();
+  EXPECT_TRUE(link->Shutdown());  // the stop was acknowledged
+  const double shutdown_s = SecondsSince(start_ns);
+  ASSERT_TRUE(WaitFor([&] { return !server_->ModelState().moving(); }, 2.0));
+  const double standstill_s = SecondsSince(start_ns);
+  std::cout << "[ measured ] Shutdown returned after " << 1e3 * shutdown_s
+            << " ms; robot at a standstill after " << standstill_s << " s\n";
+  RecordProperty("shutdown_standstill_s", std::to_string(standstill_s));
+  EXPECT_LE(shutdown_s, link_options_.shutdown_timeout_s);
+  EXPECT_LE(standstill_s, 0.5);
+  // Afterwards nothing more is accepted.
+  EXPECT_FALSE(link->Send(RobotCommand::MoveTo(1.0, 0.0, 0.3), 0).queued);
+}
+
+TEST_F(RobotLinkTest, DestroyingTheLinkStopsTheRobotToo) {
+  auto link = Connect();
+  DriveAtFullSpeed(link.get());
+  const core::Timestamp_ns start_ns = SteadyNow_ns();
+  link.reset();
+  ASSERT_TRUE(WaitFor([&] { return !server_->ModelState().moving(); }, 2.0));
+  EXPECT_LE(SecondsSince(start_ns), 0.5);
+}
+
+TEST_F(RobotLinkTest, ASilentEstimatorMakesTheLinkStopTheRobot) {
+  link_options_.estimator_timeout_s = 0.2;
+  auto link = Connect();
+  // Alive: commands and KeepAlive calls every 20 ms for 0.5 s, no stop.
+  ASSERT_TRUE(link->Send(RobotCommand::MoveTo(3.0, 0.0, 0.3), 0).queued);
+  const core::Timestamp_ns start_ns = SteadyNow_ns();
+  core::Timestamp_ns hang_ns = start_ns;  // the last sign of life
+  while (SecondsSince(start_ns) < 0.5) {
+    link->KeepAlive();
+    hang_ns = SteadyNow_ns();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(link->Stats().estimator_stops, 0);
+  EXPECT_TRUE(server_->ModelState().has_target);
+  // Then the estimator hangs (since its last KeepAlive).
+  ASSERT_TRUE(WaitFor([&] { return !server_->ModelState().has_target; }, 1.0));
+  const double stop_s = SecondsSince(hang_ns);
+  std::cout << "[ measured ] estimator silent: robot told to stop after " << stop_s << " s\n";
+  EXPECT_GE(stop_s, 0.2);
+  EXPECT_LE(stop_s, 0.2 + 0.15);  // a loop period (50 ms) and a robot step, plus slack
+  EXPECT_EQ(link->Stats().estimator_stops, 1);
+}
+
+TEST(RobotLinkWithoutRobot, SendNeverBlocksAndShutdownReturnsPromptly) {
+  LinkOptions o;
+  o.address = "tcp://127.0.0.1:" + std::to_string(FreePort());
+  o.reconnect_min_s = 0.01;
+  o.reconnect_max_s = 0.05;  // hammer the missing robot to make Send contend with the I/O thread
+  TcpRobotLink link(o, PolicyCommandLimits(PolicyOptions()), "test");
+  double max_ms = 0.0;
+  constexpr int kSends = 20000;
+  const long switches_before = VoluntaryContextSwitches();
+  for (int i = 0; i < kSends; ++i) {
+    const core::Timestamp_ns t0 = SteadyNow_ns();
+    const RobotCommand c =
+        i % 3 == 0 ? RobotCommand::Head(0.0, 0.0) : RobotCommand::MoveTo(0.0001 * i, 0.0, 0.3);
+    ASSERT_TRUE(link.Send(c, t0).queued);
+    max_ms = std::max(max_ms, 1e3 * SecondsSince(t0));
+  }
+  const long blocked = VoluntaryContextSwitches() - switches_before;
+  std::cout << "[ measured ] " << kSends << " Sends without a robot: slowest " << max_ms
+            << " ms wall time (preemption included), blocked " << blocked << " times\n";
+  // Wait-free: not once did a Send give up the CPU (no lock, no blocking call).
+  EXPECT_EQ(blocked, 0);
+  const LinkStats stats = link.Stats();
+  EXPECT_FALSE(stats.connected);
+  EXPECT_GT(stats.connect_failures, 0);
+  // All but the latest move and head were replaced; those two may sit in the mailboxes or in
+  // the I/O thread's pending slots (then the ones those replaced are still uncounted too).
+  EXPECT_GE(stats.commands_replaced, kSends - 4);
+  EXPECT_LE(stats.commands_replaced, kSends - 2);
+  const core::Timestamp_ns start_ns = SteadyNow_ns();
+  EXPECT_FALSE(link.Shutdown());  // nobody to acknowledge
+  EXPECT_LT(SecondsSince(start_ns), o.shutdown_timeout_s + 0.1);
+}
+
+}  // namespace
+}  // namespace mimic::robot

@@ -1,0 +1,112 @@
+#pragma once
+// The robot side of the robot protocol (docs/robot-protocol.md) around a simulated robot
+// (robot/robot_model.h), in its own thread.
+//
+// - One client at a time. A new connection replaces the current one (the old socket is closed):
+//   a client that crashed and restarted must not be locked out by its own half-open socket.
+// - The robot stops (brakes to a standstill, head holds) whenever it loses its client: the
+//   connection closes, is replaced, or no valid message has arrived for heartbeat_timeout_s.
+// - Every line gets an answer in order: commands and heartbeats an ack, or a nack with a reason
+//   (malformed JSON, a missing, mistyped or unknown field, an unknown type, an out-of-range or
+//   non-finite value, a command before the hello, a line too long); the connection stays up,
+//   except after a hello of an unsupported protocol or version.
+// - The simulation advances in fixed steps of step_s on the steady clock; a state message goes
+//   to the client, and a row to the state log, every state_period_s.
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "robot/line_splitter.h"
+#include "robot/link_options.h"
+#include "robot/protocol.h"
+#include "robot/robot_model.h"
+#include "robot/socket.h"
+#include "tools/robot_sim/sim_options.h"
+#include "tools/robot_sim/state_log.h"
+
+namespace mimic::tools::robot_sim {
+
+struct ServerStats {
+  std::int64_t connections = 0;
+  std::int64_t lines = 0;  // lines received
+  std::int64_t acks = 0;
+  std::int64_t nacks = 0;
+  std::string last_nack_reason;
+  std::int64_t heartbeat_stops = 0;   // stops because the client fell silent
+  std::int64_t disconnect_stops = 0;  // stops because the client went away or was replaced
+  std::int64_t states_sent = 0;
+};
+
+class RobotServer {
+ public:
+  // `state_log` may be null (no state log).
+  RobotServer(const RobotSimOptions& options, const robot::RobotAddress& listen,
+              std::unique_ptr<StateLog> state_log);
+  ~RobotServer();  // Stop()
+  RobotServer(const RobotServer&) = delete;
+  RobotServer& operator=(const RobotServer&) = delete;
+
+  // Binds, listens and starts the thread. Throws core::Error naming the address on failure.
+  void Start();
+  int port() const { return port_; }  // the bound port (port 0 asks the system for one)
+  // Stops the robot, closes the connections and joins the thread; idempotent.
+  void Stop();
+
+  robot::RobotModelState ModelState() const;
+  ServerStats Stats() const;
+
+ private:
+  struct Client {
+    robot::UniqueFd fd;
+    std::string peer;
+    robot::LineSplitter lines{robot::kMaxLineBytes};
+    robot::SendBuffer out;
+    bool hello_done = false;
+    bool close_after_flush = false;
+    core::Timestamp_ns last_valid_ns = 0;
+    bool watchdog_stopped = false;
+  };
+
+  void Run();
+  void Simulate(core::Timestamp_ns now_ns);
+  void Accept(core::Timestamp_ns now_ns);
+  void Read(core::Timestamp_ns now_ns);
+  void HandleLine(const std::string& line, core::Timestamp_ns now_ns);
+  // Applies a decoded, validated command under the model's mutex.
+  void Execute(const robot::RobotCommand& command);
+  void Answer(const std::string& line);
+  void Nack(std::int64_t seq, const std::string& reason);
+  void Flush();
+  void DropClient(const std::string& why, bool stop_robot);
+  void CheckWatchdog(core::Timestamp_ns now_ns);
+  void PublishState(core::Timestamp_ns now_ns);
+  void StopRobot();
+
+  const RobotSimOptions options_;
+  const robot::RobotAddress listen_address_;
+  const core::Timestamp_ns step_ns_;
+  const core::Timestamp_ns state_period_ns_;
+  const core::Timestamp_ns heartbeat_timeout_ns_;
+
+  mutable std::mutex mutex_;  // guards model_ and stats_
+  robot::RobotModel model_;
+  ServerStats stats_;
+
+  // The server thread's own.
+  robot::UniqueFd listen_fd_;
+  std::optional<Client> client_;
+  std::unique_ptr<StateLog> state_log_;
+  core::Timestamp_ns next_step_ns_ = 0;
+  core::Timestamp_ns next_state_ns_ = 0;
+
+  int port_ = 0;
+  robot::WakeEvent wake_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace mimic::tools::robot_sim
