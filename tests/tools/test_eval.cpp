@@ -428,8 +428,10 @@ RunFolder SyntheticRun() {
   run.tracks.push_back({10, kStart_ns + 10 * kFramePeriod_ns, 18, 300.0, -4.0, TrackStatus::kFailed});
   run.tracks.push_back({10, kStart_ns + 10 * kFramePeriod_ns, 40, std::nan(""), std::nan(""),
                         TrackStatus::kNotTried});
-  run.commands.push_back({kStart_ns, CommandKind::kMove, 0.2, -0.8, true, ""});
-  run.commands.push_back({kStart_ns + kFramePeriod_ns, CommandKind::kHead, 0.1, -0.05, false, "rate_limit"});
+  run.commands.push_back({kStart_ns, robot::RobotCommand::MoveTo(0.2, -0.8, 0.3), true, true,
+                          robot::DecisionReason::kMovedLongitudinal});
+  run.commands.push_back({kStart_ns + kFramePeriod_ns, robot::RobotCommand::Head(0.1, -0.05), true,
+                          false, robot::DecisionReason::kRateLimit});
   run.summary.text = {{"dataset", "synthetic"}};
   run.summary.numbers = {{"frames", kFrames}};
   return run;
@@ -475,11 +477,12 @@ TEST_F(SyntheticRunTest, RunFolderRoundTrips) {
   EXPECT_TRUE(std::isnan(read.tracks[2].u_px));
   EXPECT_EQ(read.tracks[2].status, TrackStatus::kNotTried);
   ASSERT_EQ(read.commands.size(), 2u);
-  EXPECT_EQ(read.commands[0].kind, CommandKind::kMove);
+  EXPECT_EQ(read.commands[0].command.kind, robot::CommandKind::kMove);
   EXPECT_TRUE(read.commands[0].sent);
-  EXPECT_EQ(read.commands[1].target_2, -0.05);
+  EXPECT_EQ(read.commands[0].command.y_m, -0.8);
+  EXPECT_EQ(read.commands[1].command.tilt_rad, -0.05);
   EXPECT_FALSE(read.commands[1].sent);
-  EXPECT_EQ(read.commands[1].reason, "rate_limit");
+  EXPECT_EQ(read.commands[1].reason, robot::DecisionReason::kRateLimit);
 }
 
 TEST_F(SyntheticRunTest, RunFolderFilesRejectBadRows) {

@@ -1,5 +1,7 @@
 #include "tools/common/run_folder.h"
 
+#include "robot/command_log.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -39,9 +41,6 @@ const char* const kPoseCovarianceHeader =
 constexpr int kPoseCovarianceColumns = 19;
 const char* const kTracksHeader = "#frame,timestamp [ns],feature_id,u [px],v [px],status";
 constexpr int kTracksColumns = 6;
-const char* const kCommandsHeader =
-    "#timestamp [ns],kind,target_1,target_2,status,reason";
-constexpr int kCommandsColumns = 6;
 // timing.csv: fixed leading columns, then one "<stage>_ms" column per stage, then total_ms.
 const char* const kTimingLeadingColumns[] = {"frame", "timestamp [ns]", "features_in_map",
                                              "features_measured"};
@@ -191,14 +190,6 @@ std::string TrackStatusName(TrackStatus status) {
     case TrackStatus::kMatched: return "matched";
     case TrackStatus::kFailed: return "failed";
     case TrackStatus::kNotTried: return "not_tried";
-  }
-  return "unknown";
-}
-
-std::string CommandKindName(CommandKind kind) {
-  switch (kind) {
-    case CommandKind::kMove: return "move";
-    case CommandKind::kHead: return "head";
   }
   return "unknown";
 }
@@ -411,52 +402,6 @@ void WriteTracksCsv(const std::string& path, const std::vector<TrackObservation>
   writer.Commit();
 }
 
-// ---- commands.csv ---------------------------------------------------------------------------
-
-std::vector<RobotCommandRecord> ReadCommandsCsv(const std::string& path) {
-  core::TableReader reader(path, ',');
-  std::vector<RobotCommandRecord> commands;
-  while (reader.Next()) {
-    RequireColumns(reader, kCommandsColumns);
-    RobotCommandRecord command;
-    command.t_ns = reader.Int64(0);
-    const std::string& kind = reader.String(1);
-    if (kind == "move") {
-      command.kind = CommandKind::kMove;
-    } else if (kind == "head") {
-      command.kind = CommandKind::kHead;
-    } else {
-      reader.Fail("kind '" + kind + "' is not one of move, head");
-    }
-    command.target_1 = reader.Double(2);
-    command.target_2 = reader.Double(3);
-    const std::string& status = reader.String(4);
-    if (status != "sent" && status != "suppressed") {
-      reader.Fail("status '" + status + "' is not one of sent, suppressed");
-    }
-    command.sent = status == "sent";
-    command.reason = reader.String(5);
-    if (!commands.empty() && command.t_ns < commands.back().t_ns) {
-      reader.Fail("timestamp " + std::to_string(command.t_ns) + " goes backwards");
-    }
-    commands.push_back(command);
-  }
-  return commands;
-}
-
-void WriteCommandsCsv(const std::string& path, const std::vector<RobotCommandRecord>& commands) {
-  core::AtomicFileWriter writer(path);
-  std::ofstream& out = writer.stream();
-  out << kCommandsHeader << '\n';
-  for (const RobotCommandRecord& command : commands) {
-    RequireCsvSafe(path, command.reason, "command reason");
-    out << command.t_ns << ',' << CommandKindName(command.kind) << ','
-        << core::FormatExact(command.target_1) << ',' << core::FormatExact(command.target_2)
-        << ',' << (command.sent ? "sent" : "suppressed") << ',' << command.reason << '\n';
-  }
-  writer.Commit();
-}
-
 // ---- summary.json ---------------------------------------------------------------------------
 
 void WriteSummaryJson(const std::string& path, const RunSummary& summary) {
@@ -495,7 +440,7 @@ RunFolder ReadRunFolder(const std::string& dir) {
     run.pose_covariance = ReadPoseCovarianceCsv(layout.PoseCovariance());
   }
   if (Exists(layout.Tracks())) run.tracks = ReadTracksCsv(layout.Tracks());
-  if (Exists(layout.Commands())) run.commands = ReadCommandsCsv(layout.Commands());
+  if (Exists(layout.Commands())) run.commands = robot::ReadCommandsCsv(layout.Commands());
   return run;
 }
 
@@ -509,7 +454,7 @@ void WriteRunFolder(const std::string& dir, const RunFolder& run) {
   WriteTimingCsv(layout.Timing(), run.timing);
   if (run.pose_covariance) WritePoseCovarianceCsv(layout.PoseCovariance(), *run.pose_covariance);
   WriteTracksCsv(layout.Tracks(), run.tracks);
-  WriteCommandsCsv(layout.Commands(), run.commands);
+  robot::WriteCommandsCsv(layout.Commands(), run.commands);
   WriteSummaryJson(layout.Summary(), run.summary);
 }
 

@@ -24,6 +24,7 @@
 
 #include "core/time.h"
 #include "core/trajectory.h"
+#include "robot/command_policy.h"
 
 namespace mimic::tools {
 
@@ -93,19 +94,6 @@ struct TrackObservation {
   TrackStatus status = TrackStatus::kNotTried;
 };
 
-enum class CommandKind { kMove, kHead };
-
-// One row of commands.csv.
-struct RobotCommandRecord {
-  core::Timestamp_ns t_ns = 0;
-  CommandKind kind = CommandKind::kMove;
-  // Move: (x^WE, y^WE) [m]; head: (pan, tilt) [rad].
-  double target_1 = 0.0;
-  double target_2 = 0.0;
-  bool sent = false;
-  std::string reason;  // why it was suppressed ("" when sent); no commas or line breaks
-};
-
 // summary.json: a flat object of text and numbers (keys unique, in the order given).
 struct RunSummary {
   std::vector<std::pair<std::string, std::string>> text;
@@ -118,7 +106,9 @@ struct RunFolder {
   RunTiming timing;
   std::optional<std::vector<PoseCovariance>> pose_covariance;
   std::vector<TrackObservation> tracks;               // empty when tracks.csv is absent
-  std::vector<RobotCommandRecord> commands;           // empty when commands.csv is absent
+  // commands.csv, the robot layer's decision log (robot/command_log.h, docs/robot.md);
+  // empty when absent.
+  std::vector<robot::CommandDecision> commands;
   RunSummary summary;
 };
 
@@ -137,11 +127,8 @@ RunTiming ReadTimingCsv(const std::string& path);
 void WriteTimingCsv(const std::string& path, const RunTiming& timing);
 std::vector<TrackObservation> ReadTracksCsv(const std::string& path);
 void WriteTracksCsv(const std::string& path, const std::vector<TrackObservation>& tracks);
-std::vector<RobotCommandRecord> ReadCommandsCsv(const std::string& path);
-void WriteCommandsCsv(const std::string& path, const std::vector<RobotCommandRecord>& commands);
 void WriteSummaryJson(const std::string& path, const RunSummary& summary);
 
 std::string TrackStatusName(TrackStatus status);    // "matched", "failed", "not_tried"
-std::string CommandKindName(CommandKind kind);      // "move", "head"
 
 }  // namespace mimic::tools
