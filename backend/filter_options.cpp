@@ -19,6 +19,7 @@ ProcessNoiseOptions LoadProcess(const core::ConfigNode& node) {
       node.GetDouble("sigma_angular_accel_radps2", o.sigma_angular_accel_radps2, Range::Positive());
   o.sigma_bias_rate_mps3 =
       node.GetDouble("sigma_bias_rate_mps3", o.sigma_bias_rate_mps3, Range::AtLeast(0.0));
+  o.nominal_period_s = node.GetDouble("nominal_period_s", o.nominal_period_s, Range::Positive());
   return o;
 }
 

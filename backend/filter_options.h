@@ -16,6 +16,10 @@ struct ProcessNoiseOptions {
   double sigma_jerk_mps3 = 6.0;             // Q_j = 6.0^2 I
   double sigma_angular_accel_radps2 = 9.0;  // Q_alpha = 9.0^2 I
   double sigma_bias_rate_mps3 = 1.0e-5;     // Q_b' = (1.0e-5)^2 I
+  // The step the paper's Q belongs to (its 30 Hz camera period). A step of dt_s uses the noise
+  // covariance Q * nominal_period_s / dt_s, so the uncertainty accumulated over a fixed time
+  // does not depend on the step rate (backend/motion_model.h, docs/filter.md).
+  double nominal_period_s = 1.0 / 30.0;
 };
 
 // Standard deviations of the measurement noises.

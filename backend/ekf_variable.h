@@ -1,0 +1,138 @@
+#pragma once
+// Typed variables of the EKF state (in the style of OpenVINS's Type): each knows its own slice
+// (index, size) of the state vector x and of the covariance P. Only EkfState sets the index,
+// and it keeps every index current as variables are added and removed, so nothing outside
+// the state class does offset arithmetic.
+//
+// A variable is created by EkfState (EkfState::Add...) and handed out as a shared_ptr; the
+// handle stays valid after removal (index() is then −1 and the state rejects it).
+
+#include <Eigen/Core>
+
+namespace mimic::backend {
+
+class EkfState;
+
+// The part of a variable that must stay a unit vector: (offset inside the variable, size);
+// size 0 when there is none.
+struct UnitNormSlice {
+  int offset = 0;
+  int size = 0;
+};
+
+class Variable {
+ public:
+  virtual ~Variable() = default;
+  Variable(const Variable&) = delete;
+  Variable& operator=(const Variable&) = delete;
+
+  // First row of the variable in x and P; −1 when it is not (or no longer) in a state.
+  int index() const { return index_; }
+  int size() const { return size_; }
+  // Short frame-explicit name for logs ("p_WI", "y_W", ...).
+  virtual const char* name() const = 0;
+  virtual UnitNormSlice unit_norm_slice() const { return {}; }
+
+ protected:
+  explicit Variable(int size) : size_(size) {}
+
+ private:
+  friend class EkfState;
+  int size_;
+  int index_ = -1;
+  const EkfState* owner_ = nullptr;
+};
+
+template <int Dim>
+class VectorVariable : public Variable {
+ public:
+  static constexpr int kSize = Dim;
+  using Vector = Eigen::Matrix<double, Dim, 1>;
+
+ protected:
+  VectorVariable() : Variable(Dim) {}
+};
+
+// ---- The interface block (19 numbers, always rows 0..18; see interface_state.h) ------------
+
+class Position final : public VectorVariable<3> {  // p^W of the interface, m
+ public:
+  const char* name() const override { return "p_WI"; }
+};
+
+class Orientation final : public VectorVariable<4> {  // q^WI, Hamilton, stored (w, x, y, z)
+ public:
+  const char* name() const override { return "q_WI"; }
+  UnitNormSlice unit_norm_slice() const override { return {0, kSize}; }
+};
+
+class Velocity final : public VectorVariable<3> {  // v^W, m/s
+ public:
+  const char* name() const override { return "v_W"; }
+};
+
+class AngularVelocity final : public VectorVariable<3> {  // ω^W, rad/s, expressed in W
+ public:
+  const char* name() const override { return "w_W"; }
+};
+
+class Acceleration final : public VectorVariable<3> {  // a^W, m/s²
+ public:
+  const char* name() const override { return "a_W"; }
+};
+
+class AccelBias final : public VectorVariable<3> {  // b^W, m/s², accelerometer bias in W
+ public:
+  const char* name() const override { return "b_W"; }
+};
+
+// ---- Map features -----------------------------------------------------------------------
+
+// A 3-D point y^W (m). Known features (the screen corners) enter with zero or tiny covariance.
+class PointFeature final : public VectorVariable<3> {
+ public:
+  explicit PointFeature(bool known = false) : known_(known) {}
+  const char* name() const override { return "y_W"; }
+  bool known() const { return known_; }
+
+ private:
+  bool known_;
+};
+
+// Davison's partially initialized feature: the 3-D line y^W(λ) = r^W + λ h^W through the
+// camera centre at first sight, stored as (r^W (3, m), h^W (3, unit)), while its depth λ (m)
+// is still a particle distribution in the frontend.
+class RayFeature final : public VectorVariable<6> {
+ public:
+  static constexpr int kOriginOffset = 0;
+  static constexpr int kDirectionOffset = 3;
+
+  const char* name() const override { return "ray_W"; }
+  UnitNormSlice unit_norm_slice() const override { return {kDirectionOffset, 3}; }
+
+  static Vector Make(const Eigen::Vector3d& r_W_m, const Eigen::Vector3d& h_W) {
+    Vector ray;
+    ray << r_W_m, h_W;
+    return ray;
+  }
+  static Eigen::Vector3d Origin(const Vector& ray) { return ray.segment<3>(kOriginOffset); }
+  static Eigen::Vector3d Direction(const Vector& ray) { return ray.segment<3>(kDirectionOffset); }
+  static Eigen::Vector3d PointAtDepth(const Vector& ray, double depth_m) {
+    return Origin(ray) + depth_m * Direction(ray);
+  }
+  // ∂y^W/∂(r, h) = [I, λ I].
+  static Eigen::Matrix<double, 3, kSize> dPointAtDepth_dRay(double depth_m) {
+    Eigen::Matrix<double, 3, kSize> J;
+    J << Eigen::Matrix3d::Identity(), depth_m * Eigen::Matrix3d::Identity();
+    return J;
+  }
+};
+
+// d(something)/d(variable): a dense block whose columns are the variable's, used to say how a
+// new variable or a measurement depends on the state (all other columns are zero).
+struct JacobianBlock {
+  const Variable* variable = nullptr;
+  Eigen::MatrixXd J;
+};
+
+}  // namespace mimic::backend

@@ -1,0 +1,38 @@
+#pragma once
+// The orientation sensor's measurement model (paper Sec. III.B): h_q = q^WI, the 4-vector
+// (w, x, y, z), with R = σ_q² I₄ on the components. H = ∂h_q/∂q_WI = I₄, zero elsewhere.
+//
+// Frames (DESIGN.md): the sensor reports q^OS (its frame S in its own gravity-aligned
+// reference O); R^IS is the mounting; R^WO is fixed at bootstrap from the first vision pose.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "backend/ekf_state.h"
+#include "backend/measurement_stack.h"
+
+namespace mimic::backend {
+
+// q and −q are the same rotation but not the same 4-vector: the innovation z − h must compare
+// like with like, so the measurement is taken in the state's hemisphere: −q_m when
+// dot(q_m, q_state) < 0, else q_m. Idempotent.
+Eigen::Vector4d FlipToHemisphere(const Eigen::Vector4d& q_measured_wxyz,
+                                 const Eigen::Vector4d& q_state_wxyz);
+
+// The bootstrap alignment R^WO = R^WI R^IS (R^OS)⁻¹, as a quaternion q^WO = q^WI ⊗ q^IS ⊗ q^OS*.
+Eigen::Quaterniond AlignSensorReference(const Eigen::Quaterniond& q_WI, const Eigen::Quaterniond& q_IS,
+                                        const Eigen::Quaterniond& q_OS);
+
+// The sensor's measurement of q^WI: q(R^WO R^OS R^SI) = q^WO ⊗ q^OS ⊗ q^IS* (not yet flipped).
+Eigen::Quaterniond OrientationFromSensor(const Eigen::Quaterniond& q_WO, const Eigen::Quaterniond& q_OS,
+                                         const Eigen::Quaterniond& q_IS);
+
+// h_q(q_WI) = q_WI and, optionally, its Jacobian I₄.
+Eigen::Vector4d PredictOrientation(const Eigen::Vector4d& q_WI_wxyz, Eigen::Matrix4d* H_q = nullptr);
+
+// Appends the 4 rows of an orientation measurement (flipped to the state's hemisphere here)
+// with R = sigma² I₄.
+void AppendOrientationMeasurement(const EkfState& state, const Eigen::Quaterniond& q_WI_measured,
+                                  double sigma, MeasurementStack* stack);
+
+}  // namespace mimic::backend
