@@ -21,67 +21,13 @@
 #include "backend/state_health.h"
 #include "core/camera.h"
 #include "core/camera_calibration.h"
+#include "core/chi_square.h"
 #include "core/rotation.h"
 
 namespace mimic::backend {
 namespace {
 
 using L = InterfaceLayout;
-
-// ---- Chi-square quantiles (for the NEES bounds) ----------------------------------------------
-// P(a, x), the regularized lower incomplete gamma function (Numerical Recipes 6.2: series below
-// a + 1, Lentz's continued fraction above), and the chi-square quantile by bisection on
-// P(dof/2, x/2). tools/eval has the same for the evaluation tool; this test cannot link it.
-
-constexpr int kGammaIterations = 1000;
-constexpr double kGammaEpsilon = 1e-15;
-constexpr double kTinyFloat = 1e-300;
-
-double RegularizedLowerGamma(double a, double x) {
-  if (x <= 0.0) return 0.0;
-  const double log_prefactor = a * std::log(x) - x - std::lgamma(a);
-  if (x < a + 1.0) {
-    double term = 1.0 / a, sum = term;
-    for (int n = 1; n < kGammaIterations; ++n) {
-      term *= x / (a + n);
-      sum += term;
-      if (std::abs(term) < std::abs(sum) * kGammaEpsilon) break;
-    }
-    return sum * std::exp(log_prefactor);
-  }
-  double b = x + 1.0 - a, c = 1.0 / kTinyFloat, d = 1.0 / b, h = d;
-  for (int i = 1; i < kGammaIterations; ++i) {
-    const double an = -i * (i - a);
-    b += 2.0;
-    d = an * d + b;
-    if (std::abs(d) < kTinyFloat) d = kTinyFloat;
-    c = b + an / c;
-    if (std::abs(c) < kTinyFloat) c = kTinyFloat;
-    d = 1.0 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::abs(delta - 1.0) < kGammaEpsilon) break;
-  }
-  return 1.0 - std::exp(log_prefactor) * h;
-}
-
-double ChiSquareQuantile(double probability, double dof) {
-  double lo = 0.0, hi = dof + 1.0;
-  while (RegularizedLowerGamma(dof / 2.0, hi / 2.0) < probability) hi *= 2.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (RegularizedLowerGamma(dof / 2.0, mid / 2.0) < probability ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-TEST(ChiSquareQuantile, MatchesTables) {
-  EXPECT_NEAR(ChiSquareQuantile(0.025, 3), 0.2158, 1e-4);
-  EXPECT_NEAR(ChiSquareQuantile(0.975, 3), 9.3484, 1e-4);
-  EXPECT_NEAR(ChiSquareQuantile(0.95, 1), 3.8415, 1e-4);
-  EXPECT_NEAR(ChiSquareQuantile(0.975, 100), 129.561, 1e-3);
-  EXPECT_NEAR(ChiSquareQuantile(0.025, 100), 74.222, 1e-3);
-}
 
 // ---- Simulation ----------------------------------------------------------------------------
 
@@ -246,8 +192,8 @@ void ExpectConsistent(const SimulationOptions& o, const std::string& label) {
   }
   // Per step, Σ_seeds NEES ~ χ²(dof · seeds): ANEES = that / seeds.
   const double dof = kPoseDof * kSeeds;
-  const double lower = ChiSquareQuantile((1.0 - kConfidence) / 2.0, dof) / kSeeds;
-  const double upper = ChiSquareQuantile((1.0 + kConfidence) / 2.0, dof) / kSeeds;
+  const double lower = core::ChiSquareQuantile((1.0 - kConfidence) / 2.0, dof) / kSeeds;
+  const double upper = core::ChiSquareQuantile((1.0 + kConfidence) / 2.0, dof) / kSeeds;
   int inside = 0;
   double mean = 0.0;
   for (int k = 0; k < kSteps; ++k) {

@@ -22,7 +22,7 @@
 #include "tools/common/exit_codes.h"
 #include "tools/common/run_folder.h"
 #include "tools/eval/absolute_error.h"
-#include "tools/eval/chi_square.h"
+#include "core/chi_square.h"
 #include "tools/eval/consistency.h"
 #include "tools/eval/evaluation.h"
 #include "tools/eval/relative_error.h"
@@ -34,6 +34,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using core::ChiSquareCdf;
+using core::ChiSquareInterval;
+using core::ChiSquareQuantile;
+using core::TwoSidedChiSquareInterval;
 
 // A published figure printed with `decimals` decimals: agreement means within half a unit of
 // its last digit (evo's fr2 figures have 6 decimals, the KITTI ones 7).

@@ -30,7 +30,7 @@ ConsistencyResult ComputeConsistency(const core::Trajectory& reference,
                                      const ConsistencyOptions& options) {
   ConsistencyResult result;
   result.rows = covariances.size();
-  result.bounds = TwoSidedChiSquareInterval(kPoseDof, options.confidence);
+  result.bounds = core::TwoSidedChiSquareInterval(kPoseDof, options.confidence);
   const Eigen::Quaterniond q_RE(S_RE.R_RE);
   std::vector<double> position_nees;
   std::vector<double> orientation_nees;

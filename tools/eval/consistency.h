@@ -15,7 +15,7 @@
 #include "core/time.h"
 #include "core/trajectory.h"
 #include "tools/common/run_folder.h"
-#include "tools/eval/chi_square.h"
+#include "core/chi_square.h"
 #include "tools/eval/statistics.h"
 
 namespace mimic::tools::eval {
@@ -38,7 +38,7 @@ struct NeesSample {
 
 struct ConsistencyResult {
   std::vector<NeesSample> samples;
-  ChiSquareInterval bounds;  // per frame, 3 dof
+  core::ChiSquareInterval bounds;  // per frame, 3 dof
   ErrorStatistics position;     // of the NEES values
   ErrorStatistics orientation;
   double position_fraction_inside = 0.0;

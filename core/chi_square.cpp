@@ -1,10 +1,10 @@
-#include "tools/eval/chi_square.h"
+#include "core/chi_square.h"
 
 #include <cmath>
 
 #include "core/error.h"
 
-namespace mimic::tools::eval {
+namespace mimic::core {
 
 namespace {
 
@@ -98,4 +98,4 @@ ChiSquareInterval TwoSidedChiSquareInterval(double dof, double confidence) {
   return interval;
 }
 
-}  // namespace mimic::tools::eval
+}  // namespace mimic::core

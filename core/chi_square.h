@@ -2,7 +2,7 @@
 // Chi-square distribution: its CDF through the regularized lower incomplete gamma function,
 // and its quantiles by inverting that CDF numerically, for the NEES consistency bounds.
 
-namespace mimic::tools::eval {
+namespace mimic::core {
 
 // P(a, x) = γ(a, x) / Γ(a), a > 0, x >= 0 (series for x < a + 1, continued fraction beyond).
 double RegularizedLowerGamma(double a, double x);
@@ -23,4 +23,4 @@ struct ChiSquareInterval {
 };
 ChiSquareInterval TwoSidedChiSquareInterval(double dof, double confidence);
 
-}  // namespace mimic::tools::eval
+}  // namespace mimic::core
