@@ -1,19 +1,35 @@
 #include "frontend/frontend_options.h"
 
+#include "frontend/patch_template.h"
+
 namespace mimic::frontend {
 
 using core::Range;
 
 namespace {
 
+// The normalized SSD of two zero-mean, unit-variance patches lies in [0, 4].
+constexpr double kMaxPossibleNormalizedSsd = 4.0;
+// A patch needs a centre pixel and a ring around it to be a patch at all.
+constexpr int kMinPatchSizePx = 3;
+
 DetectionOptions LoadDetection(const core::ConfigNode& node) {
   DetectionOptions o;
-  o.patch_size_px = node.GetInt("patch_size_px", o.patch_size_px, Range::Between(3, 63));
+  o.patch_size_px = node.GetInt("patch_size_px", o.patch_size_px, Range::Between(kMinPatchSizePx, PatchTemplate::kMaxSizePx));
   if (o.patch_size_px % 2 == 0) node.Fail("patch_size_px", "must be odd (the patch has a centre pixel)");
-  o.min_eigenvalue = node.GetDouble("min_eigenvalue", o.min_eigenvalue, Range::Between(0.0, 1.0));
+  o.min_eigenvalue_grey2 =
+      node.GetDouble("min_eigenvalue_grey2", o.min_eigenvalue_grey2, Range::AtLeast(0.0));
   o.search_box_width_px = node.GetInt("search_box_width_px", o.search_box_width_px, Range::AtLeast(o.patch_size_px));
   o.search_box_height_px = node.GetInt("search_box_height_px", o.search_box_height_px, Range::AtLeast(o.patch_size_px));
-  o.image_margin_px = node.GetInt("image_margin_px", o.image_margin_px, Range::AtLeast(0));
+  // Gradients are central differences over the whole patch, so the patch and one more pixel
+  // must lie inside the image.
+  const int half_patch_px = o.patch_size_px / 2;
+  o.image_margin_px = node.GetInt("image_margin_px", o.image_margin_px, Range::AtLeast(half_patch_px + 1));
+  o.feature_separation_px =
+      node.GetInt("feature_separation_px", o.feature_separation_px, Range::AtLeast(0));
+  o.max_box_attempts = node.GetInt("max_box_attempts", o.max_box_attempts, Range::AtLeast(1));
+  o.refine_corner = node.GetBool("refine_corner", o.refine_corner);
+  o.random_seed = node.GetInt("random_seed", o.random_seed, Range::AtLeast(0));
   o.max_initializing_features =
       node.GetInt("max_initializing_features", o.max_initializing_features, Range::AtLeast(0));
   return o;
@@ -22,9 +38,11 @@ DetectionOptions LoadDetection(const core::ConfigNode& node) {
 MatchingOptions LoadMatching(const core::ConfigNode& node) {
   MatchingOptions o;
   o.search_sigma = node.GetDouble("search_sigma", o.search_sigma, Range::Positive());
-  o.max_normalized_ssd = node.GetDouble("max_normalized_ssd", o.max_normalized_ssd, Range::Positive());
+  o.max_normalized_ssd = node.GetDouble("max_normalized_ssd", o.max_normalized_ssd,
+                                        Range::Between(0.0, kMaxPossibleNormalizedSsd));
   o.min_patch_stddev = node.GetDouble("min_patch_stddev", o.min_patch_stddev, Range::AtLeast(0.0));
   o.max_search_area_px2 = node.GetInt("max_search_area_px2", o.max_search_area_px2, Range::AtLeast(1));
+  o.refine_subpixel = node.GetBool("refine_subpixel", o.refine_subpixel);
   return o;
 }
 
@@ -43,6 +61,9 @@ DepthInitOptions LoadDepthInit(const core::ConfigNode& node) {
   if (o.max_depth_m <= o.min_depth_m) node.Fail("max_depth_m", "must exceed min_depth_m");
   o.max_std_over_mean = node.GetDouble("max_std_over_mean", o.max_std_over_mean, Range::Positive());
   o.max_frames = node.GetInt("max_frames", o.max_frames, Range::AtLeast(1));
+  // Below 1 the heaviest particle always survives pruning (its weight is at least 1/N).
+  o.prune_weight_ratio = node.GetDouble("prune_weight_ratio", o.prune_weight_ratio, Range::Between(0.0, 0.99));
+  o.gate_sigma = node.GetDouble("gate_sigma", o.gate_sigma, Range::Positive());
   return o;
 }
 

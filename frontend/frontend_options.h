@@ -2,6 +2,7 @@
 // Options of the image side: detection, patches, active search, feature selection and depth
 // initialization. Defaults are the paper's (Sec. III) and MonoSLAM's (SceneLib) values; the
 // config file's `frontend:` section overrides them (configs/paper.yaml documents each key).
+// docs/frontend.md defines every quantity these thresholds apply to.
 
 #include "core/config.h"
 
@@ -9,18 +10,30 @@ namespace mimic::frontend {
 
 struct DetectionOptions {
   int patch_size_px = 11;               // side of the square patch saved at detection (odd)
-  double min_eigenvalue = 1e-3;         // Shi-Tomasi quality: min eigenvalue / best in region
+  // Shi-Tomasi quality: the smaller eigenvalue of the structure tensor averaged over the
+  // patch, with central-difference gradients in grey levels per pixel, so (grey/px)^2.
+  // SceneLib accepts a patch when the *summed* tensor over 11x11 px exceeds 20000, i.e.
+  // 20000 / 121 = 165 for the mean.
+  double min_eigenvalue_grey2 = 165.0;
   int search_box_width_px = 80;         // region searched for a new corner (SceneLib: 80x60)
   int search_box_height_px = 60;
   int image_margin_px = 10;             // corners this close to the border are not taken
+  int feature_separation_px = 10;       // no predicted feature this close to the box (SceneLib)
+  int max_box_attempts = 5;             // random boxes tried per call (SceneLib: 5)
+  bool refine_corner = true;            // centre the patch on the sub-pixel corner (Foerstner)
+  int random_seed = 0;                  // seed of the box placement, so runs are repeatable
   int max_initializing_features = 2;    // partially initialized features tracked at once
 };
 
 struct MatchingOptions {
   double search_sigma = 3.0;            // search inside this many sigma of the innovation
-  double max_normalized_ssd = 0.4;      // accept a match below this normalized SSD per pixel
-  double min_patch_stddev = 10.0;       // grey levels; flatter candidates are not matched
+  // Accept the best candidate when its normalized SSD (mean squared difference of the two
+  // zero-mean, unit-variance patches; 0 = identical, 2 = uncorrelated, 4 = inverted; equals
+  // 2 (1 - ncc)) is at or below this. SceneLib's CORRTHRESH2 = 0.4, i.e. ncc >= 0.8.
+  double max_normalized_ssd = 0.4;
+  double min_patch_stddev = 10.0;       // grey levels; flatter (textureless) candidates skipped
   int max_search_area_px2 = 10000;      // ellipses larger than this are not searched
+  bool refine_subpixel = true;          // parabola fit of the NSSD around the best pixel
 };
 
 struct SelectionOptions {
@@ -34,6 +47,12 @@ struct DepthInitOptions {
   double max_depth_m = 5.0;
   double max_std_over_mean = 0.3;       // promote when std/mean of depth falls below this
   int max_frames = 30;                  // abandon a feature not promoted within these frames
+  // After each update, particles whose weight is below prune_weight_ratio / N (N particles
+  // left) are dropped (SceneLib's prune_probability_threshold = 0.05).
+  double prune_weight_ratio = 0.05;
+  // A match farther than this many sigma (Mahalanobis, under each particle's S) from every
+  // particle's prediction is inconsistent with the ray and is not applied.
+  double gate_sigma = 3.0;
 };
 
 struct FrontendOptions {
