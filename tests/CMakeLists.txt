@@ -2,7 +2,7 @@
 # Tests that read ../shared/data find it through MIMIC_DATA_DIR (tests/test_data.h).
 include(GoogleTest)
 
-add_library(mimic_test_support STATIC test_data.cpp)
+add_library(mimic_test_support STATIC test_data.cpp test_calibrations.cpp)
 target_link_libraries(mimic_test_support PUBLIC GTest::gtest mimic::core)
 target_compile_definitions(mimic_test_support PRIVATE
   MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

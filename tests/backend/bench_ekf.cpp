@@ -17,27 +17,18 @@
 #include "core/camera.h"
 #include "core/camera_calibration.h"
 #include "core/rotation.h"
+#include "tests/test_calibrations.h"
 
 namespace mimic::backend {
 namespace {
+
+using test::DavisonCamera;
 
 constexpr double kCameraPeriod_s = 1.0 / 30.0;
 constexpr int kMeasuredPerFrame = 10;  // MonoSLAM measures about 10 features per frame
 constexpr double kSigmaPixel_px = 1.0;
 constexpr double kSigmaOrientation = 3e-3;
 constexpr double kSigmaAccel_mps2 = 0.5;
-
-std::unique_ptr<core::CameraModel> DavisonCamera() {
-  core::CameraCalibration c;
-  c.width_px = 320;
-  c.height_px = 240;
-  c.fu_px = c.fv_px = 195.0;
-  c.cu_px = 162.0;
-  c.cv_px = 125.0;
-  c.distortion = core::DistortionModel::kDavisonRadial;
-  c.kd1_per_px2 = 9e-6;
-  return core::MakeCamera(c);
-}
 
 struct Fixture {
   std::unique_ptr<core::CameraModel> camera = DavisonCamera();

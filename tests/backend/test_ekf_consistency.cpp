@@ -23,9 +23,12 @@
 #include "core/camera_calibration.h"
 #include "core/chi_square.h"
 #include "core/rotation.h"
+#include "tests/test_calibrations.h"
 
 namespace mimic::backend {
 namespace {
+
+using test::DavisonCamera;
 
 using L = InterfaceLayout;
 
@@ -37,18 +40,6 @@ constexpr int kSeeds = 20;
 constexpr int kPoseDof = 6;  // position (3) + orientation as a rotation vector (3)
 constexpr double kConfidence = 0.95;
 constexpr double kImageMargin_px = 5.0;
-
-std::unique_ptr<core::CameraModel> DavisonCamera() {
-  core::CameraCalibration c;
-  c.width_px = 320;
-  c.height_px = 240;
-  c.fu_px = c.fv_px = 195.0;
-  c.cu_px = 162.0;
-  c.cv_px = 125.0;
-  c.distortion = core::DistortionModel::kDavisonRadial;
-  c.kd1_per_px2 = 9e-6;
-  return core::MakeCamera(c);
-}
 
 // Known features are kept in view the way a map would be: those the (true) camera no longer
 // sees are removed, and new ones are placed at random pixels and depths until kFeaturesInView

@@ -18,27 +18,18 @@
 #include "core/camera.h"
 #include "core/camera_calibration.h"
 #include "core/rotation.h"
+#include "tests/test_calibrations.h"
 
 namespace mimic::backend {
 namespace {
+
+using test::DavisonCamera;
 
 using L = InterfaceLayout;
 
 constexpr double kSigmaPixel_px = 1.0;
 constexpr double kSigmaOrientation = 3e-3;
 constexpr double kSigmaAccel_mps2 = 0.5;
-
-std::unique_ptr<core::CameraModel> DavisonCamera() {
-  core::CameraCalibration c;
-  c.width_px = 320;
-  c.height_px = 240;
-  c.fu_px = c.fv_px = 195.0;
-  c.cu_px = 162.0;
-  c.cv_px = 125.0;
-  c.distortion = core::DistortionModel::kDavisonRadial;
-  c.kd1_per_px2 = 9e-6;
-  return core::MakeCamera(c);
-}
 
 // The screen corners of the paper (x^W to the user's left), seen from near the origin.
 const std::vector<Eigen::Vector3d> kScreenCorners_W = {

@@ -17,9 +17,17 @@
 #include "core/camera.h"
 #include "core/camera_calibration.h"
 #include "core/rotation.h"
+#include "tests/numeric_diff.h"
+#include "tests/test_calibrations.h"
 
 namespace mimic::backend {
 namespace {
+
+using test::DavisonCamera;
+using test::EurocCamera;
+
+using test::CentralDifferences;
+using test::RelativeError;
 
 constexpr double kJacobianTolerance = 1e-6;  // relative (Frobenius) error
 constexpr double kStep = 1e-6;               // central-difference step (m, quaternion units)
@@ -28,49 +36,6 @@ constexpr int kTrials = 50;
 constexpr double kImageMargin_px = 10.0;
 constexpr double kMinDepth_m = 0.5, kMaxDepth_m = 5.0;
 constexpr double kSigmaPixel_px = 1.0;
-
-template <typename Function>
-Eigen::MatrixXd CentralDifferences(Function f, const Eigen::VectorXd& x0, double step) {
-  const Eigen::VectorXd f0 = f(x0);
-  Eigen::MatrixXd J(f0.size(), x0.size());
-  for (int i = 0; i < x0.size(); ++i) {
-    Eigen::VectorXd plus = x0, minus = x0;
-    plus[i] += step;
-    minus[i] -= step;
-    J.col(i) = (f(plus) - f(minus)) / (2.0 * step);
-  }
-  return J;
-}
-
-double RelativeError(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& numeric) {
-  return (analytic - numeric).norm() / std::max(numeric.norm(), 1e-300);
-}
-
-// Davison's test-sequence camera (SceneLib) and EuRoC V1 cam0.
-std::unique_ptr<core::CameraModel> DavisonCamera() {
-  core::CameraCalibration c;
-  c.width_px = 320;
-  c.height_px = 240;
-  c.fu_px = c.fv_px = 195.0;
-  c.cu_px = 162.0;
-  c.cv_px = 125.0;
-  c.distortion = core::DistortionModel::kDavisonRadial;
-  c.kd1_per_px2 = 9e-6;
-  return core::MakeCamera(c);
-}
-
-std::unique_ptr<core::CameraModel> EurocCamera() {
-  core::CameraCalibration c;
-  c.width_px = 752;
-  c.height_px = 480;
-  c.fu_px = 458.654;
-  c.fv_px = 457.296;
-  c.cu_px = 367.215;
-  c.cv_px = 248.375;
-  c.distortion = core::DistortionModel::kRadialTangential;
-  c.radtan = Eigen::Vector4d(-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05);
-  return core::MakeCamera(c);
-}
 
 struct NamedCamera {
   std::string name;

@@ -15,9 +15,13 @@
 #include "core/error.h"
 #include "core/rotation.h"
 #include "tests/test_data.h"
+#include "tests/numeric_diff.h"
 
 namespace mimic::backend {
 namespace {
+
+using test::CentralDifferences;
+using test::RelativeError;
 
 using L = InterfaceLayout;
 
@@ -25,23 +29,6 @@ constexpr double kJacobianTolerance = 1e-6;  // relative (Frobenius) error vs ce
 constexpr double kDifferenceStep = 1e-6;
 constexpr double kCameraPeriod_s = 1.0 / 30.0;
 constexpr int kRandomTrials = 50;
-
-template <typename Function>
-Eigen::MatrixXd CentralDifferences(Function f, const Eigen::VectorXd& x0, double step) {
-  const Eigen::VectorXd f0 = f(x0);
-  Eigen::MatrixXd J(f0.size(), x0.size());
-  for (int i = 0; i < x0.size(); ++i) {
-    Eigen::VectorXd plus = x0, minus = x0;
-    plus[i] += step;
-    minus[i] -= step;
-    J.col(i) = (f(plus) - f(minus)) / (2.0 * step);
-  }
-  return J;
-}
-
-double RelativeError(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& numeric) {
-  return (analytic - numeric).norm() / std::max(numeric.norm(), 1e-300);
-}
 
 Eigen::Vector3d UniformVector(std::mt19937* rng, double half_range) {
   std::uniform_real_distribution<double> u(-half_range, half_range);
