@@ -87,6 +87,16 @@ FilterOptions LoadFilterOptions(const core::ConfigNode& node) {
       node.GetDouble("initial_sigma_accel_mps2", o.initial_sigma_accel_mps2, Range::AtLeast(0.0));
   o.initial_sigma_bias_mps2 =
       node.GetDouble("initial_sigma_bias_mps2", o.initial_sigma_bias_mps2, Range::AtLeast(0.0));
+  o.initial_p_WI_m = node.GetVector("initial_p_WI_m", o.initial_p_WI_m);
+  if (!o.initial_p_WI_m.allFinite()) {
+    node.Fail("initial_p_WI_m", "must be 3 finite numbers (x, y, z) in m");
+  }
+  o.initial_q_WI = LoadUnitQuaternion(node, "initial_q_WI_wxyz");
+  o.initial_sigma_position_m =
+      node.GetDouble("initial_sigma_position_m", o.initial_sigma_position_m, Range::AtLeast(0.0));
+  o.initial_sigma_orientation_rad = node.GetDouble("initial_sigma_orientation_rad",
+                                                   o.initial_sigma_orientation_rad, Range::AtLeast(0.0));
+  o.alignment_window_s = node.GetDouble("alignment_window_s", o.alignment_window_s, Range::AtLeast(0.0));
   if (node.Has("known_features")) o.known_features = LoadKnownFeatures(node, "known_features");
   return o;
 }

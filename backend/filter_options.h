@@ -62,6 +62,21 @@ struct FilterOptions {
   double initial_sigma_angular_velocity_radps = 0.1;
   double initial_sigma_accel_mps2 = 1.0;
   double initial_sigma_bias_mps2 = 0.1;
+  // The interface's pose at bootstrap, assumed rather than measured until a PnP bootstrap
+  // exists: the paper's W has the interface start at the origin facing the screen (I = W).
+  // The known features' patches are cut from the first frame where they project from this
+  // pose, and R^WO is fixed from it.
+  Eigen::Vector3d initial_p_WI_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond initial_q_WI = Eigen::Quaterniond::Identity();
+  // How far the user may stand from that assumed pose (the known features then correct it).
+  double initial_sigma_position_m = 0.0;
+  double initial_sigma_orientation_rad = 0.0;
+  // R^WO is the mean of R^WI R^IS (R^OS)^-1 over the orientation readings of this window
+  // after the bootstrap (R^WI the filter's vision-driven estimate at each reading), during
+  // which orientation readings are not applied. 0 is the paper's alignment from one reading,
+  // which carries that reading's whole error (InertiaCube3: about 1 deg of yaw) into every
+  // later one; 1 s averages ~30 readings while the user stands still at the start.
+  double alignment_window_s = 1.0;
   std::vector<KnownFeature> known_features;
 };
 

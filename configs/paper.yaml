@@ -73,6 +73,17 @@ filter:
   initial_sigma_angular_velocity_radps: 0.1
   initial_sigma_accel_mps2: 1.0
   initial_sigma_bias_mps2: 0.1
+  # The interface's pose at bootstrap (the paper: the user starts at the origin facing the
+  # screen, so I = W). Assumed, not measured (a PnP bootstrap on the known features comes
+  # later): the known features' patches are cut from the first frame where they project from
+  # this pose, and the orientation sensor's reference R^WO is fixed from it.
+  initial_p_WI_m: [0.0, 0.0, 0.0]
+  initial_q_WI_wxyz: [1.0, 0.0, 0.0, 0.0]
+  initial_sigma_position_m: 0.0     # std of that pose (0: exact, as MonoSLAM's start)
+  initial_sigma_orientation_rad: 0.0
+  alignment_window_s: 1.0           # R^WO averaged over the orientation readings of this window
+                                    # after bootstrap, which are not applied as measurements
+                                    # (0: the paper, R^WO from the first reading alone)
   # The four corners of the screen (paper Sec. IV.A): 1.22 m wide, 0.91 m high, 2.0 m ahead
   # of the origin, its centre at the interface's start height. x^W is to the user's left.
   known_features:

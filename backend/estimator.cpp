@@ -1,0 +1,466 @@
+#include "backend/estimator.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <utility>
+
+#include "backend/accel_measurement.h"
+#include "backend/ekf_predict.h"
+#include "backend/ekf_update.h"
+#include "backend/feature_initialization.h"
+#include "backend/image_measurement.h"
+#include "backend/orientation_measurement.h"
+#include "core/rotation.h"
+#include "frontend/active_search.h"
+#include "frontend/feature_selection.h"
+
+namespace mimic::backend {
+
+namespace {
+
+constexpr double kSecondsPerNanosecond = 1e-9;
+
+using Clock = std::chrono::steady_clock;
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+frontend::PredictedMeasurement ToPredicted(const ImagePrediction& p) {
+  frontend::PredictedMeasurement m;
+  m.h_px = p.uv_px;
+  m.S_px2 = p.S_px2;
+  return m;
+}
+
+}  // namespace
+
+// One feature of the map: a point (known or promoted) or a ray in depth initialization.
+struct Estimator::MapEntry {
+  int id = 0;
+  bool known = false;
+  std::string tag;
+  std::shared_ptr<PointFeature> point;  // set for a point feature
+  std::shared_ptr<RayFeature> ray;      // set while in depth initialization
+  std::optional<frontend::DepthParticles> particles;
+  frontend::FeatureMatchStats stats;
+  int first_frame = 0;
+  int promoted_frame = 0;
+  Eigen::Vector3d p_W_at_promotion_m = Eigen::Vector3d::Zero();
+};
+
+// What one frame's steps hand each other.
+struct Estimator::FrameWork {
+  std::vector<MapEntry*> points;
+  std::vector<std::optional<ImagePrediction>> point_predictions;  // aligned with points
+  std::vector<frontend::SelectionCandidate> candidates;           // aligned with points
+  frontend::FeatureSelection selection;
+
+  std::vector<MapEntry*> rays;
+  // Per ray, one prediction per depth particle (aligned with DepthParticles::depths_m()).
+  std::vector<std::vector<std::optional<frontend::PredictedMeasurement>>> particle_predictions;
+  std::vector<std::optional<Eigen::Vector2d>> ray_matches;  // aligned with rays
+
+  std::vector<Eigen::Vector2d> predicted_uv_px;  // every feature in front, for detection
+  MeasurementStack stack;
+  FrameResult* result = nullptr;
+  // result->features: points first (same order), then rays.
+  FeatureReport& point_report(size_t i) { return result->features[i]; }
+  FeatureReport& ray_report(size_t j) { return result->features[points.size() + j]; }
+};
+
+Estimator::Estimator(const FilterOptions& filter, const frontend::FrontendOptions& frontend,
+                     const core::CameraModel& camera, const Eigen::Quaterniond& q_IS)
+    : filter_(filter),
+      frontend_(frontend),
+      camera_(camera),
+      q_IS_(q_IS.normalized()),
+      detector_(frontend.detection) {}
+
+Estimator::~Estimator() = default;
+
+std::optional<FrameResult> Estimator::AddSample(const core::SensorSample& sample) {
+  if (const auto* frame = std::get_if<core::CameraFrame>(&sample)) return ProcessFrame(*frame);
+  if (const auto* q = std::get_if<core::OrientationSample>(&sample)) AddOrientation(*q);
+  if (const auto* imu = std::get_if<core::InertialSample>(&sample)) AddInertial(*imu);
+  return std::nullopt;
+}
+
+bool Estimator::PredictTo(core::Timestamp_ns t_ns) {
+  if (t_ns < t_state_ns_) {
+    LOG(WARNING) << "sample at " << t_ns << " ns is older than the state (" << t_state_ns_
+                 << " ns); dropped";
+    return false;
+  }
+  const double dt_s = static_cast<double>(t_ns - t_state_ns_) * kSecondsPerNanosecond;
+  const EkfStatus status = Predict(filter_.process, dt_s, state_.get());
+  if (status != EkfStatus::kOk) {
+    LOG(WARNING) << "prediction to " << t_ns << " ns failed: " << EkfStatusName(status);
+    return false;
+  }
+  t_state_ns_ = t_ns;
+  return true;
+}
+
+void Estimator::ApplyUpdate(const MeasurementStack& stack, const char* what) {
+  if (stack.empty()) return;
+  const UpdateResult result = Update(stack, state_.get());
+  if (result.status != EkfStatus::kOk) {
+    ++rejected_updates_;
+    LOG(WARNING) << what << " update at " << t_state_ns_ << " ns rejected: "
+                 << EkfStatusName(result.status);
+  }
+}
+
+void Estimator::Align(const core::OrientationSample& sample) {
+  // R^WO from this reading and the filter's current (vision-driven) orientation.
+  const Eigen::Quaterniond q_WO_k =
+      AlignSensorReference(core::QuatFromWxyz(state_->Value(state_->q_WI())), q_IS_, sample.q_OS);
+  if (!aligned_) {
+    aligned_ = true;
+    alignment_end_ns_ = sample.t_ns + static_cast<core::Timestamp_ns>(
+                                          filter_.alignment_window_s / kSecondsPerNanosecond);
+    alignment_sum_wxyz_.setZero();
+  }
+  const Eigen::Vector4d wxyz = core::QuatToWxyz(q_WO_k);
+  alignment_sum_wxyz_ += alignment_sum_wxyz_.dot(wxyz) < 0.0 ? Eigen::Vector4d(-wxyz) : wxyz;
+  // The normalized sum is the chordal mean of the readings, accurate for small spreads.
+  q_WO_ = core::QuatFromWxyz(alignment_sum_wxyz_).normalized();
+}
+
+void Estimator::AddOrientation(const core::OrientationSample& sample) {
+  latest_orientation_ = sample;
+  q_OS_now_ = sample.q_OS;
+  t_q_OS_now_ns_ = sample.t_ns;
+  if (!state_) return;
+  // No reading at bootstrap: R^WO is fixed from the pose the filter has at the first one.
+  // Within the alignment window the readings refine R^WO instead of measuring q^WI.
+  if (!aligned_ || sample.t_ns <= alignment_end_ns_) {
+    if (PredictTo(sample.t_ns)) Align(sample);
+    return;
+  }
+  if (!filter_.sensors.use_orientation) return;
+  if (!PredictTo(sample.t_ns)) return;
+  MeasurementStack stack;
+  AppendOrientationMeasurement(*state_, OrientationFromSensor(q_WO_, sample.q_OS, q_IS_),
+                               filter_.measurement.sigma_orientation, &stack);
+  ApplyUpdate(stack, "orientation");
+}
+
+void Estimator::AddInertial(const core::InertialSample& sample) {
+  // The world-frame acceleration needs R^WO R^OS: nothing to do before both are known.
+  if (!latest_orientation_) return;
+  // ω^S is in S, so it composes on the right; held over the interval up to this sample.
+  const double dt_s = static_cast<double>(sample.t_ns - t_q_OS_now_ns_) * kSecondsPerNanosecond;
+  if (dt_s > 0.0) {
+    q_OS_now_ = (q_OS_now_ * core::QuatFromRotationVector(sample.w_S_radps * dt_s)).normalized();
+    t_q_OS_now_ns_ = sample.t_ns;
+  }
+  if (!state_ || !aligned_ || !filter_.sensors.use_accelerometer) return;
+  if (!PredictTo(sample.t_ns)) return;
+  const Eigen::Vector3d a_W_measured_mps2 =
+      WorldAccelFromSpecificForce(q_WO_, q_OS_now_, sample.f_S_mps2, filter_.gravity_mps2);
+  MeasurementStack stack;
+  AppendAccelerationMeasurement(*state_, a_W_measured_mps2, filter_.measurement.sigma_accel_mps2,
+                                &stack);
+  ApplyUpdate(stack, "acceleration");
+}
+
+bool Estimator::Bootstrap(const core::CameraFrame& frame) {
+  InterfaceState x0;
+  x0.p_WI_m = filter_.initial_p_WI_m;
+  x0.q_WI = filter_.initial_q_WI.normalized();
+  InterfaceSigmas sigmas;
+  sigmas.position_m = filter_.initial_sigma_position_m;
+  sigmas.orientation_rad = filter_.initial_sigma_orientation_rad;
+  sigmas.velocity_mps = filter_.initial_sigma_velocity_mps;
+  sigmas.angular_velocity_radps = filter_.initial_sigma_angular_velocity_radps;
+  sigmas.accel_mps2 = filter_.initial_sigma_accel_mps2;
+  sigmas.bias_mps2 = filter_.initial_sigma_bias_mps2;
+  state_ = std::make_unique<EkfState>(x0, InterfaceCovariance(x0.q_WI, sigmas));
+  t_state_ns_ = frame.t_ns;
+  if (latest_orientation_) Align(*latest_orientation_);
+
+  const int patch_size_px = frontend_.detection.patch_size_px;
+  const double margin_px = patch_size_px / 2 + 1;  // the whole patch and its gradient inside
+  int with_patch = 0;
+  for (const KnownFeature& known : filter_.known_features) {
+    cv::Mat patch;
+    if (!known.patch_file.empty()) {
+      patch = cv::imread(known.patch_file, cv::IMREAD_GRAYSCALE);
+      if (patch.empty() || patch.rows != patch_size_px || patch.cols != patch_size_px) {
+        LOG(WARNING) << "known feature " << known.name << ": cannot use patch " << known.patch_file;
+        continue;
+      }
+    } else if (filter_.sensors.use_vision) {
+      const auto projection =
+          ProjectWorldPoint(camera_, x0.p_WI_m, core::QuatToWxyz(x0.q_WI), known.p_W_m);
+      if (!projection || !camera_.IsInImage(projection->uv_px, margin_px)) {
+        LOG(WARNING) << "known feature " << known.name
+                     << " does not project into the first frame from the initial pose; left out";
+        continue;
+      }
+      // Sub-pixel cut, so that the patch centre is the projection itself.
+      cv::getRectSubPix(frame.image, cv::Size(patch_size_px, patch_size_px),
+                        cv::Point2f(static_cast<float>(projection->uv_px.x()),
+                                    static_cast<float>(projection->uv_px.y())),
+                        patch);
+    } else {
+      continue;
+    }
+    auto entry = std::make_unique<MapEntry>();
+    entry->id = next_feature_id_++;
+    entry->known = true;
+    entry->tag = known.name;
+    entry->point = state_->AddKnownPoint(known.p_W_m, filter_.map.known_feature_sigma_m);
+    entry->first_frame = entry->promoted_frame = frame_index_;
+    entry->p_W_at_promotion_m = known.p_W_m;
+    patches_.Add(entry->id, patch);
+    map_.push_back(std::move(entry));
+    ++with_patch;
+  }
+  LOG(INFO) << "bootstrap at " << frame.t_ns << " ns: " << with_patch << " of "
+            << filter_.known_features.size() << " known features in the first frame"
+            << (aligned_ ? "" : "; R^WO waits for the first orientation sample");
+  if (filter_.sensors.use_vision && with_patch == 0) {
+    LOG(WARNING) << "no known feature in view at bootstrap: vision has no scale reference";
+  }
+  return true;
+}
+
+FrameResult Estimator::ProcessFrame(const core::CameraFrame& frame) {
+  FrameResult result;
+  result.t_ns = frame.t_ns;
+  if (!state_) Bootstrap(frame);
+  result.bootstrapped = true;
+
+  FrameWork work;
+  work.result = &result;
+  Clock::time_point start = Clock::now();
+  PredictTo(frame.t_ns);
+  result.times.predict_ms = MillisecondsSince(start);
+
+  if (filter_.sensors.use_vision) {
+    start = Clock::now();
+    SelectFeatures(&work);
+    result.times.select_ms = MillisecondsSince(start);
+    start = Clock::now();
+    Measure(frame.image, &work);
+    result.times.measure_ms = MillisecondsSince(start);
+    start = Clock::now();
+    UpdateWithImage(&work);
+    result.times.update_ms = MillisecondsSince(start);
+    start = Clock::now();
+    ManageMap(frame.image, &work);
+    result.times.map_ms = MillisecondsSince(start);
+  }
+
+  FillPose(&result);
+  result.health = CheckHealth(*state_);
+  if (!result.health.ok()) {
+    LOG(ERROR) << "frame " << frame_index_ << ": filter unhealthy: " << result.health.message;
+  }
+  ++frame_index_;
+  return result;
+}
+
+void Estimator::SelectFeatures(FrameWork* work) const {
+  const double sigma_px = filter_.measurement.sigma_pixel_px;
+  for (const auto& entry : map_) {
+    if (entry->point) work->points.push_back(entry.get());
+    if (entry->ray) work->rays.push_back(entry.get());
+  }
+  work->result->features.resize(work->points.size() + work->rays.size());
+
+  for (size_t i = 0; i < work->points.size(); ++i) {
+    MapEntry& entry = *work->points[i];
+    auto prediction = PredictPointFeature(*state_, camera_, *entry.point, sigma_px);
+    frontend::SelectionCandidate candidate;
+    candidate.in_view = prediction.has_value() && prediction->depth_m > 0.0;
+    FeatureReport& report = work->point_report(i);
+    report.id = entry.id;
+    report.known = entry.known;
+    report.status = FeatureTrackStatus::kNotTried;
+    if (candidate.in_view) {
+      candidate.prediction = ToPredicted(*prediction);
+      report.predicted_uv_px = prediction->uv_px;
+      report.S_px2 = prediction->S_px2;
+      work->predicted_uv_px.push_back(prediction->uv_px);
+    }
+    work->candidates.push_back(candidate);
+    work->point_predictions.push_back(std::move(prediction));
+  }
+  work->selection = frontend::SelectFeaturesToMeasure(
+      work->candidates, cv::Size(camera_.width_px(), camera_.height_px()),
+      frontend_.detection.patch_size_px, frontend_.selection, frontend_.matching);
+
+  for (size_t j = 0; j < work->rays.size(); ++j) {
+    MapEntry& entry = *work->rays[j];
+    const std::vector<double>& depths_m = entry.particles->depths_m();
+    const std::vector<double> weights = entry.particles->weights();
+    std::vector<std::optional<frontend::PredictedMeasurement>> predictions(depths_m.size());
+    FeatureReport& report = work->ray_report(j);
+    report.id = entry.id;
+    report.status = FeatureTrackStatus::kInitializing;
+    double best_weight = -1.0;
+    for (size_t k = 0; k < depths_m.size(); ++k) {
+      const auto p = PredictRayFeature(*state_, camera_, *entry.ray, depths_m[k], sigma_px);
+      if (!p || p->depth_m <= 0.0) continue;
+      predictions[k] = ToPredicted(*p);
+      if (weights[k] > best_weight) {
+        best_weight = weights[k];
+        report.predicted_uv_px = p->uv_px;
+        report.S_px2 = p->S_px2;
+      }
+    }
+    if (report.predicted_uv_px.allFinite()) work->predicted_uv_px.push_back(report.predicted_uv_px);
+    work->particle_predictions.push_back(std::move(predictions));
+  }
+}
+
+void Estimator::Measure(const cv::Mat& image, FrameWork* work) {
+  for (const int i : work->selection.to_measure) {
+    MapEntry& entry = *work->points[i];
+    const frontend::MatchResult match = frontend::SearchEllipse(
+        image, patches_.Get(entry.id), work->candidates[i].prediction, frontend_.matching);
+    entry.stats.Record(match.status());
+    FeatureReport& report = work->point_report(i);
+    if (match.matched()) {
+      report.status = FeatureTrackStatus::kMeasured;
+      report.matched_uv_px = match.uv_px;
+      AppendImageMeasurement(*work->point_predictions[i], match.uv_px, &work->stack);
+      ++work->result->features_measured;
+    } else if (match.status() == frontend::MatchStatus::kFailed) {
+      report.status = FeatureTrackStatus::kFailed;
+    }
+  }
+  // Rays are searched over the union of their particles' ellipses; their match feeds the
+  // depth distribution (ManageMap), not the EKF (Davison's partially initialized features).
+  for (size_t j = 0; j < work->rays.size(); ++j) {
+    const frontend::MatchResult match = frontend::SearchEllipses(
+        image, patches_.Get(work->rays[j]->id), work->particle_predictions[j], frontend_.matching);
+    work->ray_matches.push_back(match.matched() ? std::optional<Eigen::Vector2d>(match.uv_px)
+                                                : std::nullopt);
+    if (match.matched()) work->ray_report(j).matched_uv_px = match.uv_px;
+  }
+}
+
+void Estimator::UpdateWithImage(FrameWork* work) { ApplyUpdate(work->stack, "image"); }
+
+void Estimator::ManageMap(const cv::Mat& image, FrameWork* work) {
+  DeleteFailingFeatures();
+  UpdateInitializingFeatures(work);
+  DetectNewFeature(image, *work);
+  work->result->features_in_map = 0;
+  work->result->features_initializing = 0;
+  for (const auto& entry : map_) {
+    if (entry->point) ++work->result->features_in_map;
+    if (entry->ray) ++work->result->features_initializing;
+  }
+}
+
+void Estimator::DeleteFailingFeatures() {
+  auto failing = [this](const std::unique_ptr<MapEntry>& entry) {
+    if (!entry->point || entry->known) return false;  // the known features define W
+    if (!frontend::ShouldDeleteFeature(entry->stats, filter_.map.min_attempts_before_deletion,
+                                       filter_.map.min_success_ratio)) {
+      return false;
+    }
+    state_->Remove(*entry->point);
+    patches_.Remove(entry->id);
+    return true;
+  };
+  map_.erase(std::remove_if(map_.begin(), map_.end(), failing), map_.end());
+}
+
+void Estimator::UpdateInitializingFeatures(FrameWork* work) {
+  for (size_t j = 0; j < work->rays.size(); ++j) {
+    MapEntry& entry = *work->rays[j];
+    if (work->ray_matches[j]) {
+      entry.particles->Update(work->particle_predictions[j], *work->ray_matches[j]);
+    } else {
+      entry.particles->UpdateWithoutMeasurement();
+    }
+    if (entry.particles->status() == frontend::DepthInitStatus::kPromoted) {
+      const frontend::DepthEstimate depth = entry.particles->Estimate();
+      entry.point = state_->ReplaceRayByPoint(*entry.ray, depth.mean_m, std::sqrt(depth.variance_m2));
+      entry.ray.reset();
+      entry.particles.reset();
+      entry.promoted_frame = frame_index_;
+      entry.p_W_at_promotion_m = state_->Value(*entry.point);
+    }
+  }
+  auto abandoned = [this](const std::unique_ptr<MapEntry>& entry) {
+    if (!entry->ray || entry->particles->status() != frontend::DepthInitStatus::kAbandoned) {
+      return false;
+    }
+    state_->Remove(*entry->ray);
+    patches_.Remove(entry->id);
+    return true;
+  };
+  map_.erase(std::remove_if(map_.begin(), map_.end(), abandoned), map_.end());
+}
+
+void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
+  int num_initializing = 0;
+  for (const auto& entry : map_) num_initializing += entry->ray ? 1 : 0;
+  if (!frontend::ShouldDetectNewFeatures(work.selection.num_visible, num_initializing,
+                                         frontend_.selection, frontend_.detection)) {
+    return;
+  }
+  const frontend::DetectionResult detection = detector_.Detect(image, work.predicted_uv_px);
+  if (!detection.detected()) return;
+  auto ray = AddRayFromPixel(camera_, detection.corner.uv_px, filter_.measurement.sigma_pixel_px,
+                             state_.get());
+  if (!ray) return;
+  auto entry = std::make_unique<MapEntry>();
+  entry->id = next_feature_id_++;
+  entry->ray = std::move(ray);
+  entry->particles.emplace(frontend_.depth_init);
+  entry->first_frame = frame_index_;
+  patches_.Add(entry->id, detection.corner.patch);
+  map_.push_back(std::move(entry));
+}
+
+void Estimator::FillPose(FrameResult* result) const {
+  const Eigen::Vector4d q_wxyz = state_->Value(state_->q_WI());
+  result->p_WI_m = state_->Value(state_->p_WI());
+  result->q_WI = core::QuatFromWxyz(q_wxyz).normalized();
+  result->P_p_W_m2 = state_->Covariance(state_->p_WI());
+  // dθ^W ≈ 2 vec(q_true ⊗ q_est⁻¹), linear in q_true: G = 2 · rows x, y, z of R(q_est⁻¹).
+  const Eigen::Matrix<double, 3, 4> G =
+      2.0 * core::QuatRightMatrix(result->q_WI.conjugate()).bottomRows<3>();
+  const Eigen::Matrix4d P_q = state_->Covariance(state_->q_WI());
+  result->P_theta_W_rad2 = G * P_q * G.transpose();
+  result->P_theta_W_rad2 = 0.5 * (result->P_theta_W_rad2 + result->P_theta_W_rad2.transpose()).eval();
+  if (result->features_in_map == 0 && result->features.empty()) {
+    for (const auto& entry : map_) {
+      if (entry->point) ++result->features_in_map;
+    }
+  }
+}
+
+std::vector<MapPointReport> Estimator::MapPoints() const {
+  std::vector<MapPointReport> out;
+  if (!state_) return out;
+  for (const auto& entry : map_) {
+    if (!entry->point) continue;
+    MapPointReport r;
+    r.id = entry->id;
+    r.p_W_m = state_->Value(*entry->point);
+    r.P_p_W_m2 = state_->Covariance(*entry->point);
+    r.known = entry->known;
+    r.first_frame = entry->first_frame;
+    r.promoted_frame = entry->promoted_frame;
+    r.p_W_at_promotion_m = entry->p_W_at_promotion_m;
+    r.tag = entry->tag;
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace mimic::backend

@@ -1,0 +1,126 @@
+#pragma once
+// The estimator facade: the reference EKF (paper Sec. III) fed one sensor sample at a time,
+// in time order. Each sample is applied at its own timestamp: predict to its time, then update
+// with what it holds.
+//   orientation  z = q^WO ⊗ q^OS ⊗ q^IS* (flipped to the state's hemisphere), h = q^WI
+//   inertial     z = R^WO R^OS f^S + g^W (R^OS from the latest orientation sample), h = a + b
+//   camera       the per-frame loop of SceneLib's GoOneStep (ProcessFrame below)
+//
+// Bootstrap (first camera frame; the first slice, see docs/teleop.md): the pose is the one the
+// options assume (FilterOptions::initial_p_WI_m / initial_q_WI, the paper's start at the
+// origin facing the screen). The known features enter as points (AddKnownPoint) with their
+// patches cut from that first frame where they project from the assumed pose, and
+// R^WO = R^WI R^IS (R^OS)^-1 is fixed from the assumed pose and the latest orientation sample.
+// Samples before the bootstrap only keep the latest orientation reading. A PnP bootstrap on
+// the known features will replace the assumed pose.
+//
+// Not thread-safe; one instance per run.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "backend/ekf_state.h"
+#include "backend/filter_options.h"
+#include "backend/frame_result.h"
+#include "backend/measurement_stack.h"
+#include "core/camera.h"
+#include "core/samples.h"
+#include "frontend/corner_detector.h"
+#include "frontend/depth_particles.h"
+#include "frontend/frontend_options.h"
+#include "frontend/match_stats.h"
+#include "frontend/patch_store.h"
+
+namespace mimic::backend {
+
+// One point feature of the map at the moment of the report (for map.csv).
+struct MapPointReport {
+  int id = 0;
+  Eigen::Vector3d p_W_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d P_p_W_m2 = Eigen::Matrix3d::Zero();
+  bool known = false;
+  int first_frame = 0;
+  int promoted_frame = 0;
+  Eigen::Vector3d p_W_at_promotion_m = Eigen::Vector3d::Zero();
+  std::string tag;  // the known feature's name; empty otherwise
+};
+
+class Estimator {
+ public:
+  // `camera` must outlive the estimator. q_IS: the mounting of the orientation sensor S in I.
+  Estimator(const FilterOptions& filter, const frontend::FrontendOptions& frontend,
+            const core::CameraModel& camera, const Eigen::Quaterniond& q_IS);
+  ~Estimator();
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+  // Applies one sample; returns the frame's result for a camera frame, nullopt otherwise.
+  // Samples older than the state are dropped with a warning (the stream is time-ordered).
+  std::optional<FrameResult> AddSample(const core::SensorSample& sample);
+
+  void AddOrientation(const core::OrientationSample& sample);
+  void AddInertial(const core::InertialSample& sample);
+  FrameResult ProcessFrame(const core::CameraFrame& frame);
+
+  bool bootstrapped() const { return state_ != nullptr; }
+  // The filter state; null before the bootstrap.
+  const EkfState* state() const { return state_.get(); }
+  // The point features in the state now (rays in depth initialization are not listed).
+  std::vector<MapPointReport> MapPoints() const;
+  int frames_processed() const { return frame_index_; }
+  // Updates the filter rejected (a non-positive-definite S, non-finite input), all sensors.
+  int rejected_updates() const { return rejected_updates_; }
+
+ private:
+  struct MapEntry;
+  struct FrameWork;
+
+  bool Bootstrap(const core::CameraFrame& frame);
+  bool PredictTo(core::Timestamp_ns t_ns);
+  void ApplyUpdate(const MeasurementStack& stack, const char* what);
+  // The per-frame steps (GoOneStep).
+  void SelectFeatures(FrameWork* work) const;
+  void Measure(const cv::Mat& image, FrameWork* work);
+  void UpdateWithImage(FrameWork* work);
+  void ManageMap(const cv::Mat& image, FrameWork* work);
+  void DeleteFailingFeatures();
+  void UpdateInitializingFeatures(FrameWork* work);
+  void DetectNewFeature(const cv::Mat& image, const FrameWork& work);
+  void FillPose(FrameResult* result) const;
+  void Align(const core::OrientationSample& sample);
+
+  FilterOptions filter_;
+  frontend::FrontendOptions frontend_;
+  const core::CameraModel& camera_;
+  Eigen::Quaterniond q_IS_;
+
+  std::unique_ptr<EkfState> state_;
+  core::Timestamp_ns t_state_ns_ = 0;
+  Eigen::Quaterniond q_WO_ = Eigen::Quaterniond::Identity();
+  std::optional<core::OrientationSample> latest_orientation_;
+  // R^OS at the latest inertial sample: the latest reading carried forward by the gyro, since
+  // the accelerometer (200 Hz) outpaces the orientation sensor (30 Hz) and a 33 ms old R^OS
+  // turns gravity by ω·33 ms (0.3 rad at the paper's 9 rad/s shake).
+  Eigen::Quaterniond q_OS_now_ = Eigen::Quaterniond::Identity();
+  core::Timestamp_ns t_q_OS_now_ns_ = 0;
+  // The alignment R^WO (Align): set at all once aligned_; still averaging until
+  // alignment_end_ns_ (the sum of the wxyz of its readings, each in the first one's hemisphere).
+  bool aligned_ = false;
+  core::Timestamp_ns alignment_end_ns_ = 0;
+  Eigen::Vector4d alignment_sum_wxyz_ = Eigen::Vector4d::Zero();
+
+  std::vector<std::unique_ptr<MapEntry>> map_;
+  frontend::PatchStore patches_;
+  frontend::FeatureDetector detector_;
+  int next_feature_id_ = 0;
+  int frame_index_ = 0;
+  int rejected_updates_ = 0;
+};
+
+}  // namespace mimic::backend

@@ -1,0 +1,61 @@
+#pragma once
+// What the estimator reports for one camera frame: the pose and its covariance, what happened
+// to each feature, the filter's health and where the time went. The teleoperation tool turns
+// a sequence of these into the run folder (docs/run-folder.md); an overlay would draw them.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "backend/state_health.h"
+#include "core/time.h"
+
+namespace mimic::backend {
+
+// Per feature and frame (the paper's Fig. 5 colours: measured red, failed blue, not tried
+// green). kInitializing: a ray in depth initialization; its search result is in matched_uv_px.
+enum class FeatureTrackStatus { kMeasured, kFailed, kNotTried, kInitializing };
+const char* ToString(FeatureTrackStatus status);
+
+struct FeatureReport {
+  int id = 0;
+  bool known = false;
+  FeatureTrackStatus status = FeatureTrackStatus::kNotTried;
+  // The prediction h and its innovation covariance S (for a ray: of its most likely depth);
+  // NaN when the feature is behind the camera.
+  Eigen::Vector2d predicted_uv_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Matrix2d S_px2 = Eigen::Matrix2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  // The match; NaN when not matched.
+  Eigen::Vector2d matched_uv_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  bool matched() const { return matched_uv_px.allFinite(); }
+};
+
+// Wall time of each step of the per-frame loop.
+struct StageTimes {
+  double predict_ms = 0.0;
+  double select_ms = 0.0;
+  double measure_ms = 0.0;
+  double update_ms = 0.0;
+  double map_ms = 0.0;
+  double total_ms() const { return predict_ms + select_ms + measure_ms + update_ms + map_ms; }
+};
+
+struct FrameResult {
+  core::Timestamp_ns t_ns = 0;
+  bool bootstrapped = false;  // false: no state yet (the pose below is the assumed start)
+  Eigen::Vector3d p_WI_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WI = Eigen::Quaterniond::Identity();
+  Eigen::Matrix3d P_p_W_m2 = Eigen::Matrix3d::Zero();
+  // Orientation error as a rotation vector in W, q_true = q(dθ^W) ⊗ q_est (docs/run-folder.md).
+  Eigen::Matrix3d P_theta_W_rad2 = Eigen::Matrix3d::Zero();
+  std::vector<FeatureReport> features;
+  int features_in_map = 0;    // point features in the state, known ones included
+  int features_measured = 0;  // point features matched and used in this frame's update
+  int features_initializing = 0;
+  HealthReport health;
+  StageTimes times;
+};
+
+}  // namespace mimic::backend
