@@ -15,9 +15,13 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "tests/test_data.h"
+#include "tests/test_calibrations.h"
 
 namespace mimic::core {
 namespace {
+
+using test::DavisonCalibration;
+using test::EurocCalibration;
 
 // EuRoC V1 cam0 (mav0/cam0/sensor.yaml).
 constexpr int kEurocWidth = 752;
@@ -42,32 +46,6 @@ PinholeRadTanCamera EurocCamera() {
 DavisonRadialCamera DavisonCamera() {
   return DavisonRadialCamera(kDavisonWidth, kDavisonHeight, kDavisonF, kDavisonF, kDavisonU0,
                              kDavisonV0, kDavisonKd1);
-}
-
-CameraCalibration EurocCalibration() {
-  CameraCalibration c;
-  c.width_px = kEurocWidth;
-  c.height_px = kEurocHeight;
-  c.fu_px = kEurocFu;
-  c.fv_px = kEurocFv;
-  c.cu_px = kEurocCu;
-  c.cv_px = kEurocCv;
-  c.distortion = DistortionModel::kRadialTangential;
-  c.radtan = kEurocDistortion;
-  return c;
-}
-
-CameraCalibration DavisonCalibration() {
-  CameraCalibration c;
-  c.width_px = kDavisonWidth;
-  c.height_px = kDavisonHeight;
-  c.fu_px = kDavisonF;
-  c.fv_px = kDavisonF;
-  c.cu_px = kDavisonU0;
-  c.cv_px = kDavisonV0;
-  c.distortion = DistortionModel::kDavisonRadial;
-  c.kd1_per_px2 = kDavisonKd1;
-  return c;
 }
 
 // Pixels on a grid over the whole image, the border rows and columns included, plus the

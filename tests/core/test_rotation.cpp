@@ -2,6 +2,7 @@
 // long double, and central differences for every Jacobian.
 
 #include "core/rotation.h"
+#include "tests/numeric_diff.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,8 @@
 
 namespace mimic::core {
 namespace {
+
+using test::RelativeError;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
@@ -24,20 +27,7 @@ constexpr double kStep = 1e-5;
 // Central differences of f: R^n -> R^m at x.
 Eigen::MatrixXd NumericJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
                                 const Eigen::VectorXd& x, double h = kStep) {
-  const Eigen::VectorXd f0 = f(x);
-  Eigen::MatrixXd J(f0.size(), x.size());
-  for (int i = 0; i < x.size(); ++i) {
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    J.col(i) = (f(xp) - f(xm)) / (2.0 * h);
-  }
-  return J;
-}
-
-// ||A − B|| / ||B|| (Frobenius), with B the reference.
-double RelativeError(const Eigen::MatrixXd& analytic, const Eigen::MatrixXd& reference) {
-  return (analytic - reference).norm() / reference.norm();
+  return test::CentralDifferences(f, x, h);
 }
 
 Eigen::Quaterniond RandomUnitQuaternion(std::mt19937* rng) {

@@ -17,42 +17,21 @@
 #include "robot/socket.h"
 #include "robot/tcp_robot_link.h"
 #include "tools/robot_sim/robot_server.h"
+#include "tests/robot/wait_helpers.h"
 
 namespace mimic::robot {
 namespace {
+
+using test::SecondsSince;
+using test::VoluntaryContextSwitches;
+using test::WaitFor;
 
 using ::testing::StartsWith;
 using tools::robot_sim::RobotServer;
 using tools::robot_sim::RobotSimOptions;
 
-// Every wait in these tests is bounded by this.
-constexpr double kMaxWait_s = 3.0;
 // The budget from a camera frame's arrival to its command leaving (issue 6); the link's share.
 constexpr double kLatencyBudget_ms = 5.0;
-
-double SecondsSince(core::Timestamp_ns start_ns) {
-  return core::NanosecondsToSeconds(SteadyNow_ns() - start_ns);
-}
-
-// Polls `done` every millisecond for at most `max_s`; true when it came true.
-template <typename Done>
-bool WaitFor(Done done, double max_s = kMaxWait_s) {
-  const core::Timestamp_ns start_ns = SteadyNow_ns();
-  while (!done()) {
-    if (SecondsSince(start_ns) > max_s) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return true;
-}
-
-// Times the calling thread gave up the CPU by itself (waiting on a lock, a blocking system call,
-// a sleep). Preemption by other processes on a busy machine is counted separately by the
-// kernel (ru_nivcsw), so this counts blocking and nothing else.
-long VoluntaryContextSwitches() {
-  rusage usage{};
-  getrusage(RUSAGE_THREAD, &usage);
-  return usage.ru_nvcsw;
-}
 
 // A loopback port that nothing listens on (bound once, then released).
 int FreePort() {

@@ -17,19 +17,18 @@
 #include "robot/protocol.h"
 #include "tests/test_data.h"
 #include "tools/robot_sim/robot_server.h"
+#include "tests/robot/wait_helpers.h"
 
 namespace mimic::tools::robot_sim {
 namespace {
+
+using test::SecondsSince;
 
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 constexpr char kHello[] =
     R"({"type":"hello","protocol":"mimic-robot","version":1,"client":"test"})";
-
-double SecondsSince(core::Timestamp_ns start_ns) {
-  return core::NanosecondsToSeconds(robot::SteadyNow_ns() - start_ns);
-}
 
 // A protocol client with nothing between the test and the socket.
 class RawClient {

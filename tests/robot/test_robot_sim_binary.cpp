@@ -25,38 +25,21 @@
 #include "robot/socket.h"
 #include "robot/tcp_robot_link.h"
 #include "tests/test_data.h"
+#include "tests/robot/wait_helpers.h"
 
 extern char** environ;
 
 namespace mimic::robot {
 namespace {
 
+using test::kMaxWait_s;
+using test::SecondsSince;
+using test::VoluntaryContextSwitches;
+using test::WaitFor;
+
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-constexpr double kMaxWait_s = 3.0;
-
-double SecondsSince(core::Timestamp_ns start_ns) {
-  return core::NanosecondsToSeconds(SteadyNow_ns() - start_ns);
-}
-
-template <typename Done>
-bool WaitFor(Done done, double max_s = kMaxWait_s) {
-  const core::Timestamp_ns start_ns = SteadyNow_ns();
-  while (!done()) {
-    if (SecondsSince(start_ns) > max_s) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
-
-// Times the calling thread gave up the CPU by itself (a lock, a blocking call); preemption is
-// counted apart by the kernel.
-long VoluntaryContextSwitches() {
-  rusage usage{};
-  getrusage(RUSAGE_THREAD, &usage);
-  return usage.ru_nvcsw;
-}
 
 std::string SimulatorPath() {
   std::error_code ec;
