@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/sensor_stream.h"
 #include "tools/common/app_config.h"
+#include "tools/common/dataset_input.h"
 
 namespace mimic::tools::teleop {
 
@@ -136,7 +137,7 @@ CommandLine ParseCommandLine(int argc, char** argv) {
     }
   }
   if (!cl.error.empty() || cl.help) return cl;
-  if (cl.options.dataset_dir.empty()) cl.error = "--dataset: required (a dataset folder with mav0/)";
+  if (cl.options.dataset_dir.empty()) cl.error = "--dataset: required (a dataset folder with mav0/, or a folder of images)";
   else if (cl.options.config_file.empty()) cl.error = "--config: required (e.g. configs/paper.yaml)";
   else if (cl.options.out_dir.empty()) cl.error = "--out: required (the run folder to write)";
   else if (!cl.options.use_inertial && !cl.options.use_vision) {
@@ -147,7 +148,7 @@ CommandLine ParseCommandLine(int argc, char** argv) {
 
 RunFolder Replay(const ReplayOptions& options, ReplayOutcome* outcome) {
   AppConfig config = LoadAppConfig(options.config_file);
-  core::Dataset dataset = core::LoadDataset(options.dataset_dir);
+  core::Dataset dataset = LoadInputDataset(options.dataset_dir, config);
   const std::unique_ptr<core::CameraModel> camera =
       core::MakeCamera(config.camera ? *config.camera : dataset.camera);
 
