@@ -28,8 +28,25 @@ Eigen::Vector3d WorldAccelFromSpecificForce(const Eigen::Quaterniond& q_WO,
 Eigen::Vector3d PredictAcceleration(const Eigen::Vector3d& a_W_mps2, const Eigen::Vector3d& b_W_mps2,
                                     Eigen::Matrix3d* H_a = nullptr, Eigen::Matrix3d* H_b = nullptr);
 
-// Appends the 3 rows of an acceleration measurement a_m^W with R = sigma² I₃.
+// With the alignment correction δθ in the state (SensorAlignment: R^WO = R(δθ) R̂^WO), the
+// measurement a_m^W = R̂^WO R^OS f^S + g^W made with the fixed R̂^WO sees the specific force
+// rotated by R(δθ)ᵀ, so with s = a^W + b^W − g^W (the specific force in W):
+//   h_a(a, b, δθ) = R(δθ)ᵀ s + g^W,
+//   ∂h/∂a = ∂h/∂b = R(δθ)ᵀ,   ∂h/∂δθ = ∂(R(q)ᵀ s)/∂q · ∂q(θ)/∂θ at q = q(δθ).
+// At δθ = 0 this is the paper's h_a = a^W + b^W.
+Eigen::Vector3d PredictAlignedAcceleration(const Eigen::Vector3d& a_W_mps2,
+                                           const Eigen::Vector3d& b_W_mps2,
+                                           const Eigen::Vector3d& dtheta_WO_rad, double gravity_mps2,
+                                           Eigen::Matrix3d* H_a = nullptr,
+                                           Eigen::Matrix3d* H_b = nullptr,
+                                           Eigen::Matrix3d* H_dtheta = nullptr);
+
+// Appends the 3 rows of an acceleration measurement a_m^W with R = sigma² I₃. `alignment`
+// (may be null: the paper's model) is the state's δθ, and a_m^W must then be made with the
+// fixed R̂^WO; gravity_mps2 is used only with an alignment.
 void AppendAccelerationMeasurement(const EkfState& state, const Eigen::Vector3d& a_W_measured_mps2,
-                                   double sigma_mps2, MeasurementStack* stack);
+                                   double sigma_mps2, MeasurementStack* stack,
+                                   const SensorAlignment* alignment = nullptr,
+                                   double gravity_mps2 = 0.0);
 
 }  // namespace mimic::backend

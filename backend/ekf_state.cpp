@@ -158,6 +158,15 @@ std::shared_ptr<PointFeature> EkfState::AddKnownPoint(const Eigen::Vector3d& y_W
   return point;
 }
 
+std::shared_ptr<SensorAlignment> EkfState::AddSensorAlignment(const Eigen::Vector3d& dtheta_WO_rad,
+                                                              const Eigen::Matrix3d& P_dtheta_rad2) {
+  CHECK(!has_alignment_) << "the state already has a sensor alignment";
+  auto alignment = std::make_shared<SensorAlignment>();
+  Insert(alignment, dtheta_WO_rad, {}, P_dtheta_rad2);
+  has_alignment_ = true;
+  return alignment;
+}
+
 std::shared_ptr<RayFeature> EkfState::AddRayFeature(const RayFeature::Vector& ray_W,
                                                     const std::vector<JacobianBlock>& blocks,
                                                     const Eigen::Matrix<double, 6, 6>& N) {
@@ -174,6 +183,7 @@ void EkfState::Remove(const Variable& feature) {
                                [&](const std::shared_ptr<Variable>& v) { return v.get() == &feature; });
   CHECK(it != variables_.end());
   CHECK_GE(it - variables_.begin(), kNumInterfaceVariables) << "the interface variables stay";
+  if (dynamic_cast<const SensorAlignment*>(&feature) != nullptr) has_alignment_ = false;
 
   const int i = feature.index();
   const int k = feature.size();

@@ -52,7 +52,11 @@ class EkfState {
   const Eigen::MatrixXd& P() const { return P_; }
   // All variables in state order: the six interface variables, then the features.
   const std::vector<std::shared_ptr<Variable>>& variables() const { return variables_; }
-  int num_features() const { return static_cast<int>(variables_.size()) - kNumInterfaceVariables; }
+  // Map features (points and rays): the variables after the interface block, less the
+  // sensor alignment when there is one.
+  int num_features() const {
+    return static_cast<int>(variables_.size()) - kNumInterfaceVariables - (has_alignment_ ? 1 : 0);
+  }
   bool Contains(const Variable& v) const { return v.owner_ == this; }
 
   // ---- Typed values ----
@@ -88,6 +92,11 @@ class EkfState {
                                                 const Eigen::Matrix3d& N);
   // A known feature: y^W exact up to sigma_m (0: fixed, zero covariance), independent of all.
   std::shared_ptr<PointFeature> AddKnownPoint(const Eigen::Vector3d& y_W_m, double sigma_m);
+  // The orientation sensor's alignment correction δθ (SensorAlignment), independent of all,
+  // with covariance P_dtheta (3x3, symmetric PSD). It stays in the state, after the interface
+  // block's variables and among the features; the motion model leaves it constant.
+  std::shared_ptr<SensorAlignment> AddSensorAlignment(const Eigen::Vector3d& dtheta_WO_rad,
+                                                      const Eigen::Matrix3d& P_dtheta_rad2);
   std::shared_ptr<RayFeature> AddRayFeature(const RayFeature::Vector& ray_W,
                                             const std::vector<JacobianBlock>& blocks,
                                             const Eigen::Matrix<double, 6, 6>& N);
@@ -135,6 +144,7 @@ class EkfState {
   std::shared_ptr<AngularVelocity> w_W_;
   std::shared_ptr<Acceleration> a_W_;
   std::shared_ptr<AccelBias> b_W_;
+  bool has_alignment_ = false;
 };
 
 }  // namespace mimic::backend

@@ -86,6 +86,17 @@ class AccelBias final : public VectorVariable<3> {  // b^W, m/s², accelerometer
   const char* name() const override { return "b_W"; }
 };
 
+// ---- Calibration --------------------------------------------------------------------------
+
+// The correction δθ (rotation vector, rad) of the orientation sensor's alignment: the true
+// R^WO = R(δθ) R̂^WO with R̂^WO the estimator's fixed initial alignment (DESIGN.md: R^WO from
+// the first vision poses). Kept in the state so that vision keeps refining it and its error
+// is in P instead of biasing every orientation and acceleration measurement unseen.
+class SensorAlignment final : public VectorVariable<3> {
+ public:
+  const char* name() const override { return "dtheta_WO"; }
+};
+
 // ---- Map features -----------------------------------------------------------------------
 
 // A 3-D point y^W (m). Known features (the screen corners) enter with zero or tiny covariance.

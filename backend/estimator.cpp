@@ -13,7 +13,9 @@
 #include "backend/ekf_predict.h"
 #include "backend/ekf_update.h"
 #include "backend/feature_initialization.h"
+#include "backend/gyro_measurement.h"
 #include "backend/image_measurement.h"
+#include "backend/known_feature_bootstrap.h"
 #include "backend/orientation_measurement.h"
 #include "core/rotation.h"
 #include "frontend/active_search.h"
@@ -79,7 +81,12 @@ Estimator::Estimator(const FilterOptions& filter, const frontend::FrontendOption
       frontend_(frontend),
       camera_(camera),
       q_IS_(q_IS.normalized()),
-      detector_(frontend.detection) {}
+      detector_(frontend.detection) {
+  // With the accelerometer measuring a, the model's jerk noise need not smooth it.
+  if (filter_.sensors.use_accelerometer) {
+    filter_.process.sigma_jerk_mps3 = filter_.process.sigma_jerk_with_accelerometer_mps3;
+  }
+}
 
 Estimator::~Estimator() = default;
 
@@ -132,6 +139,13 @@ void Estimator::Align(const core::OrientationSample& sample) {
   q_WO_ = core::QuatFromWxyz(alignment_sum_wxyz_).normalized();
 }
 
+void Estimator::StartAlignmentEstimate() {
+  if (alignment_ || !(filter_.initial_sigma_alignment_rad > 0.0)) return;
+  const double sigma_rad = filter_.initial_sigma_alignment_rad;
+  alignment_ = state_->AddSensorAlignment(Eigen::Vector3d::Zero(),
+                                          sigma_rad * sigma_rad * Eigen::Matrix3d::Identity());
+}
+
 void Estimator::AddOrientation(const core::OrientationSample& sample) {
   latest_orientation_ = sample;
   q_OS_now_ = sample.q_OS;
@@ -143,11 +157,12 @@ void Estimator::AddOrientation(const core::OrientationSample& sample) {
     if (PredictTo(sample.t_ns)) Align(sample);
     return;
   }
-  if (!filter_.sensors.use_orientation) return;
   if (!PredictTo(sample.t_ns)) return;
+  StartAlignmentEstimate();
+  if (!filter_.sensors.use_orientation) return;
   MeasurementStack stack;
   AppendOrientationMeasurement(*state_, OrientationFromSensor(q_WO_, sample.q_OS, q_IS_),
-                               filter_.measurement.sigma_orientation, &stack);
+                               filter_.measurement.sigma_orientation, &stack, alignment_.get());
   ApplyUpdate(stack, "orientation");
 }
 
@@ -160,17 +175,44 @@ void Estimator::AddInertial(const core::InertialSample& sample) {
     q_OS_now_ = (q_OS_now_ * core::QuatFromRotationVector(sample.w_S_radps * dt_s)).normalized();
     t_q_OS_now_ns_ = sample.t_ns;
   }
-  if (!state_ || !aligned_ || !filter_.sensors.use_accelerometer) return;
+  const bool use_accel = filter_.sensors.use_accelerometer;
+  const bool use_gyro = filter_.sensors.use_gyroscope;
+  if (!state_ || !aligned_ || !(use_accel || use_gyro)) return;
   if (!PredictTo(sample.t_ns)) return;
-  const Eigen::Vector3d a_W_measured_mps2 =
-      WorldAccelFromSpecificForce(q_WO_, q_OS_now_, sample.f_S_mps2, filter_.gravity_mps2);
   MeasurementStack stack;
-  AppendAccelerationMeasurement(*state_, a_W_measured_mps2, filter_.measurement.sigma_accel_mps2,
-                                &stack);
-  ApplyUpdate(stack, "acceleration");
+  if (use_accel) {
+    const Eigen::Vector3d a_W_measured_mps2 =
+        WorldAccelFromSpecificForce(q_WO_, q_OS_now_, sample.f_S_mps2, filter_.gravity_mps2);
+    AppendAccelerationMeasurement(*state_, a_W_measured_mps2, filter_.measurement.sigma_accel_mps2,
+                                  &stack, alignment_.get(), filter_.gravity_mps2);
+  }
+  if (use_gyro) {
+    AppendGyroMeasurement(*state_, InterfaceRateFromGyro(q_IS_, sample.w_S_radps),
+                          filter_.measurement.sigma_gyro_radps, &stack);
+  }
+  ApplyUpdate(stack, "inertial");
+}
+
+void Estimator::LoadKnownPatches() {
+  if (known_patches_) return;
+  const int patch_size_px = frontend_.detection.patch_size_px;
+  known_patches_.emplace();
+  for (const KnownFeature& known : filter_.known_features) {
+    cv::Mat patch;
+    if (!known.patch_file.empty()) {
+      patch = cv::imread(known.patch_file, cv::IMREAD_GRAYSCALE);
+      if (patch.empty() || patch.rows != patch_size_px || patch.cols != patch_size_px) {
+        LOG(WARNING) << "known feature " << known.name << ": cannot use patch " << known.patch_file
+                     << " (needs a " << patch_size_px << "x" << patch_size_px << " grey image)";
+        patch = cv::Mat();
+      }
+    }
+    known_patches_->push_back(patch);
+  }
 }
 
 bool Estimator::Bootstrap(const core::CameraFrame& frame) {
+  LoadKnownPatches();
   InterfaceState x0;
   x0.p_WI_m = filter_.initial_p_WI_m;
   x0.q_WI = filter_.initial_q_WI.normalized();
@@ -181,21 +223,67 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
   sigmas.angular_velocity_radps = filter_.initial_sigma_angular_velocity_radps;
   sigmas.accel_mps2 = filter_.initial_sigma_accel_mps2;
   sigmas.bias_mps2 = filter_.initial_sigma_bias_mps2;
-  state_ = std::make_unique<EkfState>(x0, InterfaceCovariance(x0.q_WI, sigmas));
+  InterfaceMatrix P0 = InterfaceCovariance(x0.q_WI, sigmas);
+
+  // The start pose measured from the known features' patches (PnP), where they have any;
+  // otherwise (the simulated datasets) the assumed pose above.
+  std::vector<KnownFeatureTemplate> templates;
+  for (size_t i = 0; i < filter_.known_features.size(); ++i) {
+    if ((*known_patches_)[i].empty()) continue;
+    const KnownFeature& known = filter_.known_features[i];
+    templates.push_back({known.name, known.p_W_m, (*known_patches_)[i]});
+  }
+  const KnownFeatureBootstrapOptions& bootstrap = filter_.bootstrap;
+  if (filter_.sensors.use_vision && bootstrap.use_pnp && !templates.empty()) {
+    ++bootstrap_attempts_;
+    const KnownFeatureBootstrap pnp = BootstrapFromKnownFeatures(
+        frame.image, camera_, templates, x0.p_WI_m, x0.q_WI, bootstrap, frontend_.matching);
+    for (size_t i = 0; i < templates.size(); ++i) {
+      const frontend::MatchResult& m = pnp.searches[i].match;
+      VLOG(1) << "bootstrap: " << templates[i].name << " " << frontend::ToString(m.outcome)
+              << " at (" << m.uv_px.transpose() << ") px, NSSD " << m.normalized_ssd;
+    }
+    if (pnp.pose.ok) {
+      x0.p_WI_m = pnp.pose.p_WI_m;
+      x0.q_WI = pnp.pose.q_WI;
+      start_pose_from_pnp_ = true;
+      P0 = InterfaceCovariance(x0.q_WI, sigmas);
+      // (p, δθ) → (p, q) with q = q(δθ) ⊗ q̂: ∂q/∂δθ = QuatRightMatrix(q̂) [0ᵀ; I/2], as in
+      // InterfaceCovariance. p and q are adjacent in the layout.
+      static_assert(InterfaceLayout::kOrientation == InterfaceLayout::kPosition + 3);
+      Eigen::Matrix<double, 7, 6> T = Eigen::Matrix<double, 7, 6>::Zero();
+      T.topLeftCorner<3, 3>().setIdentity();
+      T.bottomRightCorner<4, 3>() =
+          core::QuatRightMatrix(x0.q_WI) * core::dQuatFromRotationVector_dTheta(Eigen::Vector3d::Zero());
+      P0.block<7, 7>(InterfaceLayout::kPosition, InterfaceLayout::kPosition) =
+          T * pnp.pose.P_pose * T.transpose();
+      LOG(INFO) << "bootstrap: PnP on " << pnp.num_matched << " of " << templates.size()
+                << " known features (frame " << frame_index_ << "): p_WI (" << x0.p_WI_m.transpose()
+                << ") m, q_WI (" << core::QuatToWxyz(x0.q_WI).transpose() << "), max reprojection "
+                << pnp.pose.max_reprojection_error_px << " px, sigma_p "
+                << std::sqrt(pnp.pose.P_pose.topLeftCorner<3, 3>().trace()) << " m, sigma_theta "
+                << std::sqrt(pnp.pose.P_pose.bottomRightCorner<3, 3>().trace()) << " rad";
+    } else if (bootstrap.wait_for_pnp && bootstrap_attempts_ < bootstrap.max_wait_frames) {
+      LOG(WARNING) << "bootstrap: PnP failed on frame " << frame_index_ << " ("
+                   << pnp.pose.failure << "); trying the next frame";
+      return false;
+    } else {
+      LOG(WARNING) << "bootstrap: PnP failed on frame " << frame_index_ << " ("
+                   << pnp.pose.failure << "); starting from the assumed pose filter.initial_*";
+    }
+  }
+  state_ = std::make_unique<EkfState>(x0, P0);
   t_state_ns_ = frame.t_ns;
   if (latest_orientation_) Align(*latest_orientation_);
 
   const int patch_size_px = frontend_.detection.patch_size_px;
   const double margin_px = patch_size_px / 2 + 1;  // the whole patch and its gradient inside
   int with_patch = 0;
-  for (const KnownFeature& known : filter_.known_features) {
-    cv::Mat patch;
+  for (size_t i = 0; i < filter_.known_features.size(); ++i) {
+    const KnownFeature& known = filter_.known_features[i];
+    cv::Mat patch = (*known_patches_)[i];
     if (!known.patch_file.empty()) {
-      patch = cv::imread(known.patch_file, cv::IMREAD_GRAYSCALE);
-      if (patch.empty() || patch.rows != patch_size_px || patch.cols != patch_size_px) {
-        LOG(WARNING) << "known feature " << known.name << ": cannot use patch " << known.patch_file;
-        continue;
-      }
+      if (patch.empty()) continue;  // unusable file, warned about when loading
     } else if (filter_.sensors.use_vision) {
       const auto projection =
           ProjectWorldPoint(camera_, x0.p_WI_m, core::QuatToWxyz(x0.q_WI), known.p_W_m);
@@ -235,7 +323,13 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
 FrameResult Estimator::ProcessFrame(const core::CameraFrame& frame) {
   FrameResult result;
   result.t_ns = frame.t_ns;
-  if (!state_) Bootstrap(frame);
+  if (!state_ && !Bootstrap(frame)) {
+    // Waiting for a frame where the PnP bootstrap succeeds: no state, the assumed pose.
+    result.p_WI_m = filter_.initial_p_WI_m;
+    result.q_WI = filter_.initial_q_WI.normalized();
+    ++frame_index_;
+    return result;
+  }
   result.bootstrapped = true;
 
   FrameWork work;
@@ -370,6 +464,8 @@ void Estimator::DeleteFailingFeatures() {
                                        filter_.map.min_success_ratio)) {
       return false;
     }
+    VLOG(1) << "frame " << frame_index_ << ": feature " << entry->id << " deleted ("
+            << entry->stats.successes << " of " << entry->stats.attempts << " matched)";
     state_->Remove(*entry->point);
     patches_.Remove(entry->id);
     return true;
@@ -391,6 +487,8 @@ void Estimator::UpdateInitializingFeatures(FrameWork* work) {
       entry.ray.reset();
       entry.particles.reset();
       entry.promoted_frame = frame_index_;
+      VLOG(1) << "frame " << frame_index_ << ": feature " << entry.id << " promoted at "
+              << depth.mean_m << " m after " << frame_index_ - entry.first_frame << " frames";
       entry.p_W_at_promotion_m = state_->Value(*entry.point);
     }
   }
@@ -398,6 +496,8 @@ void Estimator::UpdateInitializingFeatures(FrameWork* work) {
     if (!entry->ray || entry->particles->status() != frontend::DepthInitStatus::kAbandoned) {
       return false;
     }
+    VLOG(1) << "frame " << frame_index_ << ": feature " << entry->id << " abandoned after "
+            << frame_index_ - entry->first_frame << " frames";
     state_->Remove(*entry->ray);
     patches_.Remove(entry->id);
     return true;
@@ -408,6 +508,8 @@ void Estimator::UpdateInitializingFeatures(FrameWork* work) {
 void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   int num_initializing = 0;
   for (const auto& entry : map_) num_initializing += entry->ray ? 1 : 0;
+  const int max_features = filter_.map.max_point_features;
+  if (max_features > 0 && static_cast<int>(map_.size()) >= max_features) return;
   if (!frontend::ShouldDetectNewFeatures(work.selection.num_visible, num_initializing,
                                          frontend_.selection, frontend_.detection)) {
     return;

@@ -6,13 +6,17 @@
 //   inertial     z = R^WO R^OS f^S + g^W (R^OS from the latest orientation sample), h = a + b
 //   camera       the per-frame loop of SceneLib's GoOneStep (ProcessFrame below)
 //
-// Bootstrap (first camera frame; the first slice, see docs/teleop.md): the pose is the one the
-// options assume (FilterOptions::initial_p_WI_m / initial_q_WI, the paper's start at the
-// origin facing the screen). The known features enter as points (AddKnownPoint) with their
-// patches cut from that first frame where they project from the assumed pose, and
-// R^WO = R^WI R^IS (R^OS)^-1 is fixed from the assumed pose and the latest orientation sample.
-// Samples before the bootstrap only keep the latest orientation reading. A PnP bootstrap on
-// the known features will replace the assumed pose.
+// Bootstrap (first camera frame; docs/filter.md "Bootstrap"): where known features have patch
+// files (Davison's sequence), their patches are searched for in the frame and the start pose
+// and its covariance are measured by PnP (backend/known_feature_bootstrap.h,
+// FilterOptions::bootstrap). Otherwise (no patch files: the simulated datasets), or when the
+// PnP fails (with a warning; or after bootstrap.max_wait_frames frames of waiting when
+// bootstrap.wait_for_pnp), the pose is the one the options assume (initial_p_WI_m /
+// initial_q_WI, the paper's start at the origin facing the screen). The known features enter
+// as points (AddKnownPoint); those without a patch file have their patch cut from the first
+// frame where they project from the start pose. R^WO = R^WI R^IS (R^OS)^-1 is fixed from the
+// start pose and the latest orientation sample. Samples before the bootstrap only keep the
+// latest orientation reading.
 //
 // Not thread-safe; one instance per run.
 
@@ -69,6 +73,9 @@ class Estimator {
   FrameResult ProcessFrame(const core::CameraFrame& frame);
 
   bool bootstrapped() const { return state_ != nullptr; }
+  // True when the start pose was measured by PnP on the known features' patches; false when
+  // it was the assumed one (filter.initial_*), or before the bootstrap.
+  bool start_pose_from_pnp() const { return start_pose_from_pnp_; }
   // The filter state; null before the bootstrap.
   const EkfState* state() const { return state_.get(); }
   // The point features in the state now (rays in depth initialization are not listed).
@@ -81,7 +88,11 @@ class Estimator {
   struct MapEntry;
   struct FrameWork;
 
+  // False when the PnP failed and the options say to wait for a later frame (no state yet).
   bool Bootstrap(const core::CameraFrame& frame);
+  // The known features' patch files, read once (an empty Mat where there is none or it is
+  // unusable), aligned with filter_.known_features.
+  void LoadKnownPatches();
   bool PredictTo(core::Timestamp_ns t_ns);
   void ApplyUpdate(const MeasurementStack& stack, const char* what);
   // The per-frame steps (GoOneStep).
@@ -94,6 +105,9 @@ class Estimator {
   void DetectNewFeature(const cv::Mat& image, const FrameWork& work);
   void FillPose(FrameResult* result) const;
   void Align(const core::OrientationSample& sample);
+  // Once the window's mean R^WO is fixed: its correction δθ enters the state
+  // (FilterOptions::initial_sigma_alignment_rad; nothing when 0).
+  void StartAlignmentEstimate();
 
   FilterOptions filter_;
   frontend::FrontendOptions frontend_;
@@ -114,8 +128,13 @@ class Estimator {
   bool aligned_ = false;
   core::Timestamp_ns alignment_end_ns_ = 0;
   Eigen::Vector4d alignment_sum_wxyz_ = Eigen::Vector4d::Zero();
+  // The correction δθ of R^WO = R(δθ) R̂^WO (q_WO_ is R̂^WO); null until the window ends.
+  std::shared_ptr<SensorAlignment> alignment_;
 
   std::vector<std::unique_ptr<MapEntry>> map_;
+  std::optional<std::vector<cv::Mat>> known_patches_;  // LoadKnownPatches
+  int bootstrap_attempts_ = 0;  // frames on which the PnP bootstrap was tried
+  bool start_pose_from_pnp_ = false;
   frontend::PatchStore patches_;
   frontend::FeatureDetector detector_;
   int next_feature_id_ = 0;

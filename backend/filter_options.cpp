@@ -1,6 +1,8 @@
 #include "backend/filter_options.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 namespace mimic::backend {
 
@@ -12,6 +14,59 @@ namespace {
 // is a typo rather than rounding.
 constexpr double kUnitQuaternionTolerance = 1e-6;
 
+// A patch_file may start from the data folder, named like the tests' (tests/test_data.h).
+constexpr char kDataDirVariable[] = "${MIMIC_DATA_DIR}";
+constexpr char kDataDirEnvironment[] = "MIMIC_DATA_DIR";
+constexpr char kDefaultDataDir[] = "../shared/data";  // from the project root, as README says
+
+// The patch file as the estimator opens it: ${MIMIC_DATA_DIR} expanded (the environment
+// variable, else ../shared/data from the working directory), and any other relative path
+// taken from the config file's folder, so a config and its patches can move together.
+std::string ResolvePatchFile(const core::ConfigNode& node, const std::string& key,
+                             const std::string& value) {
+  namespace fs = std::filesystem;
+  std::string path = value;
+  const size_t at = path.find(kDataDirVariable);
+  bool from_data_dir = false;
+  if (at != std::string::npos) {
+    if (at != 0) node.Fail(key, std::string(kDataDirVariable) + " may only start the path");
+    const char* env = std::getenv(kDataDirEnvironment);
+    const std::string data_dir = (env != nullptr && *env != '\0') ? env : kDefaultDataDir;
+    path = data_dir + path.substr(std::string(kDataDirVariable).size());
+    from_data_dir = true;
+  }
+  fs::path resolved(path);
+  if (!from_data_dir && resolved.is_relative()) {
+    resolved = fs::path(node.file()).parent_path() / resolved;
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(resolved, ec)) {
+    node.Fail(key, "no such patch file " + resolved.string() +
+                       (from_data_dir ? std::string(" (") + kDataDirVariable + " is $" +
+                                            kDataDirEnvironment + ", default " + kDefaultDataDir +
+                                            " from the working directory)"
+                                      : std::string(" (relative paths start at the config file's folder)")));
+  }
+  return resolved.lexically_normal().string();
+}
+
+KnownFeatureBootstrapOptions LoadBootstrap(const core::ConfigNode& node) {
+  KnownFeatureBootstrapOptions o;
+  o.use_pnp = node.GetBool("use_pnp", o.use_pnp);
+  o.search_radius_px = node.GetDouble("search_radius_px", o.search_radius_px, Range::AtLeast(0.0));
+  o.max_normalized_ssd =
+      node.GetDouble("max_normalized_ssd", o.max_normalized_ssd, Range::Between(0.0, 4.0));
+  o.candidates_per_feature =
+      node.GetInt("candidates_per_feature", o.candidates_per_feature, Range::AtLeast(1));
+  o.min_features = node.GetInt("min_features", o.min_features, Range::AtLeast(4));
+  o.max_reprojection_error_px =
+      node.GetDouble("max_reprojection_error_px", o.max_reprojection_error_px, Range::Positive());
+  o.sigma_pixel_px = node.GetDouble("sigma_pixel_px", o.sigma_pixel_px, Range::Positive());
+  o.wait_for_pnp = node.GetBool("wait_for_pnp", o.wait_for_pnp);
+  o.max_wait_frames = node.GetInt("max_wait_frames", o.max_wait_frames, Range::AtLeast(1));
+  return o;
+}
+
 ProcessNoiseOptions LoadProcess(const core::ConfigNode& node) {
   ProcessNoiseOptions o;
   o.sigma_jerk_mps3 = node.GetDouble("sigma_jerk_mps3", o.sigma_jerk_mps3, Range::Positive());
@@ -19,6 +74,9 @@ ProcessNoiseOptions LoadProcess(const core::ConfigNode& node) {
       node.GetDouble("sigma_angular_accel_radps2", o.sigma_angular_accel_radps2, Range::Positive());
   o.sigma_bias_rate_mps3 =
       node.GetDouble("sigma_bias_rate_mps3", o.sigma_bias_rate_mps3, Range::AtLeast(0.0));
+  o.sigma_jerk_with_accelerometer_mps3 =
+      node.GetDouble("sigma_jerk_with_accelerometer_mps3", o.sigma_jerk_with_accelerometer_mps3,
+                     Range::Positive());
   o.nominal_period_s = node.GetDouble("nominal_period_s", o.nominal_period_s, Range::Positive());
   return o;
 }
@@ -28,6 +86,7 @@ MeasurementNoiseOptions LoadMeasurement(const core::ConfigNode& node) {
   o.sigma_orientation = node.GetDouble("sigma_orientation", o.sigma_orientation, Range::Positive());
   o.sigma_accel_mps2 = node.GetDouble("sigma_accel_mps2", o.sigma_accel_mps2, Range::Positive());
   o.sigma_pixel_px = node.GetDouble("sigma_pixel_px", o.sigma_pixel_px, Range::Positive());
+  o.sigma_gyro_radps = node.GetDouble("sigma_gyro_radps", o.sigma_gyro_radps, Range::Positive());
   return o;
 }
 
@@ -38,6 +97,7 @@ MapManagementOptions LoadMap(const core::ConfigNode& node) {
   o.min_success_ratio = node.GetDouble("min_success_ratio", o.min_success_ratio, Range::Between(0.0, 1.0));
   o.known_feature_sigma_m =
       node.GetDouble("known_feature_sigma_m", o.known_feature_sigma_m, Range::AtLeast(0.0));
+  o.max_point_features = node.GetInt("max_point_features", o.max_point_features, Range::AtLeast(0));
   return o;
 }
 
@@ -46,6 +106,7 @@ SensorSwitches LoadSwitches(const core::ConfigNode& node) {
   o.use_vision = node.GetBool("use_vision", o.use_vision);
   o.use_orientation = node.GetBool("use_orientation", o.use_orientation);
   o.use_accelerometer = node.GetBool("use_accelerometer", o.use_accelerometer);
+  o.use_gyroscope = node.GetBool("use_gyroscope", o.use_gyroscope);
   return o;
 }
 
@@ -56,6 +117,7 @@ std::vector<KnownFeature> LoadKnownFeatures(const core::ConfigNode& node, const 
     f.name = element.RequireString("name");
     f.p_W_m = element.RequireVector("p_W_m", 3);
     f.patch_file = element.GetString("patch_file", "");
+    if (!f.patch_file.empty()) f.patch_file = ResolvePatchFile(element, "patch_file", f.patch_file);
     out.push_back(f);
   }
   return out;
@@ -97,6 +159,9 @@ FilterOptions LoadFilterOptions(const core::ConfigNode& node) {
   o.initial_sigma_orientation_rad = node.GetDouble("initial_sigma_orientation_rad",
                                                    o.initial_sigma_orientation_rad, Range::AtLeast(0.0));
   o.alignment_window_s = node.GetDouble("alignment_window_s", o.alignment_window_s, Range::AtLeast(0.0));
+  o.initial_sigma_alignment_rad = node.GetDouble("initial_sigma_alignment_rad",
+                                                 o.initial_sigma_alignment_rad, Range::AtLeast(0.0));
+  if (node.Has("bootstrap")) o.bootstrap = LoadBootstrap(node.Section("bootstrap"));
   if (node.Has("known_features")) o.known_features = LoadKnownFeatures(node, "known_features");
   return o;
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "backend/known_feature_bootstrap.h"
 #include "core/config.h"
 
 namespace mimic::backend {
@@ -14,6 +15,11 @@ namespace mimic::backend {
 // Standard deviations of the white system noises of Armesto's motion model.
 struct ProcessNoiseOptions {
   double sigma_jerk_mps3 = 6.0;             // Q_j = 6.0^2 I
+  // Not in the paper: the jerk noise while the accelerometer is measuring. It then observes a
+  // at 200 Hz, so the model need not smooth a; the paper's 6 m/s^3 cannot follow its own rapid
+  // shake (jerk up to about 2500 m/s^3): the acceleration lags and v, p run off. Vision-only
+  // runs keep sigma_jerk_mps3.
+  double sigma_jerk_with_accelerometer_mps3 = 100.0;
   double sigma_angular_accel_radps2 = 9.0;  // Q_alpha = 9.0^2 I
   double sigma_bias_rate_mps3 = 1.0e-5;     // Q_b' = (1.0e-5)^2 I
   // The step the paper's Q belongs to (its 30 Hz camera period). A step of dt_s uses the noise
@@ -27,6 +33,8 @@ struct MeasurementNoiseOptions {
   double sigma_orientation = 3.0e-3;  // R_q = (3.0e-3)^2 I, on the quaternion's components
   double sigma_accel_mps2 = 0.5;      // R_a = 0.5^2 I
   double sigma_pixel_px = 1.0;        // R_y = 1.0^2 I
+  // Not in the paper (backend/gyro_measurement.h): R_w = sigma^2 I on the gyro's rate in I.
+  double sigma_gyro_radps = 0.05;
 };
 
 // A feature whose world position is known in advance (the screen's corners): it defines W
@@ -34,19 +42,29 @@ struct MeasurementNoiseOptions {
 struct KnownFeature {
   std::string name;
   Eigen::Vector3d p_W_m = Eigen::Vector3d::Zero();
-  std::string patch_file;  // 11x11 grey patch; empty when cut from the first frame instead
+  // 11x11 grey patch (PGM/PNG); empty when cut from the first frame instead. As loaded:
+  // "${MIMIC_DATA_DIR}" replaced by that environment variable (default ../shared/data, from
+  // the working directory), and a relative path taken relative to the config file's folder.
+  // The file must exist.
+  std::string patch_file;
 };
 
 struct MapManagementOptions {
   int min_attempts_before_deletion = 10;  // judge a feature only after this many attempts
   double min_success_ratio = 0.5;         // delete when successes/attempts falls below this
   double known_feature_sigma_m = 0.0;     // known features enter with this std (0: fixed)
+  // No new feature is detected while the map holds this many point features plus rays in
+  // depth initialization, which bounds the frame time (the update is O(n^2)); 0: unbounded,
+  // as in the paper.
+  int max_point_features = 0;
 };
 
 struct SensorSwitches {
   bool use_vision = true;
   bool use_orientation = true;
   bool use_accelerometer = true;
+  // Not in the paper: imu0's gyro measures the angular velocity (backend/gyro_measurement.h).
+  bool use_gyroscope = true;
 };
 
 struct FilterOptions {
@@ -62,10 +80,10 @@ struct FilterOptions {
   double initial_sigma_angular_velocity_radps = 0.1;
   double initial_sigma_accel_mps2 = 1.0;
   double initial_sigma_bias_mps2 = 0.1;
-  // The interface's pose at bootstrap, assumed rather than measured until a PnP bootstrap
-  // exists: the paper's W has the interface start at the origin facing the screen (I = W).
-  // The known features' patches are cut from the first frame where they project from this
-  // pose, and R^WO is fixed from it.
+  // The interface's pose at bootstrap where it is not measured (no known feature has a patch
+  // file, or the PnP of `bootstrap` failed): the paper's W has the interface start at the
+  // origin facing the screen (I = W). Patches of known features without a patch file are cut
+  // from the first frame where they project from the start pose, and R^WO is fixed from it.
   Eigen::Vector3d initial_p_WI_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond initial_q_WI = Eigen::Quaterniond::Identity();
   // How far the user may stand from that assumed pose (the known features then correct it).
@@ -77,6 +95,14 @@ struct FilterOptions {
   // which carries that reading's whole error (InertiaCube3: about 1 deg of yaw) into every
   // later one; 1 s averages ~30 readings while the user stands still at the start.
   double alignment_window_s = 1.0;
+  // Not in the paper: after the window, R^WO keeps being estimated as a correction δθ in the
+  // state (backend/ekf_variable.h SensorAlignment) with this initial std per axis [rad]. The
+  // window's mean still carries the vision pose's error of those first readings (about 0.4 deg
+  // of yaw on paper_markers), which, fixed, biases every later orientation measurement.
+  // 0: R^WO stays fixed after the window (the paper).
+  double initial_sigma_alignment_rad = 0.01;
+  // The PnP bootstrap on the known features' patches (backend/known_feature_bootstrap.h).
+  KnownFeatureBootstrapOptions bootstrap;
   std::vector<KnownFeature> known_features;
 };
 

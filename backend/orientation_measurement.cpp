@@ -27,14 +27,35 @@ Eigen::Vector4d PredictOrientation(const Eigen::Vector4d& q_WI_wxyz, Eigen::Matr
   return q_WI_wxyz;
 }
 
+Eigen::Vector4d PredictAlignedOrientation(const Eigen::Vector4d& q_WI_wxyz,
+                                          const Eigen::Vector3d& dtheta_WO_rad, Eigen::Matrix4d* H_q,
+                                          Eigen::Matrix<double, 4, 3>* H_dtheta) {
+  const Eigen::Quaterniond q_correction = core::QuatFromRotationVector(-dtheta_WO_rad);
+  const Eigen::Quaterniond q_WI = core::QuatFromWxyz(q_WI_wxyz);  // not normalized: h is bilinear
+  if (H_q != nullptr) *H_q = core::QuatLeftMatrix(q_correction);
+  if (H_dtheta != nullptr) {
+    *H_dtheta = -core::QuatRightMatrix(q_WI) * core::dQuatFromRotationVector_dTheta(-dtheta_WO_rad);
+  }
+  return core::QuatLeftMatrix(q_correction) * q_WI_wxyz;
+}
+
 void AppendOrientationMeasurement(const EkfState& state, const Eigen::Quaterniond& q_WI_measured,
-                                  double sigma, MeasurementStack* stack) {
+                                  double sigma, MeasurementStack* stack,
+                                  const SensorAlignment* alignment) {
   CHECK(stack != nullptr);
   const Eigen::Vector4d q_state = state.Value(state.q_WI());
+  const Eigen::Matrix4d R = sigma * sigma * Eigen::Matrix4d::Identity();
+  if (alignment == nullptr) {
+    Eigen::Matrix4d H_q;
+    const Eigen::Vector4d h = PredictOrientation(q_state, &H_q);
+    stack->Append(FlipToHemisphere(core::QuatToWxyz(q_WI_measured), h), h, R, {{&state.q_WI(), H_q}});
+    return;
+  }
   Eigen::Matrix4d H_q;
-  const Eigen::Vector4d h = PredictOrientation(q_state, &H_q);
-  const Eigen::Vector4d z = FlipToHemisphere(core::QuatToWxyz(q_WI_measured), q_state);
-  stack->Append(z, h, sigma * sigma * Eigen::Matrix4d::Identity(), {{&state.q_WI(), H_q}});
+  Eigen::Matrix<double, 4, 3> H_dtheta;
+  const Eigen::Vector4d h = PredictAlignedOrientation(q_state, state.Value(*alignment), &H_q, &H_dtheta);
+  stack->Append(FlipToHemisphere(core::QuatToWxyz(q_WI_measured), h), h, R,
+                {{&state.q_WI(), H_q}, {alignment, H_dtheta}});
 }
 
 }  // namespace mimic::backend

@@ -30,9 +30,22 @@ Eigen::Quaterniond OrientationFromSensor(const Eigen::Quaterniond& q_WO, const E
 // h_q(q_WI) = q_WI and, optionally, its Jacobian I₄.
 Eigen::Vector4d PredictOrientation(const Eigen::Vector4d& q_WI_wxyz, Eigen::Matrix4d* H_q = nullptr);
 
+// With the alignment correction δθ in the state (SensorAlignment: R^WO = R(δθ) R̂^WO), the
+// measurement z = q̂^WO ⊗ q^OS ⊗ q^IS* made with the fixed R̂^WO equals q(δθ)* ⊗ q^WI, so
+//   h_q(q_WI, δθ) = q(−δθ) ⊗ q_WI,
+//   ∂h/∂q_WI = L(q(−δθ)),   ∂h/∂δθ = −R(q_WI) · ∂q(θ)/∂θ at θ = −δθ
+// (L, R: the quaternion product matrices, p ⊗ q = L(p) q = R(q) p). At δθ = 0 this is the
+// paper's h_q = q_WI.
+Eigen::Vector4d PredictAlignedOrientation(const Eigen::Vector4d& q_WI_wxyz,
+                                          const Eigen::Vector3d& dtheta_WO_rad,
+                                          Eigen::Matrix4d* H_q = nullptr,
+                                          Eigen::Matrix<double, 4, 3>* H_dtheta = nullptr);
+
 // Appends the 4 rows of an orientation measurement (flipped to the state's hemisphere here)
-// with R = sigma² I₄.
+// with R = sigma² I₄. `alignment` (may be null: the paper's model) is the state's δθ, and
+// q_WI_measured must then be made with the fixed R̂^WO.
 void AppendOrientationMeasurement(const EkfState& state, const Eigen::Quaterniond& q_WI_measured,
-                                  double sigma, MeasurementStack* stack);
+                                  double sigma, MeasurementStack* stack,
+                                  const SensorAlignment* alignment = nullptr);
 
 }  // namespace mimic::backend

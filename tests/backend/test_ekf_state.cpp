@@ -109,6 +109,23 @@ TEST(EkfState, KnownPointsAreIndependentWithTheirOwnSigma) {
   EXPECT_EQ(Eigen::MatrixXd(state.Covariance(*loose, *fixed)), Eigen::MatrixXd::Zero(3, 3));
 }
 
+TEST(EkfState, SensorAlignmentIsIndependentAndNotAFeature) {
+  EkfState state = MakeState();
+  const auto point = state.AddKnownPoint(Eigen::Vector3d(1.0, 2.0, 3.0), 0.01);
+  const Eigen::Matrix3d P_dtheta = Eigen::Vector3d(1e-4, 4e-4, 1e-4).asDiagonal();
+  const auto alignment = state.AddSensorAlignment(Eigen::Vector3d::Zero(), P_dtheta);
+  EXPECT_EQ(state.num_features(), 1);
+  EXPECT_EQ(state.dim(), L::kSize + 3 + 3);
+  EXPECT_EQ(state.Covariance(*alignment), P_dtheta);
+  EXPECT_TRUE(state.Covariance(*alignment, state.q_WI()).isZero(0.0));
+  ExpectSymmetricPsd(state.P(), "after adding the alignment");
+  EXPECT_DEATH(state.AddSensorAlignment(Eigen::Vector3d::Zero(), P_dtheta), "already has");
+  state.Remove(*alignment);
+  EXPECT_EQ(state.num_features(), 1);
+  EXPECT_EQ(state.dim(), L::kSize + 3);
+  EXPECT_EQ(state.Value(*point), Eigen::Vector3d(1.0, 2.0, 3.0));
+}
+
 TEST(EkfState, RemovingReindexesTheVariablesBehind) {
   EkfState state = MakeState();
   std::mt19937 rng(5);

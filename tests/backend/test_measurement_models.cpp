@@ -12,6 +12,7 @@
 #include "backend/accel_measurement.h"
 #include "backend/ekf_update.h"
 #include "backend/feature_initialization.h"
+#include "backend/gyro_measurement.h"
 #include "backend/image_measurement.h"
 #include "backend/orientation_measurement.h"
 #include "core/camera.h"
@@ -335,6 +336,112 @@ TEST(AccelerationMeasurement, WorldFrameMeasurementRemovesGravity) {
   const Eigen::Vector3d a_W(0.5, -1.0, 2.0);
   const Eigen::Vector3d f_S = R_SW * (a_W - GravityInWorld(kGravity));
   EXPECT_TRUE(WorldAccelFromSpecificForce(q_WO, q_OS, f_S, kGravity).isApprox(a_W, 1e-14));
+}
+
+// ---- The sensor alignment correction δθ (R^WO = R(δθ) R̂^WO) ---------------------------------
+
+TEST(OrientationMeasurement, AlignedJacobiansMatchCentralDifferences) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::Vector4d q = core::QuatToWxyz(core::QuatFromRotationVector(UniformVector(&rng, 2.0)));
+    const Eigen::Vector3d dtheta = UniformVector(&rng, 0.05);
+    Eigen::Matrix4d H_q;
+    Eigen::Matrix<double, 4, 3> H_dtheta;
+    PredictAlignedOrientation(q, dtheta, &H_q, &H_dtheta);
+    Eigen::VectorXd x(7);
+    x << q, dtheta;
+    const auto num = CentralDifferences(
+        [](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+          return PredictAlignedOrientation(v.head<4>(), v.tail<3>());
+        },
+        x, kStep);
+    Eigen::MatrixXd H(4, 7);
+    H << H_q, H_dtheta;
+    EXPECT_LT(RelativeError(H, num), kJacobianTolerance) << "trial " << trial;
+  }
+}
+
+TEST(OrientationMeasurement, AlignmentCorrectionExplainsAMisalignedReference) {
+  // The true reference is R(δθ) R̂^WO; a sensor reading formed with the true one and measured
+  // with R̂^WO is predicted exactly by h(q^WI, δθ), and at δθ = 0 h is the paper's q^WI.
+  const Eigen::Quaterniond q_WI = core::QuatFromRotationVector({0.2, -0.4, 0.1});
+  const Eigen::Quaterniond q_IS = core::QuatFromRotationVector({0.0, 0.1, 0.0});
+  const Eigen::Quaterniond q_WO_hat = core::QuatFromRotationVector({0.0, 0.5, 0.0});
+  const Eigen::Vector3d dtheta(0.004, -0.012, 0.003);
+  const Eigen::Quaterniond q_WO_true = core::QuatFromRotationVector(dtheta) * q_WO_hat;
+  const Eigen::Quaterniond q_OS = q_WO_true.conjugate() * q_WI * q_IS;  // what the sensor reads
+  const Eigen::Vector4d z = core::QuatToWxyz(OrientationFromSensor(q_WO_hat, q_OS, q_IS));
+  const Eigen::Vector4d h = PredictAlignedOrientation(core::QuatToWxyz(q_WI), dtheta);
+  EXPECT_LT((FlipToHemisphere(z, h) - h).norm(), 1e-14);
+  EXPECT_EQ(PredictAlignedOrientation(core::QuatToWxyz(q_WI), Eigen::Vector3d::Zero()),
+            PredictOrientation(core::QuatToWxyz(q_WI)));
+}
+
+TEST(AccelerationMeasurement, AlignedJacobiansMatchCentralDifferences) {
+  constexpr double kGravity = 9.81;
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Eigen::VectorXd x(9);
+    x << UniformVector(&rng, 20.0), UniformVector(&rng, 0.2), UniformVector(&rng, 0.05);
+    Eigen::Matrix3d H_a, H_b, H_dtheta;
+    PredictAlignedAcceleration(x.segment<3>(0), x.segment<3>(3), x.segment<3>(6), kGravity, &H_a,
+                               &H_b, &H_dtheta);
+    const auto num = CentralDifferences(
+        [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+          return PredictAlignedAcceleration(v.segment<3>(0), v.segment<3>(3), v.segment<3>(6), kGravity);
+        },
+        x, kStep);
+    Eigen::MatrixXd H(3, 9);
+    H << H_a, H_b, H_dtheta;
+    EXPECT_LT(RelativeError(H, num), kJacobianTolerance) << "trial " << trial;
+  }
+}
+
+TEST(AccelerationMeasurement, AlignmentCorrectionExplainsAMisalignedReference) {
+  constexpr double kGravity = 9.81;
+  const Eigen::Quaterniond q_WO_hat = core::QuatFromRotationVector({0.0, 0.7, 0.0});
+  const Eigen::Vector3d dtheta(-0.01, 0.02, 0.005);
+  const Eigen::Quaterniond q_WO_true = core::QuatFromRotationVector(dtheta) * q_WO_hat;
+  const Eigen::Quaterniond q_OS = core::QuatFromRotationVector({0.3, -0.2, 1.1});
+  const Eigen::Vector3d a_W(0.5, -1.0, 2.0), b_W(0.02, -0.01, 0.03);
+  // The sensor feels the true specific force (bias included, as the model's h = a + b has it).
+  const Eigen::Vector3d f_S =
+      (q_WO_true * q_OS).conjugate() * (a_W + b_W - GravityInWorld(kGravity));
+  const Eigen::Vector3d z = WorldAccelFromSpecificForce(q_WO_hat, q_OS, f_S, kGravity);
+  EXPECT_LT((PredictAlignedAcceleration(a_W, b_W, dtheta, kGravity) - z).norm(), 1e-12);
+  EXPECT_LT((PredictAlignedAcceleration(a_W, b_W, Eigen::Vector3d::Zero(), kGravity) -
+             PredictAcceleration(a_W, b_W)).norm(), 1e-12);
+}
+
+// ---- Gyroscope -----------------------------------------------------------------------------
+
+TEST(GyroMeasurement, JacobiansMatchCentralDifferences) {
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Eigen::VectorXd x(7);
+    x << core::QuatToWxyz(core::QuatFromRotationVector(UniformVector(&rng, 2.0))), UniformVector(&rng, 9.0);
+    Eigen::Matrix<double, 3, 4> H_q;
+    Eigen::Matrix3d H_w;
+    PredictInterfaceRate(x.head<4>(), x.tail<3>(), &H_q, &H_w);
+    const auto num = CentralDifferences(
+        [](const Eigen::VectorXd& v) -> Eigen::VectorXd {
+          return PredictInterfaceRate(v.head<4>(), v.tail<3>());
+        },
+        x, kStep);
+    Eigen::MatrixXd H(3, 7);
+    H << H_q, H_w;
+    EXPECT_LT(RelativeError(H, num), kJacobianTolerance) << "trial " << trial;
+  }
+}
+
+TEST(GyroMeasurement, PredictsTheRateTheMountedGyroReads) {
+  // ω^W of the interface, seen by a gyro mounted with R^IS: ω^S = R^SI R^IW ω^W.
+  const Eigen::Quaterniond q_WI = core::QuatFromRotationVector({0.3, 1.0, -0.2});
+  const Eigen::Quaterniond q_IS = core::QuatFromRotationVector({0.0, 0.0, M_PI / 2});
+  const Eigen::Vector3d w_W(1.0, -9.0, 0.5);
+  const Eigen::Vector3d w_S = (q_WI * q_IS).conjugate() * w_W;
+  EXPECT_LT((InterfaceRateFromGyro(q_IS, w_S) - PredictInterfaceRate(core::QuatToWxyz(q_WI), w_W)).norm(),
+            1e-12);
 }
 
 }  // namespace
