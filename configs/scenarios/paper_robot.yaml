@@ -61,7 +61,7 @@ scene:
     bezel_grey: 235.0
     edge_softness_m: 0.006        # edges drawn as 6 mm linear ramps (an analytic anti-aliasing prefilter)
   boxes:                          # [min_m, max_m] turned by yaw_deg about the vertical through the centre
-    - {name: known_box, min_m: [0.0, -1.5, 1.0], max_m: [0.3, -1.45, 1.25], grey: 225.0}   # Fig. 6: corner (0, -1.45, 1.0)
+    - {name: known_box, min_m: [0.0, -1.5, 0.75], max_m: [0.3, -1.45, 1.0], grey: 225.0}   # Fig. 6: the known object at (0, -1.45, 1.0), its top face's far right corner
     - {name: cabinet, min_m: [2.6, -1.5, -1.0], max_m: [3.4, 0.3, 0.2], textured: true}
     - {name: desk, min_m: [-3.0, -1.5, 0.2], max_m: [-1.8, -0.75, 1.4], textured: true}
     - {name: crate, min_m: [-1.3, -1.5, 1.2], max_m: [-0.7, -0.95, 1.7], yaw_deg: 20.0, textured: true}

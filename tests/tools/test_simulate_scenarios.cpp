@@ -99,9 +99,12 @@ TEST(SimulateScenarios, PaperMarkersShowsTheKnownObjectOverFrames380To680) {
     if (ObjectInView(scene, *camera, motion.PoseAt(FrameTime_s(s, k)), object)) ++in_view;
   }
   EXPECT_EQ(in_view, frames);
-  // ... and it is a corner of the box.
-  EXPECT_EQ(scene.CastRay(Eigen::Vector3d::Zero(), object + Eigen::Vector3d(0.01, -0.001, 0.01)).value().surface_id,
+  // ... and it is the far right corner of the box's top: the top just inside it, the floor
+  // just beyond.
+  EXPECT_EQ(scene.CastRay(Eigen::Vector3d::Zero(), object + Eigen::Vector3d(0.01, -0.001, -0.01)).value().surface_id,
             scene.SurfaceId("known_box.+y"));
+  EXPECT_EQ(scene.CastRay(Eigen::Vector3d::Zero(), object + Eigen::Vector3d(0.01, -0.05, 0.1)).value().surface_id,
+            scene.SurfaceId("room.floor"));
   // Not in view while the user faces the screen at the start.
   EXPECT_FALSE(ObjectInView(scene, *camera, motion.PoseAt(0.0), object));
 }

@@ -28,9 +28,12 @@ TEST(SimulateScene, RaysHitTheSurfacesWhereTheGeometrySays) {
   EXPECT_EQ(scene.surface_name(scene.CastRay(o, Eigen::Vector3d(1, 0, -0.6)).value().surface_id), "room.wall_left");
   EXPECT_EQ(scene.surface_name(scene.CastRay(o, Eigen::Vector3d(0, 0, -1)).value().surface_id), "room.wall_back");
   EXPECT_EQ(scene.surface_name(scene.CastRay(o, Eigen::Vector3d(1.5, 0.3, 1)).value().surface_id), "room.wall_front");
-  // The known box: its top near the known corner, its near face just below.
-  EXPECT_EQ(scene.surface_name(scene.CastRay(o, Eigen::Vector3d(0.05, -1.45, 1.05)).value().surface_id), "known_box.+y");
-  EXPECT_EQ(scene.surface_name(scene.CastRay(o, Eigen::Vector3d(0.05, -1.47, 1.0)).value().surface_id), "known_box.-z");
+  // The known box: its top near the known corner (its far edge at z = 1.0), its near face
+  // (z = 0.75) just below its near edge.
+  EXPECT_EQ(scene.surface_name(scene.CastRay(o, Eigen::Vector3d(0.05, -1.45, 0.95)).value().surface_id), "known_box.+y");
+  EXPECT_EQ(scene.surface_name(scene.CastRay(o, Eigen::Vector3d(0.05, -1.47, 0.75)).value().surface_id), "known_box.-z");
+  // Just beyond the far edge, the floor.
+  EXPECT_EQ(scene.surface_name(scene.CastRay(o, Eigen::Vector3d(0.05, -1.5, 1.05)).value().surface_id), "room.floor");
   // The turned crate: a ray at its centre hits one of its faces.
   const RayHit crate = scene.CastRay(o, Eigen::Vector3d(-1.0, -1.2, 1.45)).value();
   EXPECT_EQ(scene.surface_name(crate.surface_id).rfind("crate.", 0), 0u) << scene.surface_name(crate.surface_id);
