@@ -49,7 +49,12 @@ frontend:
 
 filter:
   process_noise:
-    sigma_jerk_mps3: 6.0            # Q_j = 6.0^2 I (translational jerk)
+    sigma_jerk_mps3: 6.0            # Q_j = 6.0^2 I (translational jerk), with the accelerometer off
+    sigma_jerk_with_accelerometer_mps3: 100.0  # not in the paper: the jerk std while the
+                                    # accelerometer measures a (at 200 Hz it observes a, so the
+                                    # model need not smooth it). With the paper's 6.0 the filter
+                                    # cannot follow the paper's own rapid shake (jerk ~2500 m/s^3):
+                                    # paper_rapid ATE 1.95 m instead of 0.04 m (docs/filter.md)
     sigma_angular_accel_radps2: 9.0 # Q_alpha = 9.0^2 I (angular acceleration)
     sigma_bias_rate_mps3: 1.0e-5    # Q_b' = (1.0e-5)^2 I (variation of the accelerometer bias)
     nominal_period_s: 0.033333333333333333  # the step these Q belong to (1/30 s, the paper's
@@ -59,14 +64,22 @@ filter:
     sigma_orientation: 3.0e-3       # R_q = (3.0e-3)^2 I on the measured quaternion's components
     sigma_accel_mps2: 0.5           # R_a = 0.5^2 I on the world-frame acceleration
     sigma_pixel_px: 1.0             # R_y = 1.0^2 I on a feature's image position
+    sigma_gyro_radps: 0.05          # not in the paper: R_w = 0.05^2 I on the gyro's rate in I
+                                    # [rad/s] (white noise 0.03 rad/s at 200 Hz plus the
+                                    # unmodelled bias and timing)
   map:
     min_attempts_before_deletion: 10  # a feature is judged after 10 match attempts ...
     min_success_ratio: 0.5            # ... and deleted when fewer than 50 % succeeded
     known_feature_sigma_m: 0.0        # known features are fixed (zero covariance)
+    max_point_features: 0             # no detection while points + initializing rays reach
+                                      # this (bounds the O(n^2) update); 0: unbounded (paper)
   sensors:
     use_vision: true                # camera measurements
     use_orientation: true           # orientation sensor (InertiaCube3 in the paper)
     use_accelerometer: true         # accelerometer
+    use_gyroscope: true             # not in the paper (its InertiaCube3 reports orientation
+                                    # only): imu0's gyro measures omega between orientation
+                                    # readings; false gives the paper's filter
   gravity_mps2: 9.81                # g^W = (0, -9.81, 0)
   q_IS_wxyz: [1.0, 0.0, 0.0, 0.0]   # mounting of the inertial sensor S in the interface I
   initial_sigma_velocity_mps: 0.1   # standard deviations of the state at bootstrap
@@ -74,9 +87,9 @@ filter:
   initial_sigma_accel_mps2: 1.0
   initial_sigma_bias_mps2: 0.1
   # The interface's pose at bootstrap (the paper: the user starts at the origin facing the
-  # screen, so I = W). Assumed, not measured (a PnP bootstrap on the known features comes
-  # later): the known features' patches are cut from the first frame where they project from
-  # this pose, and the orientation sensor's reference R^WO is fixed from it.
+  # screen, so I = W), assumed where it is not measured: when no known feature has a
+  # patch_file (as here: their patches are cut from the first frame where they project from
+  # this pose) or the PnP of `bootstrap` below fails. R^WO is fixed from the start pose.
   initial_p_WI_m: [0.0, 0.0, 0.0]
   initial_q_WI_wxyz: [1.0, 0.0, 0.0, 0.0]
   initial_sigma_position_m: 0.0     # std of that pose (0: exact, as MonoSLAM's start)
@@ -84,6 +97,29 @@ filter:
   alignment_window_s: 1.0           # R^WO averaged over the orientation readings of this window
                                     # after bootstrap, which are not applied as measurements
                                     # (0: the paper, R^WO from the first reading alone)
+  initial_sigma_alignment_rad: 0.01 # not in the paper: after the window R^WO keeps being
+                                    # estimated (a 3-dof correction in the state, this initial
+                                    # std per axis [rad]); 0 keeps R^WO fixed (the paper)
+  # Not in the paper: the start pose measured by PnP from the known features whose
+  # patch_file is given (backend/known_feature_bootstrap.h, docs/filter.md "Bootstrap"). It
+  # replaces initial_p_WI_m / initial_q_WI_wxyz and their sigmas; unused without patch files.
+  bootstrap:
+    use_pnp: true                   # measure the start pose when patch files exist
+    search_radius_px: 0.0           # px; 0: search each patch in the whole first frame, > 0:
+                                    # only this close to its projection from the assumed pose
+    max_normalized_ssd: 0.4         # accept a patch's match at or below this NSSD (0..4)
+    candidates_per_feature: 3       # accepted matches kept per patch (best NSSD minima, a patch
+                                    # side apart); the PnP tries each combination (3^4 = 81 for
+                                    # 4 features) and keeps the best-reprojecting pose
+    min_features: 4                 # found known features needed (>= 4; 4 leave 2 residual
+                                    # degrees of freedom, which expose a wrong match)
+    max_reprojection_error_px: 2.0  # px; reject the PnP pose when a match is farther than this
+                                    # from its reprojection
+    sigma_pixel_px: 1.0             # px; std of a found feature's position: the start pose's
+                                    # covariance is sigma^2 (J^T J)^-1, J = d(uv)/d(pose)
+    wait_for_pnp: false             # on a failed PnP, false = start from the assumed pose (with a
+                                    # warning); true = retry on the next frames ...
+    max_wait_frames: 30             # ... up to this many frames, then start from the assumed pose
   # The four corners of the screen (paper Sec. IV.A): 1.22 m wide, 0.91 m high, 2.0 m ahead
   # of the origin, its centre at the interface's start height. x^W is to the user's left.
   known_features:
@@ -138,3 +174,45 @@ ahrs:
   init_rest_max_gyro_rms_radps: 0.05  # ... when the rate's spread shows the sensor at rest
   max_gyro_bias_radps: 0.2          # bound on the bias estimate
   max_dt_s: 0.1                     # a larger gap between inertial samples is an error
+
+# The teleoperation loop (tools/teleop/teleop_loop.h), around the estimator and the robot.
+teleop:
+  lost_after_unmatched_frames: 15   # tracking counts as lost (the robot is stopped) after this
+                                    # many frames in a row without a matched feature (15: 0.5 s
+                                    # at 30 Hz); 0 disables the rule (inertial-only runs)
+  end_drain_max_s: 15.0             # at the end of the data, wait at most this long [s] for the
+                                    # robot to finish its last move before the shutdown stop
+  end_drain_poll_s: 0.02            # how often [s] the robot's state is looked at meanwhile
+
+# The operator's view (paper Fig. 5; tools/teleop/operator_view.h, docs/teleop.md): the camera
+# image with every feature in its status colour (measured red, failed blue, not tried green,
+# initializing yellow) and its 3-sigma innovation ellipse, beside a top-down map of the
+# (x^W, z^W) plane with the trajectory, the map points and their 3-sigma extents, the interface
+# and the robot's reported position. mimic_teleop's --view (a window) and --headless --view_out
+# DIR (DIR/operator.avi + DIR/frame_NNNNNN.png) override sink, video_file and snapshot_dir.
+view:
+  sink: "none"                      # "none", "window" (cv::imshow) or "headless" (video and/or PNGs)
+  video_file: ""                    # headless: the AVI to write (empty: no video)
+  video_fps: 30.0                   # frame rate written into the video [Hz]
+  video_fourcc: "MJPG"              # the codec, MJPG (OpenCV's own encoder) or a FourCC FFmpeg has, e.g. XVID
+  snapshot_dir: ""                  # headless: PNG snapshots go here (empty: none)
+  snapshot_every_frames: 100        # a snapshot of every N-th frame, the first included [frames]
+  snapshot_png_compression: 1       # PNG compression level 0..9 (1: fast)
+  window_name: "mimic operator view"  # window: its title
+  window_wait_ms: 1                 # window: cv::waitKey per frame, lets it repaint [ms]
+  image_scale: 2.0                  # display pixels per camera pixel (nearest neighbour)
+  sigma_scale: 3.0                  # the ellipses' and extents' size, in standard deviations
+  feature_radius_px: 3              # a feature's dot [display px]
+  line_thickness_px: 1              # ellipses, trajectory, axes [display px]
+  max_ellipse_axis_px: 4000.0       # longer ellipse semi-axes are clipped to this [display px]
+  map_x_min_m: -4.0                 # the map panel shows x^W in [min, max] (x^W: the user's left) [m]
+  map_x_max_m: 4.0
+  map_z_min_m: -3.0                 # ... and z^W in [min, max] (z^W: toward the screen) [m]
+  map_z_max_m: 4.0
+  map_grid_step_m: 1.0              # grid lines every this many metres (0: none) [m]
+  heading_length_m: 0.4             # the interface's heading arrow [m]
+  axis_length_m: 1.0                # W's x and z axes drawn from the origin [m]
+  map_point_radius_px: 3            # a map point's dot [display px]
+  robot_marker_px: 7                # half side of the robot's square marker [display px]
+  draw_text: true                   # the status lines (time, p_WI, counts, robot, health)
+  font_scale: 0.45                  # their size (cv::putText font scale)

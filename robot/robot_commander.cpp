@@ -30,6 +30,7 @@ void RobotCommander::OnPose(const PoseInput& pose, core::Timestamp_ns frame_arri
 
 bool RobotCommander::Shutdown(core::Timestamp_ns t_ns) {
   const CommandDecision stop = policy_.Shutdown(t_ns);
+  decisions_.assign(1, stop);
   if (log_ != nullptr) log_->Append(stop);
   // The link's Shutdown sends the stop itself, after dropping anything still queued.
   return link_->Shutdown();

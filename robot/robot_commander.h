@@ -21,10 +21,12 @@ class RobotCommander {
   void OnPose(const PoseInput& pose, core::Timestamp_ns frame_arrival_ns);
 
   // Records the policy's shutdown stop and shuts the link down (which sends the stop and waits
-  // a bounded time for its ack). True when the robot acknowledged the stop.
+  // a bounded time for its ack). True when the robot acknowledged the stop. Afterwards
+  // last_decisions() holds that stop alone.
   bool Shutdown(core::Timestamp_ns t_ns);
 
-  // The decisions of the last OnPose.
+  // The decisions of the last OnPose (or the stop of Shutdown), for a caller that keeps the
+  // record itself (e.g. in a run folder) rather than through `log`.
   const std::vector<CommandDecision>& last_decisions() const { return decisions_; }
   std::int64_t link_rejections() const { return link_rejections_; }
 

@@ -67,6 +67,10 @@ class CommandLogTest : public ::testing::Test {
     const std::vector<PoseInput> session = SyntheticSession();
     for (const PoseInput& pose : session) commander.OnPose(pose, 0);
     commander.Shutdown(session.back().t_ns);
+    // A caller that keeps its own record (mimic_teleop's run folder) gets the stop too.
+    EXPECT_EQ(commander.last_decisions().size(), 1u);
+    EXPECT_EQ(commander.last_decisions().front().command.kind, CommandKind::kStop);
+    EXPECT_EQ(commander.last_decisions().front().reason, DecisionReason::kShutdown);
     log.Commit();
   }
 

@@ -25,6 +25,7 @@
 #include "robot/socket.h"
 #include "robot/tcp_robot_link.h"
 #include "tests/test_data.h"
+#include "tests/child_process.h"
 #include "tests/robot/wait_helpers.h"
 
 extern char** environ;
@@ -41,51 +42,23 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 
-std::string SimulatorPath() {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return (self.parent_path().parent_path() / "bin" / "mimic_robot_sim").string();
-}
+std::string SimulatorPath() { return test::BinaryPath("mimic_robot_sim"); }
 
 // One run of the simulator, its stdout on a pipe, its log in a file.
 class SimProcess {
  public:
-  SimProcess(const std::vector<std::string>& args, const std::string& log_path) {
-    int out[2];
-    if (::pipe(out) != 0) return;
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
-    posix_spawn_file_actions_addclose(&actions, out[0]);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_path.c_str(),
-                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
-    std::vector<std::string> argv_text = {SimulatorPath()};
-    argv_text.insert(argv_text.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (std::string& a : argv_text) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(out[1]);
-    out_fd_ = out[0];
-  }
-  ~SimProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      Wait(kMaxWait_s);
-    }
-    if (out_fd_ >= 0) ::close(out_fd_);
-  }
+  SimProcess(const std::vector<std::string>& args, const std::string& log_path)
+      : child_(SimulatorPath(), args, log_path, /*capture_stdout=*/true) {}
 
   // The port from "mimic_robot_sim listening on HOST:PORT", or -1.
   int Port() {
     std::string text;
     const core::Timestamp_ns start_ns = SteadyNow_ns();
     while (SecondsSince(start_ns) < kMaxWait_s) {
-      pollfd p{out_fd_, POLLIN, 0};
+      pollfd p{child_.stdout_fd(), POLLIN, 0};
       if (::poll(&p, 1, 50) <= 0) continue;
       char c;
-      if (::read(out_fd_, &c, 1) != 1) return -1;
+      if (::read(child_.stdout_fd(), &c, 1) != 1) return -1;
       if (c != '\n') {
         text.push_back(c);
         continue;
@@ -96,26 +69,12 @@ class SimProcess {
     }
     return -1;
   }
-  void Signal(int signal) { ::kill(pid_, signal); }
-  // The exit status, or -1 when it has not exited within `max_s` (or died of a signal).
-  int Wait(double max_s) {
-    const core::Timestamp_ns start_ns = SteadyNow_ns();
-    while (SecondsSince(start_ns) < max_s) {
-      int status = 0;
-      const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return -1;
-  }
-  bool started() const { return pid_ > 0; }
+  void Signal(int signal) { child_.Signal(signal); }
+  int Wait(double max_s) { return child_.Wait(max_s); }
+  bool started() const { return child_.started(); }
 
  private:
-  pid_t pid_ = -1;
-  int out_fd_ = -1;
+  test::ChildProcess child_;
 };
 
 class RobotSimBinaryTest : public ::testing::Test {

@@ -12,6 +12,8 @@ AppConfig LoadAppConfig(const std::string& path) {
   if (root.Has("filter")) config.filter = backend::LoadFilterOptions(root.Section("filter"));
   if (root.Has("robot")) config.robot = robot::LoadPolicyOptions(root.Section("robot"));
   if (root.Has("ahrs")) config.ahrs = core::LoadAhrsOptions(root.Section("ahrs"));
+  if (root.Has("teleop")) config.teleop = LoadTeleopLoopOptions(root.Section("teleop"));
+  if (root.Has("view")) config.view = LoadOperatorViewOptions(root.Section("view"));
   file.CheckAllKeysUsed();
   return config;
 }

@@ -11,6 +11,8 @@
 #include "core/camera_calibration.h"
 #include "frontend/frontend_options.h"
 #include "robot/policy_options.h"
+#include "tools/common/teleop_options.h"
+#include "tools/common/view_options.h"
 
 namespace mimic::tools {
 
@@ -23,6 +25,11 @@ struct AppConfig {
   robot::PolicyOptions robot;
   // The orientation sensor's stand-in, used where a dataset has no orient0/.
   core::AhrsOptions ahrs;
+  // The operator's view (`view:`): what it draws and, unless mimic_teleop's --view or
+  // --headless --view_out override them, where it goes (sink none by default).
+  OperatorViewOptions view;
+  // The teleoperation loop's tunables (the `teleop:` section).
+  TeleopLoopOptions teleop;
 };
 
 // Throws core::Error naming the file and key on any problem.

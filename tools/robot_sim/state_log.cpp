@@ -7,10 +7,12 @@
 
 #include "core/error.h"
 #include "core/number_format.h"
+#include "core/text_table.h"
 
 namespace mimic::tools::robot_sim {
 
 namespace {
+constexpr int kColumns = 13;
 constexpr char kHeader[] =
     "#timestamp [ns],x_m,y_m,yaw_rad,v_mps,omega_radps,pan_rad,tilt_rad,moving,mode,"
     "target_x_m,target_y_m,client";
@@ -36,6 +38,27 @@ void StateLog::Append(core::Timestamp_ns t_ns, const robot::RobotModelState& s, 
   if (!out_.good()) {
     LOG_FIRST_N(ERROR, 1) << path_ << ": cannot write the state log";
   }
+}
+
+std::vector<StateLogRow> ReadStateLog(const std::string& path) {
+  core::TableReader reader(path, ',');
+  std::vector<StateLogRow> rows;
+  while (reader.Next()) {
+    reader.RequireFields(kColumns);
+    StateLogRow r;
+    r.t_ns = reader.Int64(0);
+    r.p_WE_m = Eigen::Vector2d(reader.Double(1), reader.Double(2));
+    r.yaw_rad = reader.Double(3);
+    r.v_mps = reader.Double(4);
+    r.omega_radps = reader.Double(5);
+    r.pan_rad = reader.Double(6);
+    r.tilt_rad = reader.Double(7);
+    r.moving = reader.Int64(8) != 0;
+    r.mode = reader.String(9);
+    r.client = reader.Int64(12) != 0;
+    rows.push_back(r);
+  }
+  return rows;
 }
 
 }  // namespace mimic::tools::robot_sim

@@ -8,8 +8,10 @@
 // Pose in the robot frame WE; timestamps on the steady clock (robot/clock.h); moving and
 // client are 0/1 (client: a client has completed its hello); target_* empty without a target.
 
+#include <Eigen/Core>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/time.h"
 #include "robot/robot_model.h"
@@ -25,5 +27,22 @@ class StateLog {
   std::string path_;
   std::ofstream out_;
 };
+
+// One row of the state log, read back (the target columns are not kept).
+struct StateLogRow {
+  core::Timestamp_ns t_ns = 0;  // steady clock
+  Eigen::Vector2d p_WE_m = Eigen::Vector2d::Zero();
+  double yaw_rad = 0.0;
+  double v_mps = 0.0;
+  double omega_radps = 0.0;
+  double pan_rad = 0.0;
+  double tilt_rad = 0.0;
+  bool moving = false;
+  std::string mode;
+  bool client = false;
+};
+
+// Reads a state log; throws core::Error naming the file and line on a malformed row.
+std::vector<StateLogRow> ReadStateLog(const std::string& path);
 
 }  // namespace mimic::tools::robot_sim

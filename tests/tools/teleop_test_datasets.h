@@ -1,0 +1,43 @@
+#pragma once
+// Short simulated datasets for the teleoperation tests, rendered by the simulator library
+// (tools/simulate) into a test's temporary folder.
+
+#include <string>
+
+#include "tools/simulate/scenario.h"
+#include "tools/simulate/simulation.h"
+
+namespace mimic::test {
+
+constexpr char kPaperRobotScenario[] = "configs/scenarios/paper_robot.yaml";
+
+// paper_robot cut to its first `duration_s` seconds (motion 1: the user walks 2 m backward
+// over 0-9 s, then looks right and down).
+inline tools::simulate::Scenario ShortPaperRobot(double duration_s) {
+  tools::simulate::Scenario s = tools::simulate::LoadScenario(kPaperRobotScenario);
+  s.duration_s = duration_s;
+  return s;
+}
+
+// paper_robot's room and sensors, the user walking `distance_m` straight toward the screen
+// over `walk_s` seconds from the start and then standing until `duration_s`: the robot, which
+// starts facing forward, drives without turning first.
+inline tools::simulate::Scenario ForwardWalk(double distance_m, double walk_s, double duration_s) {
+  tools::simulate::Scenario s = tools::simulate::LoadScenario(kPaperRobotScenario);
+  s.duration_s = duration_s;
+  tools::simulate::WaypointOptions start = s.motion.waypoints.front();
+  tools::simulate::WaypointOptions end = start;
+  end.t_s = walk_s;
+  end.z_m = start.z_m + distance_m;
+  tools::simulate::WaypointOptions last = end;
+  last.t_s = duration_s;
+  s.motion.waypoints = {start, end, last};
+  return s;
+}
+
+inline std::string SimulateInto(const tools::simulate::Scenario& scenario, const std::string& dir) {
+  tools::simulate::Simulate(scenario, scenario.seed, dir);
+  return dir;
+}
+
+}  // namespace mimic::test

@@ -1,0 +1,34 @@
+#pragma once
+// Options of the teleoperation loop (tools/teleop/teleop_loop.h): the `teleop:` section of the
+// config (configs/paper.yaml documents each key) and what the command line sets.
+
+#include <cstdint>
+
+#include "core/config.h"
+
+namespace mimic::tools {
+
+struct TeleopLoopOptions {
+  // A progress line this often (0: none).
+  int progress_every_frames = 100;
+  // Camera frames expected (for the progress line's "k/N"); 0 when unknown (live).
+  std::int64_t expected_frames = 0;
+  // Vision has lost the map when this many consecutive frames matched no feature (15: 0.5 s at
+  // 30 Hz); the robot is then stopped (tracking_lost) until a frame matches again. 0 disables
+  // the rule (inertial-only runs, which never match anything).
+  int lost_after_unmatched_frames = 15;
+  // At the end of the data (not on a stop request), while a robot is connected, wait at most
+  // this long [s] for it to finish its last move (its state reports mode "idle") before the
+  // shutdown stop: the user has stopped, the robot should arrive where the user did. 0: stop
+  // at once.
+  double end_drain_max_s = 15.0;
+  // While draining, the link is kept alive and the robot's state looked at this often [s].
+  double end_drain_poll_s = 0.02;
+};
+
+// Fills the tunables above from the `teleop:` section (progress_every_frames and
+// expected_frames come from the command line and the input); throws core::Error naming the
+// file and key on a wrong type or an out-of-range value.
+TeleopLoopOptions LoadTeleopLoopOptions(const core::ConfigNode& node);
+
+}  // namespace mimic::tools

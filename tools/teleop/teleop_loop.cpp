@@ -1,0 +1,271 @@
+#include "tools/teleop/teleop_loop.h"
+
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <iomanip>
+#include <sstream>
+#include <thread>
+
+#include "robot/clock.h"
+
+namespace mimic::tools::teleop {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+TrackStatus TrackStatusOf(const backend::FeatureReport& report) {
+  switch (report.status) {
+    case backend::FeatureTrackStatus::kMeasured: return TrackStatus::kMatched;
+    case backend::FeatureTrackStatus::kFailed: return TrackStatus::kFailed;
+    case backend::FeatureTrackStatus::kNotTried: return TrackStatus::kNotTried;
+    case backend::FeatureTrackStatus::kInitializing:
+      // A ray is always searched when predicted; its match feeds the depth particles.
+      if (report.matched()) return TrackStatus::kMatched;
+      return report.predicted_uv_px.allFinite() ? TrackStatus::kFailed : TrackStatus::kNotTried;
+  }
+  return TrackStatus::kNotTried;
+}
+
+void AppendFrame(int frame, const backend::FrameResult& r, double total_ms, RunFolder* run) {
+  core::StampedPose pose;
+  pose.t_ns = r.t_ns;
+  pose.p_RB = r.p_WI_m;
+  pose.q_RB = r.q_WI;
+  run->trajectory.push_back(pose);
+
+  PoseCovariance covariance;
+  covariance.t_ns = r.t_ns;
+  covariance.P_p_W_m2 = r.P_p_W_m2;
+  covariance.P_theta_W_rad2 = r.P_theta_W_rad2;
+  if (!run->pose_covariance) run->pose_covariance.emplace();
+  run->pose_covariance->push_back(covariance);
+
+  FrameTiming timing;
+  timing.frame = frame;
+  timing.t_ns = r.t_ns;
+  timing.features_in_map = r.features_in_map;
+  timing.features_measured = r.features_measured;
+  timing.stage_ms = {r.times.predict_ms, r.times.select_ms, r.times.measure_ms, r.times.update_ms,
+                     r.times.map_ms};
+  timing.total_ms = total_ms;
+  run->timing.frames.push_back(timing);
+
+  for (const backend::FeatureReport& f : r.features) {
+    TrackObservation t;
+    t.frame = frame;
+    t.t_ns = r.t_ns;
+    t.feature_id = f.id;
+    const Eigen::Vector2d uv = f.matched() ? f.matched_uv_px : f.predicted_uv_px;
+    t.u_px = uv.x();
+    t.v_px = uv.y();
+    t.status = TrackStatusOf(f);
+    run->tracks.push_back(t);
+  }
+}
+
+// Counts the decisions and keeps them in the run folder's record.
+void Record(const std::vector<robot::CommandDecision>& decisions, TeleopOutcome* outcome,
+            RunFolder* run) {
+  for (const robot::CommandDecision& d : decisions) {
+    run->commands.push_back(d);
+    if (!d.sent) {
+      ++outcome->suppressed;
+      continue;
+    }
+    switch (d.command.kind) {
+      case robot::CommandKind::kMove: ++outcome->moves_sent; break;
+      case robot::CommandKind::kHead: ++outcome->heads_sent; break;
+      case robot::CommandKind::kStop: ++outcome->stops_sent; break;
+    }
+  }
+}
+
+bool SentMoveOrHead(const std::vector<robot::CommandDecision>& decisions) {
+  return std::any_of(decisions.begin(), decisions.end(), [](const robot::CommandDecision& d) {
+    return d.sent && d.command.kind != robot::CommandKind::kStop;
+  });
+}
+
+const char* HealthName(robot::EstimateHealth health) {
+  switch (health) {
+    case robot::EstimateHealth::kTracking: return "tracking";
+    case robot::EstimateHealth::kTrackingLost: return "LOST";
+    case robot::EstimateHealth::kFilterUnhealthy: return "UNHEALTHY";
+  }
+  return "?";
+}
+
+void LogProgress(const TeleopLoopOptions& options, int frames, const backend::FrameResult& r,
+                 robot::EstimateHealth health, double total_ms, const robot::RobotLink& link) {
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(3) << "frame " << frames;
+  if (options.expected_frames > 0) line << "/" << options.expected_frames;
+  line << "  p_WI = (" << r.p_WI_m.x() << ", " << r.p_WI_m.y() << ", " << r.p_WI_m.z() << ") m  "
+       << HealthName(health) << "  map " << r.features_in_map << " (+" << r.features_initializing
+       << ")  measured " << r.features_measured << "  " << std::setprecision(2) << total_ms
+       << " ms";
+  const std::optional<robot::RobotState> state = link.LatestState();
+  line << "  robot " << (link.connected() ? "connected" : "not connected");
+  if (state) {
+    line << std::setprecision(2) << " at (" << state->reported.x_m << ", " << state->reported.y_m
+         << ") m";
+  }
+  LOG(INFO) << line.str();
+}
+
+// The robot's base has no target and stands still (robot-protocol.md: mode "idle").
+constexpr char kIdleMode[] = "idle";
+
+// Keeps the link alive until the robot reports, after `since_ns`, that it is idle; at most
+// `max_s`, and not past a stop request. Returns the time spent [s].
+double DrainRobot(robot::RobotLink* link, const TeleopLoopOptions& options,
+                  const std::atomic<bool>* stop) {
+  const core::Timestamp_ns start_ns = robot::SteadyNow_ns();
+  // No robot that reports (none connected, or a recording link): nothing to wait for.
+  if (!link->connected() || !link->LatestState()) return 0.0;
+  const core::Timestamp_ns max_ns = core::SecondsToNanoseconds(options.end_drain_max_s);
+  const auto poll = std::chrono::nanoseconds(core::SecondsToNanoseconds(options.end_drain_poll_s));
+  while (link->connected() && robot::SteadyNow_ns() - start_ns < max_ns &&
+         !(stop != nullptr && stop->load())) {
+    link->KeepAlive();
+    const std::optional<robot::RobotState> state = link->LatestState();
+    if (state && state->received_ns > start_ns && state->reported.mode == kIdleMode &&
+        !state->reported.moving) {
+      break;
+    }
+    std::this_thread::sleep_for(poll);
+  }
+  return core::NanosecondsToSeconds(robot::SteadyNow_ns() - start_ns);
+}
+
+}  // namespace
+
+const char* LoopEndName(LoopEnd end) {
+  switch (end) {
+    case LoopEnd::kEndOfData: return "end_of_data";
+    case LoopEnd::kStopRequested: return "stop_requested";
+  }
+  return "unknown";
+}
+
+const std::vector<std::string>& StageNames() {
+  static const std::vector<std::string> names = {"predict", "select", "measure", "update", "map"};
+  return names;
+}
+
+robot::EstimateHealth HealthOf(const backend::FrameResult& result, int unmatched_frames_in_a_row,
+                               const TeleopLoopOptions& options) {
+  if (!result.health.ok()) return robot::EstimateHealth::kFilterUnhealthy;
+  if (!result.bootstrapped) return robot::EstimateHealth::kTrackingLost;
+  if (options.lost_after_unmatched_frames > 0 &&
+      unmatched_frames_in_a_row >= options.lost_after_unmatched_frames) {
+    return robot::EstimateHealth::kTrackingLost;
+  }
+  return robot::EstimateHealth::kTracking;
+}
+
+TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource* source,
+                            backend::Estimator* estimator, robot::RobotCommander* commander,
+                            robot::RobotLink* link, const std::atomic<bool>* stop,
+                            const FrameObserver& observer, RunFolder* run) {
+  CHECK(source != nullptr && estimator != nullptr && commander != nullptr && link != nullptr &&
+        run != nullptr);
+  if (run->timing.stage_names.empty()) run->timing.stage_names = StageNames();
+  TeleopOutcome outcome;
+  robot::LatencyRecorder frame_to_queued;
+  double frame_ms_sum = 0.0;
+  int unmatched_in_a_row = 0;
+  core::Timestamp_ns last_t_ns = 0;
+  const Clock::time_point start = Clock::now();
+
+  const auto finish = [&] {
+    if (outcome.ended == LoopEnd::kEndOfData && options.end_drain_max_s > 0.0) {
+      outcome.end_drain_s = DrainRobot(link, options, stop);
+    }
+    outcome.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+    outcome.rejected_updates = estimator->rejected_updates();
+    outcome.frame_ms_mean = outcome.frames > 0 ? frame_ms_sum / outcome.frames : 0.0;
+    outcome.frame_to_queued = frame_to_queued.Summary();
+    // The robot stops whatever ended the loop.
+    outcome.robot_acked_shutdown = commander->Shutdown(last_t_ns);
+    Record(commander->last_decisions(), &outcome, run);
+    outcome.link = link->Stats();
+  };
+
+  try {
+    core::SensorSample sample;
+    bool observer_stop = false;
+    while (true) {
+      if (stop != nullptr && stop->load()) {
+        outcome.ended = LoopEnd::kStopRequested;
+        break;
+      }
+      if (!source->Next(&sample)) {
+        outcome.ended = (stop != nullptr && stop->load()) ? LoopEnd::kStopRequested
+                                                          : LoopEnd::kEndOfData;
+        break;
+      }
+      const core::Timestamp_ns arrival_ns = robot::SteadyNow_ns();
+      const Clock::time_point sample_start = Clock::now();
+      const std::optional<backend::FrameResult> frame = estimator->AddSample(sample);
+      if (!frame) continue;
+      const double total_ms =
+          std::chrono::duration<double, std::milli>(Clock::now() - sample_start).count();
+      unmatched_in_a_row = frame->features_measured > 0 ? 0 : unmatched_in_a_row + 1;
+      const robot::EstimateHealth health = HealthOf(*frame, unmatched_in_a_row, options);
+
+      robot::PoseInput pose;
+      pose.t_ns = frame->t_ns;
+      pose.p_WI_m = frame->p_WI_m;
+      pose.q_WI = frame->q_WI;
+      pose.health = health;
+      commander->OnPose(pose, arrival_ns);
+      const core::Timestamp_ns queued_ns = robot::SteadyNow_ns();
+      // The commands have left the estimator's hands: bookkeeping from here on.
+      const std::vector<robot::CommandDecision>& decisions = commander->last_decisions();
+      if (SentMoveOrHead(decisions)) frame_to_queued.Add(queued_ns - arrival_ns);
+      Record(decisions, &outcome, run);
+      last_t_ns = std::max(last_t_ns, frame->t_ns);
+
+      AppendFrame(outcome.frames, *frame, total_ms, run);
+      frame_ms_sum += total_ms;
+      outcome.frame_ms_max = std::max(outcome.frame_ms_max, total_ms);
+      if (!frame->health.ok()) ++outcome.unhealthy_frames;
+      if (health == robot::EstimateHealth::kTrackingLost) ++outcome.lost_frames;
+
+      if (observer) {
+        FrameView view;
+        view.frame_index = outcome.frames;
+        view.frame = &std::get<core::CameraFrame>(sample);
+        view.result = &*frame;
+        view.estimator = estimator;
+        view.health = health;
+        view.decisions = &decisions;
+        view.robot_state = link->LatestState();
+        view.arrival_ns = arrival_ns;
+        observer(view);
+        observer_stop = view.stop_requested;
+      }
+      ++outcome.frames;
+      if (options.progress_every_frames > 0 && outcome.frames % options.progress_every_frames == 0) {
+        LogProgress(options, outcome.frames, *frame, health, total_ms, *link);
+      }
+      if (observer_stop) {
+        outcome.ended = LoopEnd::kStopRequested;
+        break;
+      }
+    }
+  } catch (...) {
+    outcome.ended = LoopEnd::kStopRequested;  // no waiting for the robot: stop it now
+    finish();
+    throw;
+  }
+  finish();
+  return outcome;
+}
+
+}  // namespace mimic::tools::teleop

@@ -1,0 +1,92 @@
+#pragma once
+// The teleoperation loop (docs/teleop.md): pull samples from any core::SensorSource (a replayed
+// dataset, paced or not, or a live source), feed backend::Estimator, and for every camera frame
+// hand the pose to robot::RobotCommander (policy -> commands.csv record -> link), append the
+// frame to the run folder, let an optional observer (the operator's view) see it, and log a
+// progress line. It ends at the end of the source or when the stop flag is set (a signal), and
+// always shuts the commander down, which stops the robot.
+//
+// Real-time path: per camera frame, AddSample, then OnPose (the link only queues), then the
+// bookkeeping; the observer and the link's locked calls (LatestState) come after the commands
+// have been handed over, so they never add to the frame -> command latency.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "backend/estimator.h"
+#include "backend/frame_result.h"
+#include "core/samples.h"
+#include "core/sensor_stream.h"
+#include "robot/command_policy.h"
+#include "robot/latency_recorder.h"
+#include "robot/robot_commander.h"
+#include "robot/robot_link.h"
+#include "tools/common/run_folder.h"
+#include "tools/common/teleop_options.h"
+
+namespace mimic::tools::teleop {
+
+// What the loop shows an observer for each camera frame, after the commands left.
+struct FrameView {
+  int frame_index = 0;
+  const core::CameraFrame* frame = nullptr;  // the image the estimator processed
+  const backend::FrameResult* result = nullptr;
+  const backend::Estimator* estimator = nullptr;  // the map: MapPoints(), state()
+  robot::EstimateHealth health = robot::EstimateHealth::kTracking;
+  const std::vector<robot::CommandDecision>* decisions = nullptr;  // this frame's
+  std::optional<robot::RobotState> robot_state;  // the robot's last report (none: no robot yet)
+  core::Timestamp_ns arrival_ns = 0;  // steady clock: when the frame came out of the source
+  // Set by the observer to end the run after this frame as a stop request (the operator
+  // view's window closed with q or Esc): the robot is stopped at once, no end drain.
+  bool stop_requested = false;
+};
+using FrameObserver = std::function<void(FrameView&)>;
+
+// How the loop ended.
+enum class LoopEnd { kEndOfData, kStopRequested };
+const char* LoopEndName(LoopEnd end);  // "end_of_data", "stop_requested"
+
+struct TeleopOutcome {
+  LoopEnd ended = LoopEnd::kEndOfData;
+  int frames = 0;
+  int unhealthy_frames = 0;  // the filter's health check failed
+  int lost_frames = 0;       // tracking lost (not bootstrapped, or no match for too long)
+  int rejected_updates = 0;
+  double wall_s = 0.0;
+  double frame_ms_mean = 0.0;  // estimator time per camera frame
+  double frame_ms_max = 0.0;
+  // Camera frame out of the source -> its move/head commands handed to the link (OnPose
+  // returned), over the frames that sent one.
+  robot::LatencySummary frame_to_queued;
+  // Sent decisions by kind, and suppressed ones.
+  std::int64_t moves_sent = 0;
+  std::int64_t heads_sent = 0;
+  std::int64_t stops_sent = 0;  // the shutdown stop included
+  std::int64_t suppressed = 0;
+  bool robot_acked_shutdown = false;
+  double end_drain_s = 0.0;  // time spent waiting for the robot's last move
+  robot::LinkStats link;  // at the end (frame -> written-to-socket latency: link.origin_latency)
+};
+
+// Runs `source` through `estimator` until its end or `*stop` (may be null) becomes true; fills
+// `run` (trajectory, covariances, timing, tracks, commands; not the map or the summary), then
+// shuts `commander` down. `link` is the commander's (for its state and statistics). Exceptions
+// from the source (a sample that cannot be produced) propagate, after the shutdown.
+TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource* source,
+                            backend::Estimator* estimator, robot::RobotCommander* commander,
+                            robot::RobotLink* link, const std::atomic<bool>* stop,
+                            const FrameObserver& observer, RunFolder* run);
+
+// The estimator's verdict on a frame as the policy sees it. `unmatched_frames_in_a_row`
+// includes this frame.
+robot::EstimateHealth HealthOf(const backend::FrameResult& result, int unmatched_frames_in_a_row,
+                               const TeleopLoopOptions& options);
+
+// The stages of timing.csv, in the order of backend::StageTimes.
+const std::vector<std::string>& StageNames();
+
+}  // namespace mimic::tools::teleop
