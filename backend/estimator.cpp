@@ -51,6 +51,7 @@ struct Estimator::MapEntry {
   std::optional<frontend::DepthParticles> particles;
   frontend::FeatureMatchStats stats;
   int first_frame = 0;
+  Eigen::Vector2d first_uv_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   int promoted_frame = 0;
   Eigen::Vector3d p_W_at_promotion_m = Eigen::Vector3d::Zero();
 };
@@ -524,6 +525,7 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   entry->ray = std::move(ray);
   entry->particles.emplace(frontend_.depth_init);
   entry->first_frame = frame_index_;
+  entry->first_uv_px = detection.corner.uv_px;
   patches_.Add(entry->id, detection.corner.patch);
   map_.push_back(std::move(entry));
 }
@@ -557,6 +559,7 @@ std::vector<MapPointReport> Estimator::MapPoints() const {
     r.P_p_W_m2 = state_->Covariance(*entry->point);
     r.known = entry->known;
     r.first_frame = entry->first_frame;
+    r.first_uv_px = entry->first_uv_px;
     r.promoted_frame = entry->promoted_frame;
     r.p_W_at_promotion_m = entry->p_W_at_promotion_m;
     r.tag = entry->tag;

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +51,9 @@ struct MapPointReport {
   Eigen::Matrix3d P_p_W_m2 = Eigen::Matrix3d::Zero();
   bool known = false;
   int first_frame = 0;
+  // Where the feature was detected in first_frame's image (the corner's pixel); NaN for a
+  // known feature (placed, not detected).
+  Eigen::Vector2d first_uv_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   int promoted_frame = 0;
   Eigen::Vector3d p_W_at_promotion_m = Eigen::Vector3d::Zero();
   std::string tag;  // the known feature's name; empty otherwise

@@ -29,3 +29,7 @@ set(MIMIC_TOOL_LIBRARIES ${MIMIC_TOOL_LIBRARIES} PARENT_SCOPE)
 if(TARGET mimic_tool_robot_path)
   target_link_libraries(mimic_tool_robot_path PUBLIC mimic_tool_eval mimic_tool_robot_sim)
 endif()
+# mimic_eval --scenario casts the map's pixel rays in the simulator's scene.
+if(TARGET mimic_tool_eval)
+  target_link_libraries(mimic_tool_eval PUBLIC mimic_tool_simulate)
+endif()

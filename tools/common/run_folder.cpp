@@ -30,8 +30,11 @@ const char* const kMapHeader =
     "#feature_id,x_W [m],y_W [m],z_W [m],"
     "P_xx [m^2],P_xy [m^2],P_xz [m^2],P_yx [m^2],P_yy [m^2],P_yz [m^2],"
     "P_zx [m^2],P_zy [m^2],P_zz [m^2],known,first_frame,promoted_frame,"
-    "x0_W [m],y0_W [m],z0_W [m],tag";
-constexpr int kMapColumns = 20;
+    "x0_W [m],y0_W [m],z0_W [m],tag,u0 [px],v0 [px]";
+constexpr int kMapColumns = 22;
+// map.csv files written before the detection pixel (u0, v0) was recorded end at the tag.
+constexpr int kMapColumnsWithoutPixel = 20;
+constexpr int kMapPixelColumn = 20;
 const char* const kPoseCovarianceHeader =
     "#timestamp [ns],"
     "Pp_xx [m^2],Pp_xy [m^2],Pp_xz [m^2],Pp_yx [m^2],Pp_yy [m^2],Pp_yz [m^2],"
@@ -200,7 +203,7 @@ std::vector<MapFeature> ReadMapCsv(const std::string& path) {
   core::TableReader reader(path, ',');
   std::vector<MapFeature> map;
   while (reader.Next()) {
-    RequireColumns(reader, kMapColumns);
+    if (reader.size() != kMapColumnsWithoutPixel) RequireColumns(reader, kMapColumns);
     MapFeature feature;
     feature.id = reader.Int64(0);
     for (const MapFeature& other : map) {
@@ -217,6 +220,10 @@ std::vector<MapFeature> ReadMapCsv(const std::string& path) {
     }
     feature.p_W_at_promotion_m = Eigen::Vector3d(reader.Double(16), reader.Double(17), reader.Double(18));
     feature.tag = reader.String(19);
+    if (reader.size() == kMapColumns) {
+      feature.first_uv_px = Eigen::Vector2d(ReadDoubleOrNan(reader, kMapPixelColumn),
+                                            ReadDoubleOrNan(reader, kMapPixelColumn + 1));
+    }
     map.push_back(feature);
   }
   return map;
@@ -234,7 +241,12 @@ void WriteMapCsv(const std::string& path, const std::vector<MapFeature>& map) {
     out << ',' << (feature.known ? 1 : 0) << ',' << feature.first_frame << ','
         << feature.promoted_frame;
     WriteVector(out, feature.p_W_at_promotion_m);
-    out << ',' << feature.tag << '\n';
+    out << ',' << feature.tag;
+    for (int i = 0; i < 2; ++i) {
+      const double uv_px = feature.first_uv_px[i];
+      out << ',' << (std::isnan(uv_px) ? "nan" : core::FormatExact(uv_px));
+    }
+    out << '\n';
   }
   writer.Commit();
 }

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -55,6 +56,9 @@ struct MapFeature {
   std::int64_t promoted_frame = 0;  // frame it became a 3D point feature of the state
   Eigen::Vector3d p_W_at_promotion_m = Eigen::Vector3d::Zero();  // its mean at promotion
   std::string tag;                  // optional label ("" = none), e.g. a known object's name
+  // The pixel where it was detected in first_frame's image; NaN for known features and for
+  // map.csv files written before the column existed.
+  Eigen::Vector2d first_uv_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 // One row of pose_covariance.csv: the filter's marginal covariance of the pose at t_ns.

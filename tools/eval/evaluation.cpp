@@ -1,11 +1,15 @@
 #include "tools/eval/evaluation.h"
 
 #include <cmath>
+#include <memory>
 
+#include "core/camera.h"
 #include "core/dataset.h"
 #include "core/dataset_layout.h"
 #include "core/error.h"
 #include "core/number_format.h"
+#include "tools/simulate/scenario.h"
+#include "tools/simulate/scene.h"
 
 namespace mimic::tools::eval {
 
@@ -133,6 +137,33 @@ EvalReport EvaluateFiles(const EvalOptions& options) {
   return report;
 }
 
+// The map against the scene of --scenario (throws core::Error naming the flag and the file
+// when the scenario does not load, or when there is no ground truth to cast rays from).
+MapAccuracy EvaluateMap(const EvalOptions& options, const core::Dataset& dataset,
+                        const core::Trajectory& ground_truth, const RunFolder& run,
+                        const core::Similarity3& S_RE, const std::string& map_source,
+                        const std::string& ground_truth_source) {
+  const std::string flag = "flag --scenario " + options.scenario_file + ": ";
+  simulate::Scenario scenario;
+  try {
+    scenario = simulate::LoadScenario(options.scenario_file);
+  } catch (const core::Error& e) {
+    throw core::Error(flag + e.what());
+  }
+  if (ground_truth.empty()) {
+    throw core::Error(flag + "the map's true points need the ground truth, but " +
+                      ground_truth_source + " is missing");
+  }
+  // The seed only paints the textures; the geometry, all that ray casting needs, is the
+  // scenario's.
+  const simulate::Scene scene(scenario.scene, scenario.seed);
+  const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(dataset.camera);
+  MapAccuracy accuracy = ComputeMapAccuracy(scene, *camera, ground_truth, run.trajectory, run.map,
+                                            S_RE, map_source);
+  accuracy.scenario_file = options.scenario_file;
+  return accuracy;
+}
+
 EvalReport EvaluateRun(const EvalOptions& options) {
   EvalReport report;
   report.mode = kRunMode;
@@ -176,6 +207,15 @@ EvalReport EvaluateRun(const EvalOptions& options) {
     report.known_objects = ComputeKnownObjects(dataset.markers.objects, run.map, report.S_RE, options.objects);
   } else {
     report.notes.push_back("no known objects (" + dataset_layout.MarkerMapYaml() + "): no mapping check");
+  }
+  if (!options.scenario_file.empty()) {
+    report.map_accuracy = EvaluateMap(options, dataset, ground_truth, run, report.S_RE,
+                                      run_layout.Map(), dataset_layout.GroundTruthCsv());
+    if (report.map_accuracy->no_pixel > 0) {
+      report.notes.push_back(std::to_string(report.map_accuracy->no_pixel) + " features of " +
+                             run_layout.Map() + " have no u0, v0 (written before they were "
+                             "recorded): left out of the map accuracy");
+    }
   }
   if (run.pose_covariance && !ground_truth.empty()) {
     ConsistencyOptions consistency = options.consistency;
@@ -221,6 +261,10 @@ EvalReport Evaluate(const EvalOptions& options) {
   if (options.run_mode()) {
     if (options.dataset_dir.empty()) throw core::Error("flag --dataset is required with --run");
     return EvaluateRun(options);
+  }
+  if (!options.scenario_file.empty()) {
+    throw core::Error("flag --scenario " + options.scenario_file +
+                      ": the map accuracy needs a run folder (--run and --dataset)");
   }
   if (options.estimate_file.empty()) throw core::Error("flag --estimate is required with --reference");
   if (options.reference_file.empty()) throw core::Error("flag --reference is required with --estimate");

@@ -18,6 +18,7 @@
 #include "tools/eval/absolute_error.h"
 #include "tools/eval/consistency.h"
 #include "tools/eval/known_objects.h"
+#include "tools/eval/map_accuracy.h"
 #include "tools/eval/marker_table.h"
 #include "tools/eval/relative_error.h"
 #include "tools/eval/timing_table.h"
@@ -36,6 +37,9 @@ struct EvalOptions {
   std::string run_dir;
   std::string dataset_dir;
   GroundTruthFrame ground_truth_frame = GroundTruthFrame::kInterface;
+  // --scenario: the scenario the dataset was simulated from; when set (run mode, with ground
+  // truth), the map's accuracy against the scene (MapAccuracy). Empty: no map section.
+  std::string scenario_file;
   // File mode: --estimate and --reference.
   std::string estimate_file;
   std::string reference_file;
@@ -87,6 +91,7 @@ struct EvalReport {
   std::optional<MarkerTable> markers;
   core::MarkerMap marker_map;
   std::optional<std::vector<KnownObjectRow>> known_objects;
+  std::optional<MapAccuracy> map_accuracy;  // with --scenario
   std::optional<ConsistencyResult> consistency;
   std::optional<TimingTable> timing;
   RunTiming timing_frames;              // timing.csv as read, for the plot

@@ -3,6 +3,7 @@
 // report folder (report.json, report.md, PNG plots). docs/eval.md has the details.
 //
 //   mimic_eval --run RUN --dataset DIR --out REPORT_DIR [--align none|se3|sim3|posyaw]
+//              [--scenario configs/scenarios/NAME.yaml]
 //   mimic_eval --estimate FILE --reference FILE --out REPORT_DIR [--align ...]
 //
 // Exit status: 0 when the report was written; 2 on bad input (a flag missing or wrong, a file
@@ -51,6 +52,9 @@ DEFINE_double(nees_confidence, 0.95, "Probability inside the per-frame NEES chi-
 DEFINE_double(object_match_distance_m, 1.0,
               "Largest distance of the map feature taken for a known object (when not tagged).");
 DEFINE_int32(timing_bin_features, 5, "Map sizes per row of the timing table.");
+DEFINE_string(scenario, "",
+              "Scenario the dataset was simulated from (configs/scenarios/*.yaml): adds the map's "
+              "accuracy against the scene (run mode; needs map.csv's u0, v0 and ground truth).");
 
 namespace {
 
@@ -86,6 +90,7 @@ eval::EvalOptions OptionsFromFlags() {
   eval::EvalOptions options;
   options.run_dir = FLAGS_run;
   options.dataset_dir = FLAGS_dataset;
+  options.scenario_file = FLAGS_scenario;
   options.estimate_file = FLAGS_estimate;
   options.reference_file = FLAGS_reference;
   options.estimate_format = ParseFlag("estimate_format", FLAGS_estimate_format, eval::ParseTrajectoryFormat);
@@ -128,6 +133,7 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage(
       "compares a run or a trajectory with ground truth and writes a report\n"
       "  mimic_eval --run RUN --dataset DIR --out REPORT_DIR [--align none|se3|sim3|posyaw]\n"
+      "             [--scenario SCENARIO.yaml]\n"
       "  mimic_eval --estimate FILE --reference FILE --out REPORT_DIR [--align ...]");
   const std::string flag_error = eval::CheckCommandLine(argc, argv);
   if (!flag_error.empty()) {
@@ -153,6 +159,12 @@ int main(int argc, char** argv) {
     if (report.markers) {
       LOG(INFO) << "marker horizontal error: rmse " << report.markers->horizontal_error.rmse
                 << " m over " << report.markers->horizontal_error.count << " markers";
+    }
+    if (report.map_accuracy) {
+      const auto& map = *report.map_accuracy;
+      LOG(INFO) << "map point error: rmse " << map.error_m.rmse << " m, median " << map.error_m.median
+                << " m, max " << map.error_m.max << " m over " << map.error_m.count << " features ("
+                << map.no_hit << " without a hit, " << map.known_excluded << " known left out)";
     }
     for (const std::string& note : report.notes) LOG(INFO) << "note: " << note;
     LOG(INFO) << "report written to " << FLAGS_out;

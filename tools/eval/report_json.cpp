@@ -43,6 +43,7 @@ void WriteInputsAndOptions(JsonWriter& json, const EvalReport& report) {
     json.Field("dataset", o.dataset_dir);
     json.Field("ground_truth_frame",
                o.ground_truth_frame == GroundTruthFrame::kBody ? "body" : "interface");
+    if (!o.scenario_file.empty()) json.Field("scenario", o.scenario_file);
   } else {
     json.Field("estimate", o.estimate_file);
     json.Field("reference", o.reference_file);
@@ -169,6 +170,33 @@ void WriteKnownObjects(JsonWriter& json, const std::vector<KnownObjectRow>& rows
   json.EndArray();
 }
 
+void WriteMapAccuracy(JsonWriter& json, const MapAccuracy& map) {
+  json.Key("map_accuracy");
+  json.BeginObject();
+  json.Field("scenario", map.scenario_file);
+  json.Field("features", map.features);
+  json.Field("known_excluded", map.known_excluded);
+  json.Field("no_pixel", map.no_pixel);
+  json.Field("no_ground_truth", map.no_ground_truth);
+  json.Field("no_hit", map.no_hit);
+  WriteStatistics(json, "error_m", map.error_m);
+  json.Key("per_feature");
+  json.BeginArray();
+  for (const MapPointError& point : map.points) {
+    json.BeginObject();
+    json.Field("feature_id", point.feature_id);
+    json.Field("first_frame", point.first_frame);
+    WriteVector(json, "first_uv_px", point.first_uv_px);
+    json.Field("surface", point.surface);
+    WriteVector(json, "true_W_m", point.p_true_W_m);
+    WriteVector(json, "estimated_W_m", point.p_estimated_W_m);
+    json.Field("error_m", point.error_m);
+    json.EndObject();
+  }
+  json.EndArray();
+  json.EndObject();
+}
+
 void WriteConsistency(JsonWriter& json, const ConsistencyResult& c) {
   json.Key("consistency");
   json.BeginObject();
@@ -249,6 +277,7 @@ void WriteReportJson(const EvalReport& report, const std::string& path) {
   if (report.trajectory) WriteTrajectory(json, *report.trajectory);
   if (report.markers) WriteMarkers(json, *report.markers);
   if (report.known_objects) WriteKnownObjects(json, *report.known_objects);
+  if (report.map_accuracy) WriteMapAccuracy(json, *report.map_accuracy);
   if (report.consistency) WriteConsistency(json, *report.consistency);
   if (report.timing) WriteTiming(json, *report.timing);
   json.Key("notes");

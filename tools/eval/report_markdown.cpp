@@ -14,6 +14,7 @@ namespace {
 constexpr int kStatisticsDigits = 8;
 // Positions in metres to the millimetre (the paper's tables give centimetres).
 constexpr int kPositionDecimals = 3;
+constexpr int kPixelDecimals = 1;
 constexpr int kTimingDecimals = 1;       // ms and Hz in the table, as the paper's Table III
 constexpr int kTimingSummaryDecimals = 2;
 constexpr int kFitInterceptDecimals = 3;
@@ -127,6 +128,30 @@ void WriteKnownObjects(std::ostream& out, const std::vector<KnownObjectRow>& row
   out << "\n";
 }
 
+void WriteMapAccuracy(std::ostream& out, const MapAccuracy& map) {
+  const ErrorStatistics& e = map.error_m;
+  out << "## Map accuracy\n\n"
+      << "Each feature's true point: the ray through the pixel it was detected at, from the "
+         "true pose at that frame, cast in the scene of `"
+      << map.scenario_file << "`. " << map.features << " features in the map: " << e.count
+      << " measured, " << map.known_excluded << " known (left out), " << map.no_hit
+      << " whose ray meets nothing, " << map.no_pixel << " without a detection pixel, "
+      << map.no_ground_truth << " outside the ground truth.\n\n"
+      << "| | rmse | mean | median | std | min | max |\n|---|---|---|---|---|---|---|\n"
+      << "| point error [m] | " << StatisticsCells(e) << " |\n\n";
+  if (map.points.empty()) return;
+  out << "| Feature | First frame | Pixel (u0, v0) | Surface | True position [m] | Estimated "
+         "position [m] | Error [m] |\n|---|---|---|---|---|---|---|\n";
+  for (const MapPointError& point : map.points) {
+    out << "| " << point.feature_id << " | " << point.first_frame << " | ("
+        << Fixed(point.first_uv_px.x(), kPixelDecimals) << ", "
+        << Fixed(point.first_uv_px.y(), kPixelDecimals) << ") | " << point.surface << " | "
+        << Triple(point.p_true_W_m) << " | " << Triple(point.p_estimated_W_m) << " | "
+        << Fixed(point.error_m, kPositionDecimals) << " |\n";
+  }
+  out << "\n";
+}
+
 void WriteConsistency(std::ostream& out, const ConsistencyResult& c) {
   const double percent = kPercent * c.bounds.confidence;
   out << "## Consistency (NEES)\n\n"
@@ -194,6 +219,7 @@ void WriteReportMarkdown(const EvalReport& report, const std::string& path,
   }
   if (report.markers) WriteMarkers(out, *report.markers);
   if (report.known_objects) WriteKnownObjects(out, *report.known_objects);
+  if (report.map_accuracy) WriteMapAccuracy(out, *report.map_accuracy);
   if (report.trajectory) WriteTrajectory(out, report);
   if (report.consistency) WriteConsistency(out, *report.consistency);
   if (report.timing) WriteTiming(out, *report.timing);

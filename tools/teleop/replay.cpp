@@ -72,6 +72,7 @@ std::vector<MapFeature> MapOf(const backend::Estimator& estimator) {
     f.promoted_frame = p.promoted_frame;
     f.p_W_at_promotion_m = p.p_W_at_promotion_m;
     f.tag = p.tag;
+    f.first_uv_px = p.first_uv_px;
     map.push_back(f);
   }
   return map;

@@ -1,0 +1,70 @@
+#pragma once
+// Map accuracy of a simulated run (mimic_eval --scenario): the true position of each mapped
+// feature, from the scenario's scene. A feature's true point is where the ray through the
+// pixel it was detected at (map.csv's u0, v0), from the true pose of I at that frame (the
+// dataset's ground truth, interpolated), first meets the scene:
+//   p_true^W = p_WI + t · R_WI · camera.Unproject(uv0),  t from Scene::CastRay.
+// Its error is |S_RE(p_est^W) − p_true^W| with the run's final estimate p_est^W. Known features
+// define W and are left out.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/alignment.h"
+#include "core/camera.h"
+#include "core/time.h"
+#include "core/trajectory.h"
+#include "tools/common/run_folder.h"
+#include "tools/eval/statistics.h"
+#include "tools/simulate/scene.h"
+
+namespace mimic::tools::eval {
+
+// One non-known feature whose pixel ray met the scene.
+struct MapPointError {
+  std::int64_t feature_id = 0;
+  std::int64_t first_frame = 0;
+  core::Timestamp_ns first_t_ns = 0;  // the frame's stamp (trajectory.tum)
+  Eigen::Vector2d first_uv_px = Eigen::Vector2d::Zero();
+  std::string surface;  // the scene surface the ray met
+  Eigen::Vector3d p_true_W_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_estimated_W_m = Eigen::Vector3d::Zero();  // final estimate, aligned
+  double error_m = 0.0;
+};
+
+struct MapAccuracy {
+  std::string scenario_file;
+  std::vector<MapPointError> points;  // in map.csv order
+  ErrorStatistics error_m;            // of points[i].error_m
+  std::size_t features = 0;           // map.csv rows
+  std::size_t known_excluded = 0;     // known features, not estimates
+  std::size_t no_pixel = 0;           // no u0, v0 (a map.csv written before they existed)
+  std::size_t no_ground_truth = 0;    // the frame is outside the ground truth's time span
+  std::size_t no_hit = 0;             // the pixel's ray meets no surface
+};
+
+// The pose at t_ns, interpolated between the two samples around it (linear in position,
+// slerp in orientation); nullopt outside [front, back] or for an empty trajectory.
+// `poses` must be sorted by time.
+std::optional<core::StampedPose> InterpolatePose(const core::Trajectory& poses, core::Timestamp_ns t_ns);
+
+// The first hit of the ray through `uv_px` from the interface pose T_WI (p_RB = p_WI,
+// q_RB = q_WI): direction R_WI · camera.Unproject(uv_px) from p_WI. nullopt when it meets
+// nothing.
+std::optional<simulate::RayHit> CastPixelRay(const simulate::Scene& scene, const core::CameraModel& camera,
+                                             const core::StampedPose& T_WI, const Eigen::Vector2d& uv_px);
+
+// `ground_truth`: the true pose of I in W (sorted by time); `run_trajectory`: the run's
+// trajectory.tum, which gives each frame's stamp by index; `map`: map.csv; `S_RE`: the
+// alignment of the estimate onto W (identity for "none"). Throws core::Error naming
+// `map_source` when a feature's first_frame is not a frame of the trajectory.
+MapAccuracy ComputeMapAccuracy(const simulate::Scene& scene, const core::CameraModel& camera,
+                               const core::Trajectory& ground_truth,
+                               const core::Trajectory& run_trajectory, const std::vector<MapFeature>& map,
+                               const core::Similarity3& S_RE, const std::string& map_source);
+
+}  // namespace mimic::tools::eval
