@@ -1,0 +1,61 @@
+#pragma once
+// mimic_teleop's command line (docs/teleop.md, "Flags"): what to run on (a dataset, or the live
+// sources), the robot, pacing, the operator's view. Checked here for what the flags alone can
+// tell; the run checks the rest against the config (tools/teleop/replay.h).
+
+#include <functional>
+#include <string>
+
+#include "tools/common/live_source.h"
+#include "tools/common/teleop_options.h"
+
+namespace mimic::tools::teleop {
+
+struct TeleopOptions {
+  std::string dataset_dir;
+  std::string config_file;
+  std::string out_dir;
+  bool use_inertial = true;  // false: orientation sensor and accelerometer off (vision only)
+  bool use_vision = true;    // false: inertial only
+  // Paced replay: each sample released at its dataset time relative to the first, as if live.
+  bool realtime = false;
+  // "tcp://HOST:PORT" of the robot (robot protocol, docs/robot-protocol.md); empty: no robot
+  // (the policy still decides and commands.csv records it, through a recording link).
+  std::string robot_address;
+  TeleopLoopOptions loop;
+
+  // Live sources (docs/live-sources.md), instead of --dataset. The pose is estimated per camera
+  // frame, so --imu needs --camera; --camera needs --imu unless the inertial sensors are off.
+  std::string camera;       // --camera INDEX|DEVICE|VIDEO (cv::VideoCapture)
+  std::string imu;          // --imu udp://HOST:PORT|/dev/tty... (the inertial line format)
+  // --camera_yaml FILE: the live camera's calibration (a EuRoC cam0/sensor.yaml). Rule: this
+  // file when given, else the config's `camera:` section, else an error naming --camera.
+  std::string camera_yaml;
+  LiveTimestamps live_timestamps = LiveTimestamps::kArrival;  // --live_timestamps
+  double camera_latency_s = 0.0;  // --camera_latency_s: exposure to arrival [s] (arrival stamps)
+  double imu_latency_s = 0.0;     // --imu_latency_s: reading to arrival [s] (arrival stamps)
+  // Called once the live sources are open (a UDP port bound; port 0 in --imu picks one), before
+  // the first sample is read: a sender may start now. Its argument is the bound UDP port (0 for
+  // a serial device). Tests use it; mimic_teleop logs the port instead.
+  std::function<void(int udp_port)> on_live_ready;
+
+  // The operator's view (docs/teleop.md, "Operator view"): --view, a window; --headless
+  // --view_out DIR, a video (DIR/operator.avi) and PNG snapshots (DIR/frame_NNNNNN.png). They
+  // override the config's view.sink, video_file and snapshot_dir; the rest of `view:` applies.
+  bool view = false;
+  bool headless = false;
+  std::string view_out;
+
+  bool live() const { return !camera.empty() || !imu.empty(); }
+};
+
+// What the tool parsed from its command line; `error` names the bad flag (empty when fine).
+struct CommandLine {
+  TeleopOptions options;
+  bool help = false;
+  std::string error;
+};
+CommandLine ParseCommandLine(int argc, char** argv);
+const char* Usage();
+
+}  // namespace mimic::tools::teleop
