@@ -158,9 +158,9 @@ void Estimator::AddOrientation(const core::OrientationSample& sample) {
     if (PredictTo(sample.t_ns)) Align(sample);
     return;
   }
-  if (!PredictTo(sample.t_ns)) return;
   StartAlignmentEstimate();
-  if (!filter_.sensors.use_orientation) return;
+  if (!filter_.sensors.use_orientation) return;  // no update, so no prediction to this time
+  if (!PredictTo(sample.t_ns)) return;
   MeasurementStack stack;
   AppendOrientationMeasurement(*state_, OrientationFromSensor(q_WO_, sample.q_OS, q_IS_),
                                filter_.measurement.sigma_orientation, &stack, alignment_.get());

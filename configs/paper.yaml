@@ -54,7 +54,7 @@ filter:
                                     # accelerometer measures a (at 200 Hz it observes a, so the
                                     # model need not smooth it). With the paper's 6.0 the filter
                                     # cannot follow the paper's own rapid shake (jerk ~2500 m/s^3):
-                                    # paper_rapid ATE 1.95 m instead of 0.04 m (docs/filter.md)
+                                    # paper_rapid ATE rmse 2.3 m instead of 0.014 m (docs/filter.md)
     sigma_angular_accel_radps2: 9.0 # Q_alpha = 9.0^2 I (angular acceleration)
     sigma_bias_rate_mps3: 1.0e-5    # Q_b' = (1.0e-5)^2 I (variation of the accelerometer bias)
     nominal_period_s: 0.033333333333333333  # the step these Q belong to (1/30 s, the paper's

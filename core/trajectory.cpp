@@ -1,6 +1,7 @@
 #include "core/trajectory.h"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -184,6 +185,22 @@ Trajectory PosesOf(const std::vector<EurocGroundTruthSample>& samples) {
   trajectory.reserve(samples.size());
   for (const EurocGroundTruthSample& sample : samples) trajectory.push_back(sample.pose);
   return trajectory;
+}
+
+std::optional<StampedPose> InterpolatePose(const Trajectory& poses, Timestamp_ns t_ns) {
+  if (poses.empty() || t_ns < poses.front().t_ns || t_ns > poses.back().t_ns) return std::nullopt;
+  const auto after = std::lower_bound(
+      poses.begin(), poses.end(), t_ns,
+      [](const StampedPose& pose, Timestamp_ns t) { return pose.t_ns < t; });
+  if (after->t_ns == t_ns) return *after;
+  const StampedPose& b = *after;
+  const StampedPose& a = *(after - 1);
+  const double s = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+  StampedPose pose;
+  pose.t_ns = t_ns;
+  pose.p_RB = a.p_RB + s * (b.p_RB - a.p_RB);
+  pose.q_RB = a.q_RB.normalized().slerp(s, b.q_RB.normalized()).normalized();
+  return pose;
 }
 
 void WriteTumTrajectory(const std::string& path, const Trajectory& trajectory) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ Trajectory ReadKittiTrajectory(const std::string& path, Timestamp_ns period_ns =
 std::vector<EurocGroundTruthSample> ReadEurocGroundTruth(const std::string& path);
 // The poses of EuRoC ground truth alone.
 Trajectory PosesOf(const std::vector<EurocGroundTruthSample>& samples);
+
+// The pose at t_ns, interpolated between the two samples around it (linear in position,
+// slerp in orientation); nullopt outside [front, back] or for an empty trajectory.
+// `poses` must be sorted by time.
+std::optional<StampedPose> InterpolatePose(const Trajectory& poses, Timestamp_ns t_ns);
 
 // Writes TUM with full precision, through a temporary file renamed into place, so a failed
 // write never leaves a half-written trajectory. Throws core::Error naming the file.

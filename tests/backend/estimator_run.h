@@ -3,7 +3,6 @@
 // dataset's ground truth: the loop the estimator's accuracy tests share.
 
 #include <algorithm>
-#include <iterator>
 #include <limits>
 
 #include <Eigen/Cholesky>
@@ -63,24 +62,15 @@ struct EstimatorRun {
   }
 };
 
-// The ground-truth pose at t_ns, interpolated between its neighbours (linear in p, slerp in
-// q): ground truth is at 200 Hz and frames at 30 Hz, and at the shake's 9 rad/s the nearest
-// sample, up to 2.5 ms away, is already 1.3 degrees off.
+// The ground-truth pose at t_ns, interpolated between its neighbours (core::InterpolatePose):
+// ground truth is at 200 Hz and frames at 30 Hz, and at the shake's 9 rad/s the nearest
+// sample, up to 2.5 ms away, is already 1.3 degrees off. Outside its span, the nearest end.
+inline core::StampedPose GroundTruthAt(const core::Trajectory& truth, core::Timestamp_ns t_ns) {
+  if (const auto pose = core::InterpolatePose(truth, t_ns)) return *pose;
+  return t_ns < truth.front().t_ns ? truth.front() : truth.back();
+}
 inline core::StampedPose GroundTruthAt(const core::Dataset& dataset, core::Timestamp_ns t_ns) {
-  const auto& gt = dataset.ground_truth;
-  const auto it = std::lower_bound(
-      gt.begin(), gt.end(), t_ns,
-      [](const core::EurocGroundTruthSample& s, core::Timestamp_ns t) { return s.pose.t_ns < t; });
-  if (it == gt.end()) return gt.back().pose;
-  if (it == gt.begin() || it->pose.t_ns == t_ns) return it->pose;
-  const core::StampedPose& a = std::prev(it)->pose;
-  const core::StampedPose& b = it->pose;
-  const double s = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
-  core::StampedPose pose;
-  pose.t_ns = t_ns;
-  pose.p_RB = (1.0 - s) * a.p_RB + s * b.p_RB;
-  pose.q_RB = a.q_RB.slerp(s, b.q_RB);
-  return pose;
+  return GroundTruthAt(core::PosesOf(dataset.ground_truth), t_ns);
 }
 
 // The dataset needs ground truth and, when the filter uses them, orient0 and imu0.
@@ -89,12 +79,13 @@ inline EstimatorRun RunEstimator(const core::Dataset& dataset, const backend::Fi
   const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(dataset.camera);
   backend::Estimator estimator(filter, frontend, *camera, filter.q_IS);
   core::SensorStream stream = core::SensorStream::FromDataset(dataset);
+  const core::Trajectory ground_truth = core::PosesOf(dataset.ground_truth);
   EstimatorRun run;
   core::SensorSample sample;
   while (stream.Next(&sample)) {
     const auto result = estimator.AddSample(sample);
     if (!result) continue;
-    const core::StampedPose truth = GroundTruthAt(dataset, result->t_ns);
+    const core::StampedPose truth = GroundTruthAt(ground_truth, result->t_ns);
     FrameError f;
     f.t_ns = result->t_ns;
     f.position_error_m = (result->p_WI_m - truth.p_RB).norm();

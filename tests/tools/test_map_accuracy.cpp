@@ -96,13 +96,13 @@ TEST_F(MapAccuracySynthetic, InterpolatesThePoseBetweenSamples) {
   const core::Trajectory poses = {PoseFacingScreen(kFrame0_ns, Eigen::Vector3d(0.0, 0.0, 0.0), 0.0),
                                   PoseFacingScreen(kFrame0_ns + kGroundTruthStep_ns,
                                                    Eigen::Vector3d(0.01, 0.0, -0.02), 0.2)};
-  const auto mid = InterpolatePose(poses, kFrame0_ns + kGroundTruthStep_ns / 4);
+  const auto mid = core::InterpolatePose(poses, kFrame0_ns + kGroundTruthStep_ns / 4);
   ASSERT_TRUE(mid.has_value());
   EXPECT_LT((mid->p_RB - Eigen::Vector3d(0.0025, 0.0, -0.005)).norm(), 1e-12);
   EXPECT_NEAR(mid->q_RB.angularDistance(Eigen::Quaterniond::Identity()), 0.05, 1e-12);
-  EXPECT_FALSE(InterpolatePose(poses, kFrame0_ns - 1).has_value());
-  EXPECT_FALSE(InterpolatePose(poses, kFrame0_ns + kGroundTruthStep_ns + 1).has_value());
-  EXPECT_FALSE(InterpolatePose({}, kFrame0_ns).has_value());
+  EXPECT_FALSE(core::InterpolatePose(poses, kFrame0_ns - 1).has_value());
+  EXPECT_FALSE(core::InterpolatePose(poses, kFrame0_ns + kGroundTruthStep_ns + 1).has_value());
+  EXPECT_FALSE(core::InterpolatePose({}, kFrame0_ns).has_value());
 }
 
 TEST_F(MapAccuracySynthetic, ErrorIsTheDistanceToTheTruePointAndOthersAreCountedApart) {

@@ -7,23 +7,6 @@
 
 namespace mimic::tools::eval {
 
-std::optional<core::StampedPose> InterpolatePose(const core::Trajectory& poses, core::Timestamp_ns t_ns) {
-  if (poses.empty() || t_ns < poses.front().t_ns || t_ns > poses.back().t_ns) return std::nullopt;
-  const auto after = std::lower_bound(poses.begin(), poses.end(), t_ns,
-                                      [](const core::StampedPose& pose, core::Timestamp_ns t) {
-                                        return pose.t_ns < t;
-                                      });
-  if (after->t_ns == t_ns) return *after;
-  const core::StampedPose& b = *after;
-  const core::StampedPose& a = *(after - 1);
-  const double s = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
-  core::StampedPose pose;
-  pose.t_ns = t_ns;
-  pose.p_RB = a.p_RB + s * (b.p_RB - a.p_RB);
-  pose.q_RB = a.q_RB.normalized().slerp(s, b.q_RB.normalized()).normalized();
-  return pose;
-}
-
 std::optional<simulate::RayHit> CastPixelRay(const simulate::Scene& scene, const core::CameraModel& camera,
                                              const core::StampedPose& T_WI, const Eigen::Vector2d& uv_px) {
   const Eigen::Vector3d ray_I = camera.Unproject(uv_px);
@@ -52,7 +35,7 @@ MapAccuracy ComputeMapAccuracy(const simulate::Scene& scene, const core::CameraM
                         std::to_string(run_trajectory.size()) + " frames in trajectory.tum)");
     }
     const core::Timestamp_ns t_ns = run_trajectory[static_cast<std::size_t>(feature.first_frame)].t_ns;
-    const std::optional<core::StampedPose> T_WI = InterpolatePose(ground_truth, t_ns);
+    const std::optional<core::StampedPose> T_WI = core::InterpolatePose(ground_truth, t_ns);
     if (!T_WI) {
       ++result.no_ground_truth;
       continue;

@@ -47,11 +47,6 @@ struct MapAccuracy {
   std::size_t no_hit = 0;             // the pixel's ray meets no surface
 };
 
-// The pose at t_ns, interpolated between the two samples around it (linear in position,
-// slerp in orientation); nullopt outside [front, back] or for an empty trajectory.
-// `poses` must be sorted by time.
-std::optional<core::StampedPose> InterpolatePose(const core::Trajectory& poses, core::Timestamp_ns t_ns);
-
 // The first hit of the ray through `uv_px` from the interface pose T_WI (p_RB = p_WI,
 // q_RB = q_WI): direction R_WI · camera.Unproject(uv_px) from p_WI. nullopt when it meets
 // nothing.
