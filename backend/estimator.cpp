@@ -114,10 +114,12 @@ bool Estimator::PredictTo(core::Timestamp_ns t_ns) {
   return true;
 }
 
-void Estimator::ApplyUpdate(const MeasurementStack& stack, const char* what) {
+void Estimator::ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally) {
   if (stack.empty()) return;
   const UpdateResult result = Update(stack, state_.get());
-  if (result.status != EkfStatus::kOk) {
+  if (result.status == EkfStatus::kOk) {
+    tally->Add(result.nis, static_cast<int>(result.innovation.size()));
+  } else {
     ++rejected_updates_;
     LOG(WARNING) << what << " update at " << t_state_ns_ << " ns rejected: "
                  << EkfStatusName(result.status);
@@ -149,8 +151,7 @@ void Estimator::StartAlignmentEstimate() {
 
 void Estimator::AddOrientation(const core::OrientationSample& sample) {
   latest_orientation_ = sample;
-  q_OS_now_ = sample.q_OS;
-  t_q_OS_now_ns_ = sample.t_ns;
+  q_OS_now_.AddReading(sample);
   if (!state_) return;
   // No reading at bootstrap: R^WO is fixed from the pose the filter has at the first one.
   // Within the alignment window the readings refine R^WO instead of measuring q^WI.
@@ -164,18 +165,13 @@ void Estimator::AddOrientation(const core::OrientationSample& sample) {
   MeasurementStack stack;
   AppendOrientationMeasurement(*state_, OrientationFromSensor(q_WO_, sample.q_OS, q_IS_),
                                filter_.measurement.sigma_orientation, &stack, alignment_.get());
-  ApplyUpdate(stack, "orientation");
+  ApplyUpdate(stack, "orientation", &innovations_.orientation);
 }
 
 void Estimator::AddInertial(const core::InertialSample& sample) {
   // The world-frame acceleration needs R^WO R^OS: nothing to do before both are known.
   if (!latest_orientation_) return;
-  // ω^S is in S, so it composes on the right; held over the interval up to this sample.
-  const double dt_s = static_cast<double>(sample.t_ns - t_q_OS_now_ns_) * kSecondsPerNanosecond;
-  if (dt_s > 0.0) {
-    q_OS_now_ = (q_OS_now_ * core::QuatFromRotationVector(sample.w_S_radps * dt_s)).normalized();
-    t_q_OS_now_ns_ = sample.t_ns;
-  }
+  q_OS_now_.AddRate(sample.t_ns, sample.w_S_radps);
   const bool use_accel = filter_.sensors.use_accelerometer;
   const bool use_gyro = filter_.sensors.use_gyroscope;
   if (!state_ || !aligned_ || !(use_accel || use_gyro)) return;
@@ -183,7 +179,7 @@ void Estimator::AddInertial(const core::InertialSample& sample) {
   MeasurementStack stack;
   if (use_accel) {
     const Eigen::Vector3d a_W_measured_mps2 =
-        WorldAccelFromSpecificForce(q_WO_, q_OS_now_, sample.f_S_mps2, filter_.gravity_mps2);
+        WorldAccelFromSpecificForce(q_WO_, q_OS_now_.q_OS(), sample.f_S_mps2, filter_.gravity_mps2);
     AppendAccelerationMeasurement(*state_, a_W_measured_mps2, filter_.measurement.sigma_accel_mps2,
                                   &stack, alignment_.get(), filter_.gravity_mps2);
   }
@@ -191,7 +187,7 @@ void Estimator::AddInertial(const core::InertialSample& sample) {
     AppendGyroMeasurement(*state_, InterfaceRateFromGyro(q_IS_, sample.w_S_radps),
                           filter_.measurement.sigma_gyro_radps, &stack);
   }
-  ApplyUpdate(stack, "inertial");
+  ApplyUpdate(stack, "inertial", &innovations_.inertial);
 }
 
 void Estimator::LoadKnownPatches() {
@@ -355,6 +351,8 @@ FrameResult Estimator::ProcessFrame(const core::CameraFrame& frame) {
   }
 
   FillPose(&result);
+  result.innovations = innovations_;
+  innovations_ = InnovationTally{};
   result.health = CheckHealth(*state_);
   if (!result.health.ok()) {
     LOG(ERROR) << "frame " << frame_index_ << ": filter unhealthy: " << result.health.message;
@@ -444,7 +442,7 @@ void Estimator::Measure(const cv::Mat& image, FrameWork* work) {
   }
 }
 
-void Estimator::UpdateWithImage(FrameWork* work) { ApplyUpdate(work->stack, "image"); }
+void Estimator::UpdateWithImage(FrameWork* work) { ApplyUpdate(work->stack, "image", &innovations_.image); }
 
 void Estimator::ManageMap(const cv::Mat& image, FrameWork* work) {
   DeleteFailingFeatures();
@@ -541,11 +539,20 @@ void Estimator::FillPose(FrameResult* result) const {
   const Eigen::Matrix4d P_q = state_->Covariance(state_->q_WI());
   result->P_theta_W_rad2 = G * P_q * G.transpose();
   result->P_theta_W_rad2 = 0.5 * (result->P_theta_W_rad2 + result->P_theta_W_rad2.transpose()).eval();
+  result->v_W_mps = state_->Value(state_->v_W());
+  result->b_W_mps2 = state_->Value(state_->b_W());
   if (result->features_in_map == 0 && result->features.empty()) {
     for (const auto& entry : map_) {
       if (entry->point) ++result->features_in_map;
     }
   }
+}
+
+std::optional<Eigen::Quaterniond> Estimator::settled_q_WO() const {
+  if (!aligned_ || !latest_orientation_ || latest_orientation_->t_ns <= alignment_end_ns_) {
+    return std::nullopt;
+  }
+  return q_WO_;
 }
 
 std::vector<MapPointReport> Estimator::MapPoints() const {

@@ -34,6 +34,7 @@
 #include "backend/filter_options.h"
 #include "backend/frame_result.h"
 #include "backend/measurement_stack.h"
+#include "backend/orientation_tracker.h"
 #include "core/camera.h"
 #include "core/samples.h"
 #include "frontend/corner_detector.h"
@@ -85,6 +86,9 @@ class Estimator {
   // The point features in the state now (rays in depth initialization are not listed).
   std::vector<MapPointReport> MapPoints() const;
   int frames_processed() const { return frame_index_; }
+  // R̂^WO once the alignment window is over (it is fixed from then on; the state's
+  // SensorAlignment corrects it), nullopt before: what the smoother turns readings into W with.
+  std::optional<Eigen::Quaterniond> settled_q_WO() const;
   // Updates the filter rejected (a non-positive-definite S, non-finite input), all sensors.
   int rejected_updates() const { return rejected_updates_; }
 
@@ -98,7 +102,8 @@ class Estimator {
   // unusable), aligned with filter_.known_features.
   void LoadKnownPatches();
   bool PredictTo(core::Timestamp_ns t_ns);
-  void ApplyUpdate(const MeasurementStack& stack, const char* what);
+  // Applies the update and adds its NIS to `tally` (when accepted).
+  void ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally);
   // The per-frame steps (GoOneStep).
   void SelectFeatures(FrameWork* work) const;
   void Measure(const cv::Mat& image, FrameWork* work);
@@ -122,11 +127,8 @@ class Estimator {
   core::Timestamp_ns t_state_ns_ = 0;
   Eigen::Quaterniond q_WO_ = Eigen::Quaterniond::Identity();
   std::optional<core::OrientationSample> latest_orientation_;
-  // R^OS at the latest inertial sample: the latest reading carried forward by the gyro, since
-  // the accelerometer (200 Hz) outpaces the orientation sensor (30 Hz) and a 33 ms old R^OS
-  // turns gravity by ω·33 ms (0.3 rad at the paper's 9 rad/s shake).
-  Eigen::Quaterniond q_OS_now_ = Eigen::Quaterniond::Identity();
-  core::Timestamp_ns t_q_OS_now_ns_ = 0;
+  // R^OS at the latest inertial sample (the latest reading carried forward by the gyro).
+  OrientationTracker q_OS_now_;
   // The alignment R^WO (Align): set at all once aligned_; still averaging until
   // alignment_end_ns_ (the sum of the wxyz of its readings, each in the first one's hemisphere).
   bool aligned_ = false;
@@ -144,6 +146,7 @@ class Estimator {
   int next_feature_id_ = 0;
   int frame_index_ = 0;
   int rejected_updates_ = 0;
+  InnovationTally innovations_;  // since the last frame's result
 };
 
 }  // namespace mimic::backend

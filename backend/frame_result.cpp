@@ -12,4 +12,22 @@ const char* ToString(FeatureTrackStatus status) {
   return "?";
 }
 
+void NisSum::Add(double update_nis, int update_dof) {
+  nis += update_nis;
+  dof += update_dof;
+  ++updates;
+}
+
+void NisSum::Add(const NisSum& other) {
+  nis += other.nis;
+  dof += other.dof;
+  updates += other.updates;
+}
+
+void InnovationTally::Add(const InnovationTally& other) {
+  image.Add(other.image);
+  orientation.Add(other.orientation);
+  inertial.Add(other.inertial);
+}
+
 }  // namespace mimic::backend

@@ -42,6 +42,25 @@ struct StageTimes {
   double total_ms() const { return predict_ms + select_ms + measure_ms + update_ms + map_ms; }
 };
 
+// Σ νᵀS⁻¹ν and Σ dim ν over the filter's updates of one sensor stream: χ²(dof) when the filter
+// is consistent (the consistency monitor tests it over a window).
+struct NisSum {
+  double nis = 0.0;
+  int dof = 0;
+  int updates = 0;
+  void Add(double update_nis, int update_dof);
+  void Add(const NisSum& other);
+};
+
+// Per stream: the camera (a frame's stacked feature update), the orientation sensor, and the
+// inertial unit (accelerometer and gyro, one stacked update per sample).
+struct InnovationTally {
+  NisSum image;
+  NisSum orientation;
+  NisSum inertial;
+  void Add(const InnovationTally& other);
+};
+
 struct FrameResult {
   core::Timestamp_ns t_ns = 0;
   bool bootstrapped = false;  // false: no state yet (the pose below is the assumed start)
@@ -50,6 +69,10 @@ struct FrameResult {
   Eigen::Matrix3d P_p_W_m2 = Eigen::Matrix3d::Zero();
   // Orientation error as a rotation vector in W, q_true = q(dθ^W) ⊗ q_est (docs/run-folder.md).
   Eigen::Matrix3d P_theta_W_rad2 = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d v_W_mps = Eigen::Vector3d::Zero();   // velocity
+  Eigen::Vector3d b_W_mps2 = Eigen::Vector3d::Zero();  // world-frame accelerometer bias
+  // The updates applied since the previous frame's result (this frame's image update included).
+  InnovationTally innovations;
   std::vector<FeatureReport> features;
   int features_in_map = 0;    // point features in the state, known ones included
   int features_measured = 0;  // point features matched and used in this frame's update

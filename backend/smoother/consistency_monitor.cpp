@@ -1,0 +1,128 @@
+#include "backend/smoother/consistency_monitor.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "core/chi_square.h"
+#include "core/rotation.h"
+
+namespace mimic::backend::smoother {
+namespace {
+
+constexpr int kPoseDof = 6;
+constexpr int kPointDof = 3;
+constexpr double kSecondsPerNanosecond = 1e-9;
+
+// xᵀ P⁻¹ x, or nullopt when P is not positive definite (a fixed or broken covariance).
+std::optional<double> Mahalanobis2(const Eigen::Vector3d& x, const Eigen::Matrix3d& P) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(P);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  return x.dot(llt.solve(x));
+}
+
+int Rank(ConsistencyLevel level) { return static_cast<int>(level); }
+
+}  // namespace
+
+const char* ToString(ConsistencyLevel level) {
+  switch (level) {
+    case ConsistencyLevel::kConsistent: return "consistent";
+    case ConsistencyLevel::kDoubtful: return "doubtful";
+    case ConsistencyLevel::kInconsistent: return "inconsistent";
+  }
+  return "?";
+}
+
+ConsistencyMonitor::ConsistencyMonitor(const ConsistencyOptions& options) : options_(options) {}
+
+PooledTest ConsistencyMonitor::Test(double statistic, int dof, bool enough) const {
+  PooledTest t;
+  t.statistic = statistic;
+  t.dof = dof;
+  if (dof <= 0) return t;
+  t.doubtful_bound = core::ChiSquareQuantile(options_.doubtful_probability, dof);
+  t.inconsistent_bound = core::ChiSquareQuantile(options_.inconsistent_probability, dof);
+  if (!enough) return t;
+  if (statistic > t.inconsistent_bound) {
+    t.level = ConsistencyLevel::kInconsistent;
+  } else if (statistic > t.doubtful_bound) {
+    t.level = ConsistencyLevel::kDoubtful;
+  }
+  return t;
+}
+
+ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
+  const FilterEstimate& f = settled.input.filter;
+  ConsistencyReport r;
+  r.frame = settled.input.frame;
+  r.t_ns = settled.input.t_ns;
+
+  Entry e;
+  e.t_ns = settled.input.t_ns;
+  e.innovations = settled.input.innovations;
+  const auto position = Mahalanobis2(settled.estimate.p_WI_m - f.p_WI_m, f.P_p_W_m2);
+  // dθ^W with q_smoother = q(dθ) ⊗ q_filter, the filter's covariance convention.
+  const auto orientation = Mahalanobis2(
+      core::RotationVectorFromQuat(settled.estimate.q_WI * f.q_WI.conjugate()), f.P_theta_W_rad2);
+  if (position && orientation) {
+    r.pose_nees = *position + *orientation;
+    e.nees += r.pose_nees;
+    e.nees_dof += kPoseDof;
+  }
+  if (options_.check_features) {
+    for (const PointEstimate& p : settled.input.points) {
+      const auto it = settled.shared_points.find(p.id);
+      if (it == settled.shared_points.end()) continue;
+      const auto d2 = Mahalanobis2(it->second - p.p_W_m, p.P_p_W_m2);
+      if (!d2) continue;
+      r.feature_nees += *d2;
+      ++r.features;
+      e.nees += *d2;
+      e.nees_dof += kPointDof;
+    }
+  }
+  entries_.push_back(e);
+  while (static_cast<int>(entries_.size()) > options_.window_keyframes) entries_.pop_front();
+
+  double nees = 0.0;
+  int nees_dof = 0;
+  for (const Entry& x : entries_) {
+    nees += x.nees;
+    nees_dof += x.nees_dof;
+  }
+  r.nees = Test(nees, nees_dof,
+                static_cast<int>(entries_.size()) >= options_.min_window_keyframes);
+
+  // The innovations of the keyframes within nis_window_s of this one.
+  InnovationTally pooled;
+  for (const Entry& x : entries_) {
+    if (static_cast<double>(e.t_ns - x.t_ns) * kSecondsPerNanosecond <= options_.nis_window_s) {
+      pooled.Add(x.innovations);
+    }
+  }
+  r.nis_image = Test(pooled.image.nis, pooled.image.dof, true);
+  r.nis_orientation = Test(pooled.orientation.nis, pooled.orientation.dof, true);
+  r.nis_inertial = Test(pooled.inertial.nis, pooled.inertial.dof, true);
+
+  const ResidualStatistics& s = settled.statistics;
+  if (s.reprojection_residuals > 0) {
+    r.reprojection_chi2_per_residual = s.reprojection_chi2 / s.reprojection_residuals;
+  }
+
+  const std::pair<const char*, const PooledTest*> tests[] = {{"nees", &r.nees},
+                                                             {"nis_image", &r.nis_image},
+                                                             {"nis_orientation", &r.nis_orientation},
+                                                             {"nis_inertial", &r.nis_inertial}};
+  for (const auto& [name, test] : tests) {
+    if (Rank(test->level) > Rank(r.level)) r.level = test->level;
+  }
+  for (const auto& [name, test] : tests) {
+    if (r.level != ConsistencyLevel::kConsistent && test->level == r.level) {
+      if (!r.reason.empty()) r.reason += ",";
+      r.reason += name;
+    }
+  }
+  return r;
+}
+
+}  // namespace mimic::backend::smoother

@@ -1,0 +1,70 @@
+#pragma once
+// The filter-consistency monitor. For each keyframe the smoother settles it computes the
+// Mahalanobis distance of the filter's pose (and of each point both hold) from the smoother's,
+// under the filter's own covariance,
+//   d² = [Δp; Δθ]ᵀ blockdiag(P_p, P_θ)⁻¹ [Δp; Δθ] + Σ_f Δp_fᵀ P_f⁻¹ Δp_f,
+// (the pose's position-orientation cross covariance is not reported by the filter, hence the
+// block diagonal) and pools it over the last window_keyframes settled keyframes; it pools the
+// filter's normalized innovations squared per sensor stream over nis_window_s. A consistent
+// filter keeps each pooled sum below the χ² quantile of its degrees of freedom: the smoother,
+// having seen the keyframe's future too, is closer to the truth than the filter, so its
+// difference from the filter is at most the filter's error. Any sum above the
+// doubtful_probability quantile gives "doubtful", above inconsistent_probability
+// "inconsistent"; the verdict is the worst of the tests.
+
+#include <cstdint>
+#include <deque>
+#include <string>
+
+#include "backend/smoother/sliding_window_smoother.h"
+#include "backend/smoother/smoother_options.h"
+
+namespace mimic::backend::smoother {
+
+enum class ConsistencyLevel { kConsistent, kDoubtful, kInconsistent };
+const char* ToString(ConsistencyLevel level);  // "consistent", "doubtful", "inconsistent"
+
+// One pooled test: the statistic, its degrees of freedom and the two bounds.
+struct PooledTest {
+  double statistic = 0.0;
+  int dof = 0;
+  double doubtful_bound = 0.0;
+  double inconsistent_bound = 0.0;
+  ConsistencyLevel level = ConsistencyLevel::kConsistent;
+};
+
+struct ConsistencyReport {
+  std::int64_t frame = 0;      // the settled keyframe
+  core::Timestamp_ns t_ns = 0;
+  double pose_nees = 0.0;      // this keyframe's pose, 6 dof
+  double feature_nees = 0.0;   // this keyframe's shared points
+  int features = 0;
+  PooledTest nees;             // pose (+ features) over the window
+  PooledTest nis_image;
+  PooledTest nis_orientation;
+  PooledTest nis_inertial;
+  // The window's own fit (reprojection χ² per residual), logged for diagnosis.
+  double reprojection_chi2_per_residual = 0.0;
+  ConsistencyLevel level = ConsistencyLevel::kConsistent;
+  std::string reason;          // the tests at the verdict's level, e.g. "nees,nis_image"
+};
+
+class ConsistencyMonitor {
+ public:
+  explicit ConsistencyMonitor(const ConsistencyOptions& options);
+  ConsistencyReport Add(const SettledKeyframe& settled);
+
+ private:
+  struct Entry {
+    core::Timestamp_ns t_ns = 0;
+    double nees = 0.0;
+    int nees_dof = 0;
+    InnovationTally innovations;
+  };
+  PooledTest Test(double statistic, int dof, bool enough) const;
+
+  ConsistencyOptions options_;
+  std::deque<Entry> entries_;
+};
+
+}  // namespace mimic::backend::smoother

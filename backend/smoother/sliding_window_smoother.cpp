@@ -1,0 +1,39 @@
+#include "backend/smoother/sliding_window_smoother.h"
+
+#include <utility>
+
+namespace mimic::backend::smoother {
+namespace {
+constexpr double kMillisecondsPerSecond = 1e3;
+}  // namespace
+
+SlidingWindowSmoother::SlidingWindowSmoother(const SmootherOptions& options,
+                                             const core::CameraModel& camera)
+    : options_(options), graph_(options, camera) {}
+
+std::optional<SettledKeyframe> SlidingWindowSmoother::Add(const KeyframeInput& input) {
+  graph_.AddKeyframe(input);
+  inputs_.push_back(input);
+  const ceres::Solver::Summary summary = graph_.Solve(options_.solver);
+  last_solve_.solve_ms = summary.total_time_in_seconds * kMillisecondsPerSecond;
+  last_solve_.iterations = static_cast<int>(summary.iterations.size());
+  last_solve_.final_cost = summary.final_cost;
+  last_solve_.converged = summary.termination_type == ceres::CONVERGENCE;
+  if (graph_.num_keyframes() <= options_.window_keyframes) return std::nullopt;
+
+  SettledKeyframe settled;
+  settled.input = std::move(inputs_.front());
+  inputs_.pop_front();
+  settled.estimate = graph_.Keyframe(0);
+  settled.statistics = graph_.Statistics();
+  const std::map<int, Eigen::Vector3d> points = graph_.Points();
+  for (const PointEstimate& p : settled.input.points) {
+    if (p.known) continue;
+    const auto it = points.find(p.id);
+    if (it != points.end()) settled.shared_points[p.id] = it->second;
+  }
+  graph_.MarginalizeOldest();
+  return settled;
+}
+
+}  // namespace mimic::backend::smoother

@@ -1,0 +1,95 @@
+#include "backend/smoother/smoother_feed.h"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "backend/orientation_measurement.h"
+
+namespace mimic::backend::smoother {
+namespace {
+constexpr double kSecondsPerNanosecond = 1e-9;
+}  // namespace
+
+SmootherFeed::SmootherFeed(const KeyframeSelectionOptions& selection,
+                           const Eigen::Quaterniond& q_IS, bool use_orientation,
+                           bool use_accelerometer)
+    : selection_(selection),
+      q_IS_(q_IS.normalized()),
+      use_orientation_(use_orientation),
+      use_accelerometer_(use_accelerometer) {}
+
+void SmootherFeed::AddOrientation(const core::OrientationSample& sample) { q_OS_.AddReading(sample); }
+
+void SmootherFeed::AddInertial(const core::InertialSample& sample) {
+  if (!q_OS_.has_reading()) return;
+  q_OS_.AddRate(sample.t_ns, sample.w_S_radps);
+  if (!use_accelerometer_) return;
+  forces_.push_back({sample.t_ns, q_OS_.q_OS() * sample.f_S_mps2});
+}
+
+void SmootherFeed::SetAlignment(const Eigen::Quaterniond& q_WO) { q_WO_ = q_WO.normalized(); }
+
+double MedianParallax_px(const std::vector<FeatureObservation>& a,
+                         const std::vector<FeatureObservation>& b) {
+  std::unordered_map<int, Eigen::Vector2d> in_a;
+  for (const FeatureObservation& o : a) in_a[o.feature_id] = o.uv_px;
+  std::vector<double> d;
+  for (const FeatureObservation& o : b) {
+    const auto it = in_a.find(o.feature_id);
+    if (it != in_a.end()) d.push_back((o.uv_px - it->second).norm());
+  }
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
+bool SmootherFeed::IsKeyframe(const FeedFrame& frame) const {
+  if (!last_keyframe_) return true;
+  const double dt_s = static_cast<double>(frame.t_ns - last_keyframe_->t_ns) * kSecondsPerNanosecond;
+  if (dt_s <= 0.0 || dt_s < selection_.min_interval_s) return false;
+  if (dt_s >= selection_.max_interval_s) return true;
+  return MedianParallax_px(last_keyframe_->observations, frame.observations) >=
+         selection_.min_parallax_px;
+}
+
+std::vector<WorldAccelSample> SmootherFeed::TakeAccel(core::Timestamp_ns t_ns) {
+  std::vector<WorldAccelSample> out;
+  for (const ForceSample& f : forces_) {
+    if (f.t_ns > t_ns) break;
+    out.push_back({f.t_ns, *q_WO_ * f.f_O_mps2});
+  }
+  // Keep the last sample at or before t_ns (the next integral interpolates from it) and later.
+  const auto first_later = std::upper_bound(
+      forces_.begin(), forces_.end(), t_ns,
+      [](core::Timestamp_ns t, const ForceSample& f) { return t < f.t_ns; });
+  const auto keep_from = first_later == forces_.begin() ? first_later : first_later - 1;
+  forces_.erase(forces_.begin(), keep_from);
+  return out;
+}
+
+std::optional<KeyframeInput> SmootherFeed::AddFrame(const FeedFrame& frame, bool allow_keyframe) {
+  innovations_.Add(frame.innovations);
+  if (!q_WO_) {
+    // Before the alignment the forces cannot be turned into W; keep the latest only.
+    if (forces_.size() > 1) forces_.erase(forces_.begin(), forces_.end() - 1);
+    innovations_ = InnovationTally{};
+    return std::nullopt;
+  }
+  if (!allow_keyframe || !IsKeyframe(frame)) return std::nullopt;
+  KeyframeInput k;
+  k.frame = frame.frame;
+  k.t_ns = frame.t_ns;
+  k.filter = frame.filter;
+  k.points = frame.points;
+  k.observations = frame.observations;
+  if (use_orientation_ && q_OS_.has_reading()) {
+    k.z_q_WI = OrientationFromSensor(*q_WO_, q_OS_.At(frame.t_ns), q_IS_);
+  }
+  if (use_accelerometer_) k.accel = TakeAccel(frame.t_ns);
+  k.innovations = innovations_;
+  innovations_ = InnovationTally{};
+  last_keyframe_ = frame;
+  return k;
+}
+
+}  // namespace mimic::backend::smoother

@@ -1,0 +1,69 @@
+#pragma once
+// Turns the filter side's stream (sensor samples in time order, and per camera frame what the
+// filter estimated and matched) into the smoother's keyframes: it keeps R^OS between readings
+// (OrientationTracker, as the filter does), the specific forces turned into the sensor
+// reference O, and picks keyframes by parallax and time (KeyframeSelectionOptions).
+// No keyframe is taken before R^WO is settled (SetAlignment): until then the filter itself
+// does not apply the orientation sensor.
+// Used by the teleoperation loop (beside the estimator) and by mimic_refine (replaying a run).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+#include "backend/orientation_tracker.h"
+#include "backend/smoother/keyframe_input.h"
+#include "backend/smoother/smoother_options.h"
+#include "core/samples.h"
+
+namespace mimic::backend::smoother {
+
+// One camera frame as the filter saw it (KeyframeInput without the sensors).
+struct FeedFrame {
+  std::int64_t frame = 0;
+  core::Timestamp_ns t_ns = 0;
+  FilterEstimate filter;
+  std::vector<PointEstimate> points;
+  std::vector<FeatureObservation> observations;  // the features matched in this frame
+  InnovationTally innovations;                    // since the previous frame
+};
+
+class SmootherFeed {
+ public:
+  SmootherFeed(const KeyframeSelectionOptions& selection, const Eigen::Quaterniond& q_IS,
+               bool use_orientation, bool use_accelerometer);
+
+  void AddOrientation(const core::OrientationSample& sample);
+  void AddInertial(const core::InertialSample& sample);
+  // R̂^WO, fixed from now on (the estimator's settled_q_WO).
+  void SetAlignment(const Eigen::Quaterniond& q_WO);
+  bool aligned() const { return q_WO_.has_value(); }
+  // The keyframe, when this frame is one. With allow_keyframe false (the smoother is behind)
+  // the frame only adds its innovations and the sensors keep accumulating for the next one.
+  std::optional<KeyframeInput> AddFrame(const FeedFrame& frame, bool allow_keyframe = true);
+
+ private:
+  struct ForceSample {
+    core::Timestamp_ns t_ns = 0;
+    Eigen::Vector3d f_O_mps2 = Eigen::Vector3d::Zero();  // R^OS f^S
+  };
+  bool IsKeyframe(const FeedFrame& frame) const;
+  std::vector<WorldAccelSample> TakeAccel(core::Timestamp_ns t_ns);
+
+  KeyframeSelectionOptions selection_;
+  Eigen::Quaterniond q_IS_;
+  bool use_orientation_;
+  bool use_accelerometer_;
+  std::optional<Eigen::Quaterniond> q_WO_;
+  OrientationTracker q_OS_;
+  std::vector<ForceSample> forces_;
+  std::optional<FeedFrame> last_keyframe_;
+  InnovationTally innovations_;  // since the last keyframe
+};
+
+// The median image displacement of the features matched in both (0 when none is).
+double MedianParallax_px(const std::vector<FeatureObservation>& a,
+                         const std::vector<FeatureObservation>& b);
+
+}  // namespace mimic::backend::smoother

@@ -1,0 +1,105 @@
+#pragma once
+// The smoother's factor graph on a ceres::Problem: keyframes (p_WI, q_WI, and with the
+// accelerometer v_W, b_W), point features, the alignment correction δθ of R^WO, and the
+// residuals of residuals.h between them, plus one LinearPriorCost (the first keyframe's start
+// prior, later what marginalized keyframes left). The sliding window adds keyframes and
+// marginalizes the oldest; mimic_refine adds every keyframe of a run and solves once.
+//
+// A point enters the problem once options.min_observations keyframes have matched it (fewer
+// leave its depth unobserved); its earlier observations wait until then. Known features are
+// constant blocks. Observations whose point is not in front of the camera at the current
+// values are skipped (logged at VLOG 1): a reprojection must be evaluable at the start.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "backend/smoother/keyframe_input.h"
+#include "backend/smoother/linear_prior.h"
+#include "backend/smoother/rotation_manifold.h"
+#include "backend/smoother/smoother_options.h"
+#include "core/camera.h"
+
+namespace mimic::backend::smoother {
+
+struct KeyframeEstimate {
+  std::int64_t frame = 0;
+  core::Timestamp_ns t_ns = 0;
+  Eigen::Vector3d p_WI_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WI = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d v_W_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b_W_mps2 = Eigen::Vector3d::Zero();
+};
+
+// Σ of squared whitened residuals (without the robust loss) and their count, per kind: χ²
+// with about `residuals` degrees of freedom when the models and noises are right.
+struct ResidualStatistics {
+  double reprojection_chi2 = 0.0;
+  int reprojection_residuals = 0;
+  double orientation_chi2 = 0.0;
+  int orientation_residuals = 0;
+  double accel_chi2 = 0.0;
+  int accel_residuals = 0;
+};
+
+class SmootherGraph {
+ public:
+  // `camera` must outlive the graph.
+  SmootherGraph(const SmootherOptions& options, const core::CameraModel& camera);
+  ~SmootherGraph();
+  SmootherGraph(const SmootherGraph&) = delete;
+  SmootherGraph& operator=(const SmootherGraph&) = delete;
+
+  // Keyframes must come in time order.
+  void AddKeyframe(const KeyframeInput& input);
+  ceres::Solver::Summary Solve(const SolverOptions& solver,
+                               ceres::IterationCallback* progress = nullptr);
+  // Marginalizes the oldest keyframe, and the points no other residual constrains, into the
+  // prior. Needs at least two keyframes.
+  void MarginalizeOldest();
+
+  int num_keyframes() const { return static_cast<int>(keyframes_.size()); }
+  KeyframeEstimate Keyframe(int index) const;  // 0 = oldest
+  std::vector<KeyframeEstimate> Keyframes() const;
+  // The points in the problem (known ones included), id -> p_W.
+  std::map<int, Eigen::Vector3d> Points() const;
+  // The keyframes that see each point in the problem (its reprojection residuals).
+  int ObservationCount(int point_id) const;
+  Eigen::Vector3d alignment_rad() const;
+  ResidualStatistics Statistics();
+  int num_residual_blocks() const { return problem_.NumResidualBlocks(); }
+
+ private:
+  struct KeyframeNode;
+  struct PointNode;
+  enum class ResidualKind { kReprojection, kOrientation, kAccel, kPrior };
+
+  void AddStartPrior(const KeyframeInput& input, KeyframeNode* node);
+  void AddPoints(const KeyframeInput& input);
+  void AddObservation(KeyframeNode* node, const FeatureObservation& observation);
+  bool AddReprojection(KeyframeNode* node, PointNode* point, const Eigen::Vector2d& uv_px);
+  void AddResidual(ResidualKind kind, ceres::CostFunction* cost, ceres::LossFunction* loss,
+                   const std::vector<double*>& blocks);
+  void SetPrior(std::unique_ptr<LinearPriorCost> prior);
+
+  SmootherOptions options_;
+  const core::CameraModel& camera_;
+  WorldRotationManifold rotation_manifold_;
+  ceres::Problem problem_;
+  std::deque<std::unique_ptr<KeyframeNode>> keyframes_;
+  std::map<int, std::unique_ptr<PointNode>> points_;
+  double alignment_rad_[3] = {0.0, 0.0, 0.0};
+  bool alignment_in_problem_ = false;
+  std::unordered_map<ceres::ResidualBlockId, ResidualKind> kinds_;
+  ceres::ResidualBlockId prior_id_ = nullptr;
+};
+
+}  // namespace mimic::backend::smoother

@@ -1,0 +1,83 @@
+#include "backend/smoother/smoother_options.h"
+
+namespace mimic::backend::smoother {
+namespace {
+
+using core::Range;
+
+// σ_θ of a rotation vector whose quaternion has σ_q on each component: q(θ) ≈ (1, θ/2).
+constexpr double kRotationVectorPerQuaternionComponent = 2.0;
+
+KeyframeSelectionOptions LoadKeyframes(const core::ConfigNode& node, KeyframeSelectionOptions o) {
+  o.min_parallax_px = node.GetDouble("min_parallax_px", o.min_parallax_px, Range::AtLeast(0.0));
+  o.min_interval_s = node.GetDouble("min_interval_s", o.min_interval_s, Range::AtLeast(0.0));
+  o.max_interval_s = node.GetDouble("max_interval_s", o.max_interval_s, Range::AtLeast(0.0));
+  if (o.max_interval_s < o.min_interval_s) {
+    node.Fail("max_interval_s", "must not be below min_interval_s");
+  }
+  return o;
+}
+
+SolverOptions LoadSolver(const core::ConfigNode& node, SolverOptions o) {
+  o.max_iterations = node.GetInt("max_iterations", o.max_iterations, Range::AtLeast(1));
+  o.max_solve_time_s = node.GetDouble("max_solve_time_s", o.max_solve_time_s, Range::Positive());
+  o.num_threads = node.GetInt("num_threads", o.num_threads, Range::AtLeast(1));
+  return o;
+}
+
+}  // namespace
+
+SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOptions& filter) {
+  SmootherOptions o;
+  o.window_keyframes = node.GetInt("window_keyframes", o.window_keyframes, Range::AtLeast(2));
+  if (node.Has("keyframes")) o.keyframes = LoadKeyframes(node.Section("keyframes"), o.keyframes);
+  if (node.Has("solver")) o.solver = LoadSolver(node.Section("solver"), o.solver);
+  o.noise.huber_sigma = node.GetDouble("huber_sigma", o.noise.huber_sigma, Range::Positive());
+  o.marginalization_eigenvalue_floor = node.GetDouble(
+      "marginalization_eigenvalue_floor", o.marginalization_eigenvalue_floor, Range::Positive());
+  o.min_observations = node.GetInt("min_observations", o.min_observations, Range::AtLeast(2));
+  o.queue_capacity = node.GetInt("queue_capacity", o.queue_capacity, Range::AtLeast(1));
+  o.start_prior.min_sigma_position_m = node.GetDouble(
+      "min_start_sigma_position_m", o.start_prior.min_sigma_position_m, Range::Positive());
+  o.start_prior.min_sigma_orientation_rad = node.GetDouble(
+      "min_start_sigma_orientation_rad", o.start_prior.min_sigma_orientation_rad, Range::Positive());
+  if (node.Has("consistency")) {
+    const core::ConfigNode c = node.Section("consistency");
+    ConsistencyOptions& m = o.consistency;
+    m.window_keyframes = c.GetInt("window_keyframes", m.window_keyframes, Range::AtLeast(1));
+    m.nis_window_s = c.GetDouble("nis_window_s", m.nis_window_s, Range::Positive());
+    m.doubtful_probability =
+        c.GetDouble("doubtful_probability", m.doubtful_probability, Range::Between(0.5, 1.0));
+    m.inconsistent_probability = c.GetDouble("inconsistent_probability",
+                                             m.inconsistent_probability, Range::Between(0.5, 1.0));
+    if (!(m.inconsistent_probability >= m.doubtful_probability) || m.inconsistent_probability >= 1.0) {
+      c.Fail("inconsistent_probability", "must lie in [doubtful_probability, 1)");
+    }
+    m.min_window_keyframes =
+        c.GetInt("min_window_keyframes", m.min_window_keyframes, Range::AtLeast(1));
+    m.check_features = c.GetBool("check_features", m.check_features);
+  }
+
+  // The residuals weigh each measurement as the filter does.
+  o.noise.sigma_pixel_px = filter.measurement.sigma_pixel_px;
+  o.noise.sigma_orientation_rad =
+      kRotationVectorPerQuaternionComponent * filter.measurement.sigma_orientation;
+  o.noise.sigma_accel_mps2 = filter.measurement.sigma_accel_mps2;
+  o.noise.sigma_bias_rate_mps3 = filter.process.sigma_bias_rate_mps3;
+  o.noise.gravity_mps2 = filter.gravity_mps2;
+  o.noise.use_orientation = filter.sensors.use_orientation;
+  o.noise.use_accelerometer = filter.sensors.use_accelerometer;
+  o.start_prior.sigma_velocity_mps = filter.initial_sigma_velocity_mps;
+  o.start_prior.sigma_bias_mps2 = filter.initial_sigma_bias_mps2;
+  o.start_prior.sigma_alignment_rad = filter.initial_sigma_alignment_rad;
+  return o;
+}
+
+RefineOptions LoadRefineOptions(const core::ConfigNode& node) {
+  RefineOptions o;
+  if (node.Has("keyframes")) o.keyframes = LoadKeyframes(node.Section("keyframes"), o.keyframes);
+  if (node.Has("solver")) o.solver = LoadSolver(node.Section("solver"), o.solver);
+  return o;
+}
+
+}  // namespace mimic::backend::smoother

@@ -1,0 +1,82 @@
+#pragma once
+// The smoother's options (the `smoother:` section of the config, docs/smoother.md), with the
+// residual noises taken from the filter's own (FilterOptions): the smoother weighs every
+// measurement exactly as the filter does, so the two can be compared.
+
+#include "backend/filter_options.h"
+#include "core/config.h"
+
+namespace mimic::backend::smoother {
+
+// A new keyframe is taken when the tracked features moved far enough in the image since the
+// last one, or when too long has passed; never sooner than min_interval_s.
+struct KeyframeSelectionOptions {
+  double min_parallax_px = 12.0;  // median displacement of the features matched in both
+  double min_interval_s = 0.1;    // no keyframe sooner than this after the last one
+  double max_interval_s = 0.2;    // a keyframe at the latest after this (>= 5 per second)
+};
+
+// The noise of each residual, from the filter's measurement and process noise.
+struct ResidualNoise {
+  double sigma_pixel_px = 1.0;
+  double sigma_orientation_rad = 6.0e-3;  // 2 σ_q: the rotation vector of the quaternion's σ_q
+  double sigma_accel_mps2 = 0.5;
+  double sigma_bias_rate_mps3 = 1.0e-5;
+  double gravity_mps2 = 9.81;
+  double huber_sigma = 2.0;  // reprojection residuals beyond this many σ count linearly
+  bool use_orientation = true;
+  bool use_accelerometer = true;
+};
+
+// The first keyframe's prior: the filter's pose covariance there (with a floor, since the
+// filter may start exactly known), and its start sigmas for velocity, bias and alignment.
+struct StartPriorOptions {
+  double min_sigma_position_m = 1.0e-3;
+  double min_sigma_orientation_rad = 1.0e-3;
+  double sigma_velocity_mps = 0.1;    // filter.initial_sigma_velocity_mps
+  double sigma_bias_mps2 = 0.1;       // filter.initial_sigma_bias_mps2
+  double sigma_alignment_rad = 0.01;  // filter.initial_sigma_alignment_rad (0: R^WO held fixed)
+};
+
+struct SolverOptions {
+  int max_iterations = 10;
+  double max_solve_time_s = 0.03;
+  int num_threads = 1;
+  bool sparse = false;  // SPARSE_SCHUR (batch) instead of DENSE_SCHUR (window)
+};
+
+// The consistency monitor (consistency_monitor.h).
+struct ConsistencyOptions {
+  int window_keyframes = 8;              // settled keyframes pooled in the NEES test
+  double nis_window_s = 2.0;             // the filter's innovations pooled over this time
+  double doubtful_probability = 0.99;    // a statistic above this χ² quantile: doubtful
+  double inconsistent_probability = 0.9999;  // above this one: inconsistent
+  int min_window_keyframes = 3;          // no verdict on NEES before this many settled
+  bool check_features = true;            // pool shared features' NEES with the pose's
+};
+
+struct SmootherOptions {
+  int window_keyframes = 8;  // keyframes optimized together; older ones are marginalized
+  KeyframeSelectionOptions keyframes;
+  ResidualNoise noise;
+  StartPriorOptions start_prior;
+  SolverOptions solver;
+  double marginalization_eigenvalue_floor = 1.0e-12;  // relative; smaller = unobserved
+  int min_observations = 2;  // keyframes that must see a point before it enters
+  int queue_capacity = 32;   // keyframes waiting for the smoother thread (oldest dropped)
+  ConsistencyOptions consistency;
+};
+
+// mimic_refine: the same residuals over every keyframe of a run.
+struct RefineOptions {
+  KeyframeSelectionOptions keyframes{0.0, 0.0, 0.0};  // every frame a keyframe
+  SolverOptions solver{100, 30.0, 2, true};
+};
+
+// `node` is the `smoother:` section (absent keys take the defaults above); the noises come
+// from `filter`. Throws core::Error naming the key.
+SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOptions& filter);
+// `node` is the `refine:` section.
+RefineOptions LoadRefineOptions(const core::ConfigNode& node);
+
+}  // namespace mimic::backend::smoother
