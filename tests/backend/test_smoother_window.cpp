@@ -1,0 +1,531 @@
+// The sliding-window smoother, the consistency monitor and the keyframe feed against a
+// simulated ground truth:
+// - a synthetic scene (random points 2-5 m in front, four known features defining W) seen
+//   through EuRoC's distorted camera along a smooth 6 s trajectory, with keyframes every
+//   0.15 s, noisy projections, noisy orientation readings and 200 Hz accelerometer samples;
+//   the filter's inputs are the truth perturbed by draws from their stated covariance;
+// - the settled keyframes and points must be much closer to the truth than the inputs;
+// - the monitor must call that filter consistent, and the same filter stating a covariance
+//   100x too small inconsistent within one NEES window;
+// - SmootherFeed's keyframe selection by time and parallax on hand-built frames.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "backend/accel_measurement.h"
+#include "backend/smoother/consistency_monitor.h"
+#include "backend/smoother/keyframe_input.h"
+#include "backend/smoother/sliding_window_smoother.h"
+#include "backend/smoother/smoother_feed.h"
+#include "backend/smoother/smoother_options.h"
+#include "core/camera.h"
+#include "core/rotation.h"
+#include "tests/test_calibrations.h"
+
+namespace mimic::backend::smoother {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+// ---- The simulation -------------------------------------------------------------------------
+
+constexpr double kDuration_s = 6.0;
+constexpr core::Timestamp_ns kKeyframePeriod_ns = 150'000'000;  // 0.15 s
+constexpr core::Timestamp_ns kAccelPeriod_ns = 5'000'000;       // 200 Hz
+constexpr int kUnknownPoints = 40;
+constexpr int kKnownPoints = 4;  // held fixed: they define W (position, scale and heading)
+constexpr double kMinDepth_m = 2.0, kMaxDepth_m = 5.0;
+// Points are spawned at pixels in the central part of the first view so that most stay in view
+// as the camera moves; observations need a margin from the border (the filter's patches do).
+constexpr double kSpawnBorderFraction = 0.2;
+constexpr double kImageMargin_px = 10.0;
+constexpr int kMinVisiblePoints = 15;  // a sanity bound on the simulated views
+
+// Simulated noise; the smoother's options are set to the same values.
+constexpr double kSigmaPixel_px = 0.5;
+constexpr double kSigmaAccel_mps2 = 0.1;
+constexpr double kGravity_mps2 = 9.81;
+
+// The filter's errors (one sigma per axis), which its stated covariance matches.
+constexpr double kSigmaFilterPosition_m = 0.02;
+constexpr double kSigmaFilterOrientation_rad = 0.5 * kDegToRad;
+constexpr double kSigmaFilterVelocity_mps = 0.05;
+// The points' errors are drawn independently of the measurements, so the smoother's own point
+// error (about 1.4 cm per axis here) adds to its difference from the filter instead of being
+// part of it, as it would be for a real filter (whose error f − x splits into the smoother's
+// s − x and an uncorrelated f − s, so cov(f − s) = P_f − P_s). The pooled NEES over ~1000
+// degrees of freedom has only ~10 % headroom below its 0.99 quantile, so the filter's point
+// sigma is chosen large enough for that excess to be ~2 %: 10 cm.
+constexpr double kSigmaFilterPoint_m = 0.10;
+
+// The camera path: each coordinate a sinusoid (amplitude, angular frequency, phase), so that
+// velocity and acceleration are known in closed form. About half a metre of travel and
+// rotations of ±7-17° about every axis.
+struct Sinusoid {
+  double amplitude, omega, phase;
+  double At(double t) const { return amplitude * std::sin(omega * t + phase); }
+  double Rate(double t) const { return amplitude * omega * std::cos(omega * t + phase); }
+  double Accel(double t) const { return -amplitude * omega * omega * std::sin(omega * t + phase); }
+};
+constexpr Sinusoid kPosition[3] = {{0.40, 0.9, 0.0}, {0.20, 1.3, 0.5}, {0.30, 0.7, 1.0}};
+constexpr Sinusoid kRotation[3] = {{0.12, 0.8, 0.0}, {0.30, 0.6, 0.4}, {0.20, 1.0, 0.2}};
+
+Eigen::Vector3d EvaluateAxes(const Sinusoid (&s)[3], double t, double (Sinusoid::*f)(double) const) {
+  return Eigen::Vector3d((s[0].*f)(t), (s[1].*f)(t), (s[2].*f)(t));
+}
+Eigen::Vector3d TruePosition(double t) { return EvaluateAxes(kPosition, t, &Sinusoid::At); }
+Eigen::Vector3d TrueVelocity(double t) { return EvaluateAxes(kPosition, t, &Sinusoid::Rate); }
+Eigen::Vector3d TrueAcceleration(double t) { return EvaluateAxes(kPosition, t, &Sinusoid::Accel); }
+Eigen::Quaterniond TrueOrientation(double t) {
+  return core::QuatFromRotationVector(EvaluateAxes(kRotation, t, &Sinusoid::At));
+}
+const Eigen::Vector3d kTrueBias_W(0.03, -0.02, 0.04);  // m/s², within the start prior's 0.1
+
+Eigen::Vector3d Gaussian3(std::mt19937* rng, double sigma) {
+  std::normal_distribution<double> n(0.0, sigma);
+  return Eigen::Vector3d(n(*rng), n(*rng), n(*rng));
+}
+
+struct TruePoint {
+  int id = 0;
+  Eigen::Vector3d p_W;
+  bool known = false;
+};
+
+struct Simulation {
+  std::vector<TruePoint> points;
+  std::vector<KeyframeInput> keyframes;
+  std::vector<Eigen::Vector3d> true_p_WI;
+  std::vector<Eigen::Quaterniond> true_q_WI;
+};
+
+// Everything random is drawn from `seed`; `covariance_scale` scales the covariances the filter
+// states (1: matching its errors; 0.01: overconfident) without changing the errors themselves.
+Simulation Simulate(const core::CameraModel& camera, const SmootherOptions& options,
+                    double covariance_scale, unsigned seed) {
+  std::mt19937 rng(seed);
+  Simulation sim;
+  // Points: random pixels of the first view, random depths.
+  const Eigen::Vector3d p0 = TruePosition(0.0);
+  const Eigen::Quaterniond q0 = TrueOrientation(0.0);
+  std::uniform_real_distribution<double> u(kSpawnBorderFraction * camera.width_px(),
+                                           (1.0 - kSpawnBorderFraction) * camera.width_px());
+  std::uniform_real_distribution<double> v(kSpawnBorderFraction * camera.height_px(),
+                                           (1.0 - kSpawnBorderFraction) * camera.height_px());
+  std::uniform_real_distribution<double> depth(kMinDepth_m, kMaxDepth_m);
+  for (int i = 0; i < kKnownPoints + kUnknownPoints; ++i) {
+    TruePoint p;
+    p.id = i;
+    p.known = i < kKnownPoints;
+    p.p_W = p0 + q0 * (camera.Unproject(Eigen::Vector2d(u(rng), v(rng))) * depth(rng));
+    sim.points.push_back(p);
+  }
+
+  // The accelerometer, once for the whole run (a sample on a keyframe belongs to both
+  // intervals, with the same noise): s = a − g + b + n (alignment exact, δθ = 0).
+  const Eigen::Vector3d g_W = GravityInWorld(kGravity_mps2);
+  std::vector<WorldAccelSample> accel;
+  for (core::Timestamp_ns t = 0; core::NanosecondsToSeconds(t) <= kDuration_s; t += kAccelPeriod_ns) {
+    const double t_s = core::NanosecondsToSeconds(t);
+    accel.push_back({t, TrueAcceleration(t_s) - g_W + kTrueBias_W + Gaussian3(&rng, kSigmaAccel_mps2)});
+  }
+
+  const double stated_p = covariance_scale * kSigmaFilterPosition_m * kSigmaFilterPosition_m;
+  const double stated_theta =
+      covariance_scale * kSigmaFilterOrientation_rad * kSigmaFilterOrientation_rad;
+  const double stated_point = covariance_scale * kSigmaFilterPoint_m * kSigmaFilterPoint_m;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  for (int k = 0; k * kKeyframePeriod_ns <= core::SecondsToNanoseconds(kDuration_s); ++k) {
+    KeyframeInput in;
+    in.frame = k;
+    in.t_ns = k * kKeyframePeriod_ns;
+    const double t = core::NanosecondsToSeconds(in.t_ns);
+    const Eigen::Vector3d p_true = TruePosition(t);
+    const Eigen::Quaterniond q_true = TrueOrientation(t);
+    sim.true_p_WI.push_back(p_true);
+    sim.true_q_WI.push_back(q_true);
+
+    // The filter: q_true = q(dθ) ⊗ q_est, dθ ~ N(0, P_θ) (the filter's convention).
+    in.filter.p_WI_m = p_true + Gaussian3(&rng, kSigmaFilterPosition_m);
+    in.filter.q_WI =
+        core::QuatFromRotationVector(Gaussian3(&rng, kSigmaFilterOrientation_rad)).conjugate() *
+        q_true;
+    in.filter.v_W_mps = TrueVelocity(t) + Gaussian3(&rng, kSigmaFilterVelocity_mps);
+    in.filter.b_W_mps2 = Eigen::Vector3d::Zero();  // the filter's start value
+    in.filter.P_p_W_m2 = stated_p * I;
+    in.filter.P_theta_W_rad2 = stated_theta * I;
+
+    std::normal_distribution<double> pixel_noise(0.0, kSigmaPixel_px);
+    for (const TruePoint& p : sim.points) {
+      const Eigen::Vector3d y_I = q_true.conjugate() * (p.p_W - p_true);
+      Eigen::Vector2d uv;
+      if (!camera.Project(y_I, &uv) || !camera.IsInImage(uv, kImageMargin_px)) continue;
+      PointEstimate e;
+      e.id = p.id;
+      e.known = p.known;
+      e.p_W_m = p.known ? p.p_W : Eigen::Vector3d(p.p_W + Gaussian3(&rng, kSigmaFilterPoint_m));
+      e.P_p_W_m2 = p.known ? Eigen::Matrix3d::Zero() : Eigen::Matrix3d(stated_point * I);
+      in.points.push_back(e);
+      in.observations.push_back(
+          {p.id, uv + Eigen::Vector2d(pixel_noise(rng), pixel_noise(rng))});
+    }
+
+    in.z_q_WI =
+        core::QuatFromRotationVector(Gaussian3(&rng, options.noise.sigma_orientation_rad)) * q_true;
+    if (k > 0) {
+      // (previous keyframe, t]: starting with the sample at the previous keyframe.
+      for (const WorldAccelSample& s : accel) {
+        if (s.t_ns >= in.t_ns - kKeyframePeriod_ns && s.t_ns <= in.t_ns) in.accel.push_back(s);
+      }
+    }
+    sim.keyframes.push_back(std::move(in));
+  }
+  return sim;
+}
+
+SmootherOptions TestOptions() {
+  SmootherOptions o;
+  o.noise.sigma_pixel_px = kSigmaPixel_px;
+  o.noise.sigma_accel_mps2 = kSigmaAccel_mps2;
+  o.noise.gravity_mps2 = kGravity_mps2;
+  o.start_prior.sigma_velocity_mps = kSigmaFilterVelocity_mps;  // the first input's error
+  // A solve time limit would make the result depend on the machine's load; the iteration
+  // limit (the default 10) bounds the work instead.
+  o.solver.max_solve_time_s = 10.0;
+  return o;
+}
+
+struct SmootherRun {
+  std::vector<SettledKeyframe> settled;
+  std::vector<ConsistencyReport> reports;
+};
+
+SmootherRun RunSmoother(const Simulation& sim, const core::CameraModel& camera,
+                const SmootherOptions& options) {
+  SmootherRun run;
+  SlidingWindowSmoother smoother(options, camera);
+  ConsistencyMonitor monitor(options.consistency);
+  for (const KeyframeInput& in : sim.keyframes) {
+    std::optional<SettledKeyframe> settled = smoother.Add(in);
+    if (!settled) continue;
+    run.reports.push_back(monitor.Add(*settled));
+    run.settled.push_back(std::move(*settled));
+  }
+  return run;
+}
+
+constexpr unsigned kSeed = 7;
+
+class SmootherWindowTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    camera_ = test::EurocCamera().release();
+    options_ = new SmootherOptions(TestOptions());
+    consistent_sim_ = new Simulation(Simulate(*camera_, *options_, 1.0, kSeed));
+    consistent_run_ = new SmootherRun(RunSmoother(*consistent_sim_, *camera_, *options_));
+  }
+  static void TearDownTestSuite() {
+    delete consistent_run_;
+    delete consistent_sim_;
+    delete options_;
+    delete camera_;
+  }
+  static core::CameraModel* camera_;
+  static SmootherOptions* options_;
+  static Simulation* consistent_sim_;
+  static SmootherRun* consistent_run_;
+};
+core::CameraModel* SmootherWindowTest::camera_ = nullptr;
+SmootherOptions* SmootherWindowTest::options_ = nullptr;
+Simulation* SmootherWindowTest::consistent_sim_ = nullptr;
+SmootherRun* SmootherWindowTest::consistent_run_ = nullptr;
+
+TEST_F(SmootherWindowTest, SimulationSeesEnoughPoints) {
+  for (const KeyframeInput& in : consistent_sim_->keyframes) {
+    EXPECT_GE(static_cast<int>(in.observations.size()), kMinVisiblePoints) << "frame " << in.frame;
+  }
+  const int expected_settled =
+      static_cast<int>(consistent_sim_->keyframes.size()) - options_->window_keyframes;
+  EXPECT_EQ(static_cast<int>(consistent_run_->settled.size()), expected_settled);
+}
+
+// The settled keyframes' errors against the truth: less than half the inputs' (RMS over the
+// run), for positions, orientations and the points the smoother shares with the filter.
+TEST_F(SmootherWindowTest, SettledEstimatesAreMuchCloserToTruthThanInputs) {
+  constexpr double kImprovementFactor = 0.5;
+  const Simulation& sim = *consistent_sim_;
+  double input_p2 = 0.0, smoother_p2 = 0.0, input_theta2 = 0.0, smoother_theta2 = 0.0;
+  double input_point2 = 0.0, smoother_point2 = 0.0;
+  int points = 0;
+  for (const SettledKeyframe& s : consistent_run_->settled) {
+    const int k = static_cast<int>(s.input.frame);
+    ASSERT_EQ(s.estimate.frame, s.input.frame);
+    const Eigen::Vector3d& p_true = sim.true_p_WI[k];
+    const Eigen::Quaterniond& q_true = sim.true_q_WI[k];
+    input_p2 += (s.input.filter.p_WI_m - p_true).squaredNorm();
+    smoother_p2 += (s.estimate.p_WI_m - p_true).squaredNorm();
+    input_theta2 += core::RotationVectorFromQuat(q_true * s.input.filter.q_WI.conjugate()).squaredNorm();
+    smoother_theta2 += core::RotationVectorFromQuat(q_true * s.estimate.q_WI.conjugate()).squaredNorm();
+    for (const PointEstimate& e : s.input.points) {
+      const auto it = s.shared_points.find(e.id);
+      if (it == s.shared_points.end()) continue;
+      const Eigen::Vector3d& truth = sim.points[e.id].p_W;
+      input_point2 += (e.p_W_m - truth).squaredNorm();
+      smoother_point2 += (it->second - truth).squaredNorm();
+      ++points;
+    }
+  }
+  const double n = static_cast<double>(consistent_run_->settled.size());
+  ASSERT_GT(n, 0.0);
+  ASSERT_GT(points, 0);
+  const double input_p = std::sqrt(input_p2 / n), smoother_p = std::sqrt(smoother_p2 / n);
+  const double input_theta = std::sqrt(input_theta2 / n);
+  const double smoother_theta = std::sqrt(smoother_theta2 / n);
+  const double input_point = std::sqrt(input_point2 / points);
+  const double smoother_point = std::sqrt(smoother_point2 / points);
+  EXPECT_LT(smoother_p, kImprovementFactor * input_p)
+      << "position RMS: smoother " << smoother_p << " m, inputs " << input_p << " m";
+  EXPECT_LT(smoother_theta, kImprovementFactor * input_theta)
+      << "orientation RMS: smoother " << smoother_theta << " rad, inputs " << input_theta << " rad";
+  EXPECT_LT(smoother_point, kImprovementFactor * input_point)
+      << "point RMS: smoother " << smoother_point << " m, inputs " << input_point << " m ("
+      << points << " point estimates)";
+  std::cout << "position RMS " << smoother_p << " / " << input_p << " m, orientation RMS "
+            << smoother_theta << " / " << input_theta << " rad, points " << smoother_point
+            << " / " << input_point << " m over " << points << "\n";
+}
+
+// A filter whose errors are drawn from its stated covariance: at least 95 % of the reports say
+// "consistent", none "inconsistent".
+TEST_F(SmootherWindowTest, MonitorCallsConsistentFilterConsistent) {
+  constexpr double kMinConsistentFraction = 0.95;
+  const std::vector<ConsistencyReport>& reports = consistent_run_->reports;
+  ASSERT_FALSE(reports.empty());
+  int consistent = 0;
+  for (const ConsistencyReport& r : reports) {
+    EXPECT_NE(r.level, ConsistencyLevel::kInconsistent)
+        << "frame " << r.frame << ": " << r.reason << ", NEES " << r.nees.statistic << " / "
+        << r.nees.dof << " dof (bound " << r.nees.inconsistent_bound << ")";
+    if (r.level == ConsistencyLevel::kConsistent) ++consistent;
+  }
+  EXPECT_GE(consistent, kMinConsistentFraction * reports.size())
+      << consistent << " of " << reports.size() << " consistent";
+  // The per-report figures, for diagnosis when the verdicts are off.
+  if (!HasFailure()) return;
+  for (const ConsistencyReport& r : reports) {
+    std::cout << "frame " << r.frame << " " << ToString(r.level) << " nees " << r.nees.statistic
+              << "/" << r.nees.dof << " (doubtful " << r.nees.doubtful_bound << ") pose "
+              << r.pose_nees << " features " << r.feature_nees << "/" << r.features << "\n";
+  }
+}
+
+// The same errors, but the filter states a covariance 100x too small: once the NEES window
+// holds window_keyframes settled keyframes at the latest, every report is "inconsistent".
+TEST_F(SmootherWindowTest, MonitorCallsOverconfidentFilterInconsistent) {
+  constexpr double kOverconfidence = 0.01;  // stated covariance / true error covariance
+  const Simulation sim = Simulate(*camera_, *options_, kOverconfidence, kSeed);
+  const SmootherRun run = RunSmoother(sim, *camera_, *options_);
+  const int window = options_->consistency.window_keyframes;
+  ASSERT_GE(static_cast<int>(run.reports.size()), window);
+  for (size_t i = window - 1; i < run.reports.size(); ++i) {
+    const ConsistencyReport& r = run.reports[i];
+    EXPECT_EQ(r.level, ConsistencyLevel::kInconsistent)
+        << "report " << i << " (frame " << r.frame << "): NEES " << r.nees.statistic << " / "
+        << r.nees.dof << " dof";
+    EXPECT_NE(r.reason.find("nees"), std::string::npos) << "report " << i << ": " << r.reason;
+  }
+}
+
+// ---- ConsistencyMonitor on hand-built keyframes ------------------------------------------
+
+// d² = Δpᵀ P_p⁻¹ Δp + Δθᵀ P_θ⁻¹ Δθ for the pose and Δp_fᵀ P_f⁻¹ Δp_f per shared point, with
+// values chosen so that each term is a whole number.
+TEST(ConsistencyMonitor, NeesOfHandExample) {
+  SettledKeyframe s;
+  s.input.frame = 3;
+  s.input.t_ns = 0;
+  s.input.filter.p_WI_m = Eigen::Vector3d(0.1, 0.0, 0.0);
+  s.input.filter.P_p_W_m2 = Eigen::Vector3d(0.01, 0.04, 0.09).asDiagonal();
+  s.input.filter.q_WI = core::QuatFromRotationVector(Eigen::Vector3d(0.3, -0.2, 0.1));
+  s.input.filter.P_theta_W_rad2 = 1e-4 * Eigen::Matrix3d::Identity();
+  s.estimate.p_WI_m = Eigen::Vector3d(0.0, 0.0, 0.3);  // Δp = (−0.1, 0, 0.3): 1 + 0 + 1
+  // q_smoother = q(Δθ) ⊗ q_filter with Δθ = (0.02, 0, 0): 0.02² / 1e-4 = 4.
+  s.estimate.q_WI = core::QuatFromRotationVector(Eigen::Vector3d(0.02, 0.0, 0.0)) * s.input.filter.q_WI;
+  PointEstimate point;
+  point.id = 11;
+  point.p_W_m = Eigen::Vector3d(1.0, 2.0, 3.0);
+  point.P_p_W_m2 = 0.01 * Eigen::Matrix3d::Identity();
+  s.input.points.push_back(point);
+  s.shared_points[11] = Eigen::Vector3d(1.1, 2.0, 3.0);  // 0.1² / 0.01 = 1
+  ConsistencyOptions options;
+  ConsistencyMonitor monitor(options);
+  const ConsistencyReport r = monitor.Add(s);
+  EXPECT_EQ(r.frame, 3);
+  EXPECT_NEAR(r.pose_nees, 6.0, 1e-9);
+  EXPECT_NEAR(r.feature_nees, 1.0, 1e-9);
+  EXPECT_EQ(r.features, 1);
+  EXPECT_NEAR(r.nees.statistic, 7.0, 1e-9);
+  EXPECT_EQ(r.nees.dof, 9);
+  // One keyframe is below min_window_keyframes: no NEES verdict yet.
+  EXPECT_EQ(r.level, ConsistencyLevel::kConsistent);
+}
+
+// The filter's innovations are pooled over nis_window_s (header: "it pools the filter's
+// normalized innovations squared per sensor stream over nis_window_s"), here 2 s of keyframes
+// every 0.15 s: 14 keyframes (0, 0.15, ..., 1.95 s), more than the NEES window of 8.
+TEST(ConsistencyMonitor, InnovationsPooledOverNisWindow) {
+  ConsistencyOptions options;
+  ASSERT_DOUBLE_EQ(options.nis_window_s, 2.0);
+  ASSERT_EQ(options.window_keyframes, 8);
+  constexpr int kImageDofPerKeyframe = 2;
+  constexpr int kKeyframes = 20;
+  const int expected_pooled = static_cast<int>(std::floor(options.nis_window_s /
+                                                          core::NanosecondsToSeconds(kKeyframePeriod_ns) +
+                                                          1e-9)) + 1;  // 14 keyframes
+  ConsistencyMonitor monitor(options);
+  ConsistencyReport last;
+  for (int k = 0; k < kKeyframes; ++k) {
+    SettledKeyframe s;
+    s.input.frame = k;
+    s.input.t_ns = k * kKeyframePeriod_ns;
+    s.input.innovations.image.Add(1.0, kImageDofPerKeyframe);
+    last = monitor.Add(s);
+  }
+  EXPECT_EQ(last.nis_image.dof, expected_pooled * kImageDofPerKeyframe)
+      << "pooled " << last.nis_image.dof / kImageDofPerKeyframe << " keyframes, "
+      << expected_pooled << " lie within nis_window_s";
+}
+
+// ---- SmootherFeed ---------------------------------------------------------------------------
+
+constexpr core::Timestamp_ns kMs = 1'000'000;  // ns per millisecond
+
+// Frames whose features 0..kFeatures−1 all sit at `offset` from a base grid: the parallax
+// between two such frames is |offset₁ − offset₂|.
+constexpr int kFeatures = 9;
+FeedFrame Frame(std::int64_t index, core::Timestamp_ns t_ns, const Eigen::Vector2d& offset) {
+  FeedFrame f;
+  f.frame = index;
+  f.t_ns = t_ns;
+  for (int i = 0; i < kFeatures; ++i) {
+    f.observations.push_back({i, Eigen::Vector2d(40.0 * i, 30.0 * i) + offset});
+  }
+  f.innovations.image.Add(1.0, 2);  // one image update per frame, to count them
+  return f;
+}
+
+TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
+  // Set here rather than taken from the defaults, which the frame times below are built on.
+  KeyframeSelectionOptions selection;
+  selection.min_parallax_px = 12.0;
+  selection.min_interval_s = 0.1;
+  selection.max_interval_s = 0.2;
+  SmootherFeed feed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/false,
+                    /*use_accelerometer=*/false);
+  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
+  const Eigen::Vector2d far(50.0, 0.0);  // well beyond min_parallax_px
+
+  // No keyframe before R^WO is settled, whatever the frame.
+  EXPECT_FALSE(feed.AddFrame(Frame(0, 0, zero)));
+  feed.SetAlignment(Eigen::Quaterniond::Identity());
+  // The first frame after it is one.
+  std::optional<KeyframeInput> k = feed.AddFrame(Frame(1, 50 * kMs, zero));
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->frame, 1);
+  EXPECT_FALSE(k->z_q_WI);      // orientation off
+  EXPECT_TRUE(k->accel.empty());  // accelerometer off
+  // The frame before the alignment does not count: one image update since then.
+  EXPECT_EQ(k->innovations.image.updates, 1);
+
+  // Sooner than min_interval_s: never, even with a large parallax.
+  EXPECT_FALSE(feed.AddFrame(Frame(2, 100 * kMs, far)));  // 50 ms
+  EXPECT_FALSE(feed.AddFrame(Frame(3, 149 * kMs, far)));  // 99 ms
+  // Past min_interval_s but below min_parallax_px: no.
+  EXPECT_FALSE(feed.AddFrame(Frame(4, 160 * kMs, Eigen::Vector2d(5.0, 0.0))));  // 110 ms
+  // Exactly min_parallax_px (|(12, 0)| = 12 exactly): a keyframe.
+  k = feed.AddFrame(Frame(5, 170 * kMs, Eigen::Vector2d(12.0, 0.0)));  // 120 ms
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->frame, 5);
+  EXPECT_EQ(k->innovations.image.updates, 4) << "frames 2-5 since the last keyframe";
+
+  // The parallax is measured from the last keyframe (offset 12), not from the first one:
+  // offset 23.9 is 11.9 px from it (but 23.9 px from frame 1).
+  EXPECT_FALSE(feed.AddFrame(Frame(6, 360 * kMs, Eigen::Vector2d(23.9, 0.0))));  // 190 ms
+  // max_interval_s passed: a keyframe with no parallax at all.
+  k = feed.AddFrame(Frame(7, 371 * kMs, Eigen::Vector2d(12.0, 0.0)));  // 201 ms
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->frame, 7);
+
+  // Features not matched in both count as no parallax: only the time rule applies.
+  FeedFrame unmatched = Frame(8, 480 * kMs, far);  // 109 ms
+  for (FeatureObservation& o : unmatched.observations) o.feature_id += 100;
+  EXPECT_FALSE(feed.AddFrame(unmatched));
+  // The smoother is behind: no keyframe, even when one is due.
+  EXPECT_FALSE(feed.AddFrame(Frame(9, 600 * kMs, far), /*allow_keyframe=*/false));  // 229 ms
+  k = feed.AddFrame(Frame(10, 610 * kMs, zero));  // 239 ms
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->frame, 10);
+  EXPECT_EQ(k->innovations.image.updates, 3) << "frames 8-10, the refused one included";
+}
+
+// The samples of a keyframe: from the last one at or before the previous keyframe through the
+// last at or before this one, turned into W with R̂^WO R^OS.
+TEST(SmootherFeed, KeyframeAccelCoversSincePreviousKeyframe) {
+  KeyframeSelectionOptions selection;
+  const Eigen::Quaterniond q_WO = core::QuatFromRotationVector(Eigen::Vector3d(0.1, -0.4, 0.2));
+  const Eigen::Quaterniond q_OS = core::QuatFromRotationVector(Eigen::Vector3d(-0.3, 0.2, 0.5));
+  SmootherFeed feed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/true,
+                    /*use_accelerometer=*/true);
+  feed.AddOrientation({0, q_OS});
+  feed.SetAlignment(q_WO);
+  const Eigen::Vector3d f_S(0.5, 9.7, -0.3);
+  std::vector<core::Timestamp_ns> sample_times;
+  for (core::Timestamp_ns t = 2 * kMs; t <= 500 * kMs; t += kAccelPeriod_ns) {
+    sample_times.push_back(t);
+  }
+  size_t next = 0;
+  const auto feed_until = [&](core::Timestamp_ns t_ns) {
+    while (next < sample_times.size() && sample_times[next] <= t_ns) {
+      feed.AddInertial({sample_times[next], Eigen::Vector3d::Zero(), f_S});  // no rotation
+      ++next;
+    }
+  };
+  feed_until(100 * kMs);
+  ASSERT_TRUE(feed.AddFrame(Frame(0, 100 * kMs, Eigen::Vector2d::Zero())));
+  feed_until(301 * kMs);
+  const std::optional<KeyframeInput> k = feed.AddFrame(Frame(1, 301 * kMs, Eigen::Vector2d::Zero()));
+  ASSERT_TRUE(k);
+  ASSERT_FALSE(k->accel.empty());
+  // Samples at 2, 7, ..., 97 ms precede the first keyframe; 97 ms is the last one at or before it.
+  EXPECT_EQ(k->accel.front().t_ns, 97 * kMs);
+  EXPECT_EQ(k->accel.back().t_ns, 297 * kMs);
+  EXPECT_EQ(k->accel.size(), 41u);  // 97, 102, ..., 297 ms
+  for (const WorldAccelSample& s : k->accel) {
+    EXPECT_LT((s.s_W_mps2 - q_WO * (q_OS * f_S)).norm(), 1e-12);
+  }
+  ASSERT_TRUE(k->z_q_WI);
+  EXPECT_LT(core::RotationVectorFromQuat(*k->z_q_WI * (q_WO * q_OS).conjugate()).norm(), 1e-12);
+}
+
+TEST(MedianParallax, HandExample) {
+  const std::vector<FeatureObservation> a = {
+      {1, {0.0, 0.0}}, {2, {10.0, 0.0}}, {3, {0.0, 0.0}}, {4, {5.0, 5.0}}};
+  // Matched: 1 moved by (3, 4) = 5 px, 2 by (0, 1) = 1 px, 3 by (0, 20) = 20 px; 5 is new and
+  // 4 is lost. Median of {1, 5, 20} = 5.
+  const std::vector<FeatureObservation> b = {
+      {1, {3.0, 4.0}}, {2, {10.0, 1.0}}, {3, {0.0, 20.0}}, {5, {100.0, 100.0}}};
+  EXPECT_DOUBLE_EQ(MedianParallax_px(a, b), 5.0);
+  EXPECT_DOUBLE_EQ(MedianParallax_px(b, a), 5.0);
+  EXPECT_DOUBLE_EQ(MedianParallax_px(a, {}), 0.0);
+  EXPECT_DOUBLE_EQ(MedianParallax_px(a, {{7, {1.0, 1.0}}}), 0.0);  // nothing matched
+}
+
+}  // namespace
+}  // namespace mimic::backend::smoother
