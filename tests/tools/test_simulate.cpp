@@ -11,13 +11,13 @@
 #include <fstream>
 #include <memory>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 
 #include "core/camera.h"
 #include "core/dataset.h"
 #include "core/error.h"
 #include "core/rotation.h"
 #include "tests/test_data.h"
+#include "tests/tools/simulate_test_files.h"
 #include "tools/simulate/ground_truth.h"
 #include "tools/simulate/inertial_sensor.h"
 #include "tools/simulate/motion.h"
@@ -39,12 +39,8 @@ using ::testing::HasSubstr;
 constexpr char kPaperMarkers[] = "configs/scenarios/paper_markers.yaml";
 constexpr char kPaperRapid[] = "configs/scenarios/paper_rapid.yaml";
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::FilesUnder;
+using test::ReadAll;
 
 // ---- Screen corners: rendered images against the ground-truth projection ------------------
 
@@ -256,14 +252,6 @@ TEST(SimulateOrientation, NoiseFreeSensorReportsTheTrueAttitudeInItsOwnFrame) {
 
 // ---- Determinism and output -------------------------------------------------------------------
 
-std::map<std::string, std::string> FilesUnder(const std::string& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file()) files[fs::relative(entry.path(), dir).string()] = ReadAll(entry.path().string());
-  }
-  return files;
-}
-
 TEST(SimulateDataset, TheSameSeedGivesIdenticalFilesAndAnotherSeedDoesNot) {
   Scenario scenario = LoadScenario(kPaperRapid);
   scenario.duration_s = 1.45;  // 44 frames, the last of them shaken and blurred
@@ -326,21 +314,7 @@ TEST(SimulateDataset, RefusesToOverwriteAFolderThatIsNotADataset) {
 
 // The message of loading paper_rapid.yaml with `from` replaced by `to`.
 std::string ErrorWith(const std::string& from, const std::string& to) {
-  std::string text = ReadAll(kPaperRapid);
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at == std::string::npos) return "";
-  text.replace(at, from.size(), to);
-  test::ScopedTempDir temp("simulate_bad_scenario");
-  const std::string path = temp.Join("bad.yaml");
-  std::ofstream(path) << text;
-  try {
-    LoadScenario(path);
-  } catch (const core::Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(path));
-    return e.what();
-  }
-  return "no error";
+  return test::ScenarioErrorWith(kPaperRapid, from, to);
 }
 
 TEST(SimulateScenario, ErrorsNameTheKey) {

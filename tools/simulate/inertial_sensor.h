@@ -42,7 +42,8 @@ InertialSimulation SimulateInertialSensor(const MotionModel& motion, const Inert
 // The bias at t, linearly interpolated between the samples (held beyond the ends).
 ImuBias BiasAt(const std::vector<ImuBias>& biases, core::Timestamp_ns t_ns);
 
-// What imu0/sensor.yaml records: T_BS = (R_IS, 0) in the body I, the rate and the noise.
+// What imu0/sensor.yaml records: T_BS = (R_IS, 0) in the body I, the rate and the noise. Given
+// the nominal unit, not MountedInertialUnit's, so that a mounting fault stays unrecorded.
 core::InertialCalibration InertialCalibrationOf(const InertialUnitOptions& unit);
 
 }  // namespace mimic::tools::simulate

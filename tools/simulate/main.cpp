@@ -44,6 +44,12 @@ int Run() {
   const std::uint64_t seed = FLAGS_seed >= 0 ? static_cast<std::uint64_t>(FLAGS_seed) : scenario.seed;
   LOG(INFO) << "simulating " << FLAGS_scenario << " (" << scenario.duration_s << " s, seed " << seed
             << ") into " << FLAGS_out;
+  // The dataset has no metadata file to hold the injected faults, and its sensor.yaml files
+  // record the nominal calibration on purpose, so the log is where a human sees them.
+  if (scenario.faults.Any()) {
+    LOG(WARNING) << "injecting calibration faults (the dataset records the nominal calibration): "
+                 << sim::DescribeFaults(scenario.faults);
+  }
   const sim::SimulationSummary s = sim::Simulate(scenario, seed, FLAGS_out, FLAGS_overwrite);
   LOG(INFO) << "wrote " << FLAGS_out << ": " << s.frames << " frames (" << s.blurred_frames
             << " motion-blurred, up to " << s.max_subframes << " sub-frames, image motion up to "

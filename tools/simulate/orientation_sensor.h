@@ -44,6 +44,7 @@ std::vector<core::OrientationSample> SimulateOrientationSensor(const MotionModel
                                                                double duration_s, Rng* rng);
 
 // What orient0/sensor.yaml records: T_BS = (R_IS, 0) in the body I, the rate and the noise.
+// Given the nominal unit, not MountedInertialUnit's, so that a mounting fault stays unrecorded.
 core::OrientationCalibration OrientationCalibrationOf(const InertialUnitOptions& unit);
 
 }  // namespace mimic::tools::simulate

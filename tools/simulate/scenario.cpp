@@ -119,6 +119,7 @@ Scenario LoadScenario(const std::string& path) {
   if (root.Has("inertial_unit")) s.inertial_unit = LoadInertialUnitOptions(root.Section("inertial_unit"));
   if (root.Has("ground_truth")) s.ground_truth = LoadGroundTruthOptions(root.Section("ground_truth"));
   if (root.Has("markers")) s.markers = LoadMarkerOptions(root.Section("markers"));
+  if (root.Has("faults")) s.faults = LoadFaultOptions(root.Section("faults"));
   file.CheckAllKeysUsed();
 
   const MotionModel motion(s.motion);

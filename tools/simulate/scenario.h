@@ -1,12 +1,14 @@
 #pragma once
 // A scenario file (configs/scenarios/*.yaml): everything one simulated dataset needs — the
 // scene, the camera and how it renders, the user's motion, the inertial unit, the ground
-// truth and the markers. Loaded and validated once; docs/simulator.md lists every key.
+// truth, the markers and any injected calibration faults. Loaded and validated once;
+// docs/simulator.md lists every key.
 
 #include <cstdint>
 #include <string>
 
 #include "core/camera_calibration.h"
+#include "tools/simulate/fault_options.h"
 #include "tools/simulate/marker_options.h"
 #include "tools/simulate/motion_options.h"
 #include "tools/simulate/render_options.h"
@@ -28,6 +30,8 @@ struct Scenario {
   InertialUnitOptions inertial_unit;
   GroundTruthOptions ground_truth;
   MarkerOptions markers;
+  // Calibration faults the dataset does not record (none by default).
+  FaultOptions faults;
 };
 
 // Reads and validates the scenario; throws core::Error naming the file and the key on an

@@ -42,8 +42,13 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
   const Renderer renderer(scene, *camera, scenario.render);
   const PoseFunction pose_at = [&motion](double t_s) { return motion.PoseAt(t_s); };
 
+  // The sensors as they physically are: the images come from scenario.camera, the inertial
+  // samples from the mounted unit. The dataset records the nominal calibration, so injected
+  // faults (scenario.faults) are errors a filter reading it does not know about.
+  const InertialUnitOptions mounted_unit = MountedInertialUnit(scenario.inertial_unit, scenario.faults);
+
   core::DatasetWriter writer(dir);
-  core::CameraCalibration camera_calibration = scenario.camera;
+  core::CameraCalibration camera_calibration = RecordedCameraCalibration(scenario.camera, scenario.faults);
   camera_calibration.exposure_s = scenario.render.exposure_s;
   camera_calibration.noise_sigma_grey = scenario.render.noise_sigma_grey;
   writer.SetCameraCalibration(camera_calibration);
@@ -69,14 +74,14 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
   summary.render_seconds = SecondsSince(render_start);
 
   Rng inertial_rng(StreamSeed(seed, RandomStream::kInertial, 0));
-  const InertialSimulation inertial = SimulateInertialSensor(motion, scenario.inertial_unit, scenario.gravity_mps2,
+  const InertialSimulation inertial = SimulateInertialSensor(motion, mounted_unit, scenario.gravity_mps2,
                                                              scenario.duration_s, &inertial_rng);
   for (const core::InertialSample& s : inertial.samples) writer.AddInertial(s);
   summary.inertial_samples = static_cast<int>(inertial.samples.size());
 
   Rng orientation_rng(StreamSeed(seed, RandomStream::kOrientation, 0));
   const std::vector<core::OrientationSample> orientation =
-      SimulateOrientationSensor(motion, scenario.inertial_unit, scenario.duration_s, &orientation_rng);
+      SimulateOrientationSensor(motion, mounted_unit, scenario.duration_s, &orientation_rng);
   for (const core::OrientationSample& s : orientation) writer.AddOrientation(s);
   summary.orientation_samples = static_cast<int>(orientation.size());
 

@@ -1,0 +1,51 @@
+#pragma once
+// Deliberate calibration faults, read from the scenario's optional `faults:` section
+// (docs/simulator.md). The scene is rendered and the sensors are sampled as they physically
+// are, but the dataset records the nominal (wrong) calibration, so that a filter reading the
+// dataset runs with an error that is not in its config: the input for testing the smoother's
+// consistency monitor (issue #7).
+//
+// - camera_focal_scale: frames are rendered with the scenario's camera.intrinsics; the
+//   dataset's cam0/sensor.yaml gets fu and fv multiplied by the scale (cu, cv and the
+//   distortion unchanged).
+// - orientation mount error: the inertial unit S (orientation sensor and IMU, one physical
+//   sensor) is really mounted at q_IS_true = q_IS (x) q(e), e a rotation vector in the nominal
+//   S; orient0 and imu0 are sampled with q_IS_true, their sensor.yaml T_BS stay the nominal q_IS.
+// Ground truth is unaffected: it is the true pose of I.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "core/camera_calibration.h"
+#include "core/config.h"
+#include "tools/simulate/sensor_options.h"
+
+namespace mimic::tools::simulate {
+
+struct FaultOptions {
+  // Factor on the recorded fu, fv; 1 records the true focal length.
+  double camera_focal_scale = 1.0;
+  // Rotation vector e of the true mounting relative to the nominal one, in the nominal S [rad].
+  Eigen::Vector3d orientation_mount_error_S_rad = Eigen::Vector3d::Zero();
+
+  // True when any fault is injected (the defaults inject none).
+  bool Any() const;
+};
+
+// Reads the `faults:` section; throws core::Error naming the file and key for an unknown key,
+// a wrong type, a non-finite value or one out of range (scale outside (0.5, 2), a mount error
+// of 30 deg or more).
+FaultOptions LoadFaultOptions(const core::ConfigNode& node);
+
+// The camera calibration the dataset records: `camera` with fu and fv scaled.
+core::CameraCalibration RecordedCameraCalibration(const core::CameraCalibration& camera,
+                                                  const FaultOptions& faults);
+
+// The inertial unit as physically mounted, which the samples come from: `nominal` with
+// q_IS replaced by q_IS (x) q(e).
+InertialUnitOptions MountedInertialUnit(const InertialUnitOptions& nominal, const FaultOptions& faults);
+
+// One line for the log, e.g. "camera_focal_scale 1.05, orientation_mount_error_deg [0, 0, 3]".
+std::string DescribeFaults(const FaultOptions& faults);
+
+}  // namespace mimic::tools::simulate
