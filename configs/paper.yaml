@@ -216,3 +216,50 @@ view:
   robot_marker_px: 7                # half side of the robot's square marker [display px]
   draw_text: true                   # the status lines (time, p_WI, counts, robot, health)
   font_scale: 0.45                  # their size (cv::putText font scale)
+
+# The smoother (backend/smoother/, issue #7): a Ceres factor graph over keyframes with the
+# same measurements as the filter (reprojections, orientation sensor, accelerometer). Its
+# residual noises are not set here: they are the filter's (measurement_noise: sigma_pixel_px,
+# sigma_orientation (x2 on the rotation vector), sigma_accel_mps2; process_noise:
+# sigma_bias_rate_mps3; gravity_mps2; sensors:), and its start prior on velocity, bias and
+# alignment uses filter.initial_sigma_*_mps, _mps2, _rad. The sliding window's settings:
+smoother:
+  window_keyframes: 8               # keyframes optimized together; older ones are marginalized
+  keyframes:                        # a keyframe when the tracked features moved enough ...
+    min_parallax_px: 12.0           # ... median image displacement since the last keyframe [px]
+    min_interval_s: 0.1             # never sooner than this after the last keyframe [s]
+    max_interval_s: 0.15            # at the latest after this [s] (> 5 keyframes per second)
+  solver:
+    max_iterations: 10              # Levenberg-Marquardt iterations per window solve
+    max_solve_time_s: 0.03          # wall-time bound per window solve [s]
+    num_threads: 1                  # Ceres threads
+  huber_sigma: 2.0                  # reprojection residuals beyond this many sigma count linearly
+  marginalization_eigenvalue_floor: 1.0e-12  # relative; smaller eigenvalues count as unobserved
+  min_observations: 2               # keyframes that must match a point before it enters (>= 2:
+                                    # one view leaves its depth unobserved)
+  queue_capacity: 32                # keyframes waiting for the smoother thread (when full, no
+                                    # new keyframe until it catches up; no measurement is lost)
+  min_start_sigma_position_m: 1.0e-3       # floor of the first keyframe's prior on p_WI [m] ...
+  min_start_sigma_orientation_rad: 1.0e-3  # ... and on q_WI [rad] (the filter may start exact)
+  consistency:                      # the consistency monitor on the smoother's window
+    window_keyframes: 8             # settled keyframes pooled in the NEES test
+    nis_window_s: 2.0               # the filter's innovations pooled over this time [s]
+    doubtful_probability: 0.99      # a statistic above this chi-square quantile: doubtful
+    inconsistent_probability: 0.9999  # above this one: inconsistent
+    min_window_keyframes: 3         # no NEES verdict before this many settled keyframes
+    check_features: true            # pool shared features' NEES with the pose's ...
+    min_feature_observations: 4     # ... for features matched in at least this many of the
+                                    # window's keyframes (fewer leave the smoother's depth loose)
+
+# mimic_refine (docs/refine.md): the smoother's residuals (and the `smoother:` section's
+# huber_sigma, min_observations and start-prior floors) over every keyframe of a recorded run,
+# solved once with the sparse Schur solver.
+refine:
+  keyframes:                        # 0, 0, 0: every camera frame is a keyframe (the refined
+    min_parallax_px: 0.0            # trajectory then has one pose per frame, as the run has);
+    min_interval_s: 0.0             # larger values keep fewer frames, and the refined
+    max_interval_s: 0.0             # trajectory.tum has the keyframes only [px, s, s]
+  solver:
+    max_iterations: 100             # Levenberg-Marquardt iterations of the batch solve
+    max_solve_time_s: 30.0          # wall-time bound of the batch solve [s]
+    num_threads: 2                  # Ceres threads

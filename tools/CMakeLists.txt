@@ -33,3 +33,7 @@ endif()
 if(TARGET mimic_tool_eval)
   target_link_libraries(mimic_tool_eval PUBLIC mimic_tool_simulate)
 endif()
+# mimic_refine reports the run before and after with mimic_eval's evaluation.
+if(TARGET mimic_tool_refine)
+  target_link_libraries(mimic_tool_refine PUBLIC mimic_tool_eval)
+endif()

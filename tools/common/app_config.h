@@ -7,6 +7,7 @@
 #include <string>
 
 #include "backend/filter_options.h"
+#include "backend/smoother/smoother_options.h"
 #include "core/ahrs.h"
 #include "core/camera_calibration.h"
 #include "frontend/frontend_options.h"
@@ -30,6 +31,10 @@ struct AppConfig {
   OperatorViewOptions view;
   // The teleoperation loop's tunables (the `teleop:` section).
   TeleopLoopOptions teleop;
+  // The sliding-window smoother (`smoother:`); its residual noises come from `filter`.
+  backend::smoother::SmootherOptions smoother;
+  // mimic_refine's batch optimization over a whole run (`refine:`).
+  backend::smoother::RefineOptions refine;
 };
 
 // Throws core::Error naming the file and key on any problem.

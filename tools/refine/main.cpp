@@ -1,0 +1,106 @@
+// mimic_refine: a batch optimization over every keyframe of a recorded run, with the
+// sliding-window smoother's residuals (backend/smoother), solved once with the sparse Schur
+// solver; writes the refined run folder and a report of what changed. docs/refine.md.
+//
+//   mimic_refine --run RUN --dataset DIR --out OUT [--config FILE] [--scenario FILE]
+//
+// Exit status: 0 when OUT was written; 2 on bad input (a flag, file or value; nothing is
+// written); 1 on an internal failure or a solve whose result Ceres marks unusable (OUT is
+// then not written either).
+
+#include <ceres/iteration_callback.h>
+#include <glog/logging.h>
+
+#include <chrono>
+#include <exception>
+#include <iostream>
+
+#include "core/error.h"
+#include "tools/common/app_config.h"
+#include "tools/common/exit_codes.h"
+#include "tools/refine/command_line.h"
+#include "tools/refine/refine_output.h"
+#include "tools/refine/refine_report.h"
+#include "tools/refine/refine_run.h"
+
+namespace {
+
+namespace refine = mimic::tools::refine;
+
+// The progress line: one log line per Ceres iteration (iteration, cost, time so far).
+class ProgressLog : public ceres::IterationCallback {
+ public:
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    LOG(INFO) << "refine: iteration " << s.iteration << ", cost " << s.cost << " (change "
+              << s.cost_change << "), " << s.cumulative_time_in_seconds << " s";
+    return ceres::SOLVER_CONTINUE;
+  }
+};
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  google::InitGoogleLogging(argv[0]);
+  FLAGS_logtostderr = true;
+  const refine::CommandLine line = refine::ParseCommandLine(argc, argv);
+  if (line.help) {
+    std::cout << refine::Usage() << "\n";
+    return mimic::tools::kExitOk;
+  }
+  if (!line.error.empty()) {
+    LOG(ERROR) << line.error << "\n" << refine::Usage();
+    return mimic::tools::kExitBadInput;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    refine::RefineReport report;
+    report.flags = line.flags;
+    // Everything that can fail on the input is checked before the solve.
+    refine::CheckOutputFolder(report.flags.out_dir);
+    const mimic::tools::AppConfig config = mimic::tools::LoadAppConfig(report.flags.config_file);
+    refine::CheckInputFolders(report.flags);
+    report.before = refine::EvaluateRunFolder(report.flags, report.flags.run_dir,
+                                              !report.flags.scenario_file.empty());
+    ProgressLog progress;
+    report.result = refine::RefineRun(report.flags, config, &progress);
+    report.refine_time_s = SecondsSince(start);
+    if (!report.result.every_frame) {
+      report.notes.push_back("keyframes only: trajectory.tum holds " +
+                             std::to_string(report.result.keyframes) + " of the run's " +
+                             std::to_string(report.result.frames) + " frames (refine.keyframes)");
+    }
+    report.notes.push_back("map.csv's covariances are the filter's (the batch computes none); "
+                           "pose_covariance.csv is left out, so mimic_eval computes no NEES");
+    const refine::SolveOutcome& outcome = report.result.solve;
+    if (!outcome.usable) {
+      LOG(ERROR) << "the solve ended " << outcome.termination << " with an unusable result; "
+                 << report.flags.out_dir << " not written";
+      return mimic::tools::kExitFailure;
+    }
+    refine::WriteRefineOutput(&report);
+    LOG(INFO) << "refine: " << outcome.iterations << " iterations, cost " << outcome.initial_cost
+              << " -> " << outcome.final_cost << " (" << outcome.termination << "), " << report.refine_time_s
+              << " s; written to " << report.flags.out_dir << " in " << SecondsSince(start) << " s";
+    for (const auto* side : {&report.before, &report.after}) {
+      const char* name = side == &report.before ? "filter" : "refined";
+      if (side->trajectory) {
+        LOG(INFO) << name << ": ATE rmse " << side->trajectory->ape.translation.rmse << " m";
+      }
+      if (side->map_accuracy) {
+        LOG(INFO) << name << ": map rmse " << side->map_accuracy->error_m.rmse << " m over "
+                  << side->map_accuracy->error_m.count << " features";
+      }
+    }
+  } catch (const mimic::core::Error& e) {
+    LOG(ERROR) << e.what();
+    return mimic::tools::kExitBadInput;
+  } catch (const std::exception& e) {
+    LOG(ERROR) << "internal error: " << e.what();
+    return mimic::tools::kExitFailure;
+  }
+  return mimic::tools::kExitOk;
+}

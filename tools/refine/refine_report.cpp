@@ -1,0 +1,242 @@
+#include "tools/refine/refine_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+#include "core/number_format.h"
+#include "core/text_table.h"
+#include "tools/eval/json_writer.h"
+#include "tools/eval/statistics.h"
+
+namespace mimic::tools::refine {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kDegreesPerRadian = 180.0 / M_PI;
+constexpr int kFigureDigits = 6;  // significant digits in report.md (report.json has all)
+
+std::string Significant(double value) {
+  if (!std::isfinite(value)) return "n/a";
+  char buffer[48];
+  std::snprintf(buffer, sizeof(buffer), "%.*g", kFigureDigits, value);
+  return buffer;
+}
+
+// The map error of each feature in an evaluation with --scenario, by feature id.
+std::map<std::int64_t, double> MapErrors(const eval::EvalReport& report) {
+  std::map<std::int64_t, double> errors;
+  if (!report.map_accuracy) return errors;
+  for (const eval::MapPointError& p : report.map_accuracy->points) errors[p.feature_id] = p.error_m;
+  return errors;
+}
+
+double ErrorOf(const std::map<std::int64_t, double>& errors, std::int64_t id) {
+  const auto it = errors.find(id);
+  return it == errors.end() ? kNaN : it->second;
+}
+
+std::vector<double> RefinedDisplacements(const RefineResult& result) {
+  std::vector<double> d;
+  for (const FeatureChange& f : result.features) {
+    if (f.refined) d.push_back(f.displacement_m());
+  }
+  return d;
+}
+
+int CountFeatures(const RefineResult& result, bool known, bool refined) {
+  int n = 0;
+  for (const FeatureChange& f : result.features) n += (f.known == known && f.refined == refined) ? 1 : 0;
+  return n;
+}
+
+void WriteStatistics(eval::JsonWriter& json, const std::string& key, const eval::ErrorStatistics& s) {
+  json.Key(key);
+  json.BeginObject();
+  json.Field("count", s.count);
+  json.Field("rmse", s.rmse);
+  json.Field("mean", s.mean);
+  json.Field("median", s.median);
+  json.Field("max", s.max);
+  json.EndObject();
+}
+
+void WriteChi2(eval::JsonWriter& json, const std::string& key,
+               const backend::smoother::ResidualStatistics& s) {
+  json.Key(key);
+  json.BeginObject();
+  json.Field("reprojection_chi2", s.reprojection_chi2);
+  json.Field("reprojection_residuals", s.reprojection_residuals);
+  json.Field("orientation_chi2", s.orientation_chi2);
+  json.Field("orientation_residuals", s.orientation_residuals);
+  json.Field("accel_chi2", s.accel_chi2);
+  json.Field("accel_residuals", s.accel_residuals);
+  json.EndObject();
+}
+
+// One side (before or after) of the trajectory and map comparison.
+void WriteSide(eval::JsonWriter& json, const std::string& key, const eval::EvalReport& side) {
+  json.Key(key);
+  json.BeginObject();
+  json.Field("poses", static_cast<std::size_t>(side.estimate_aligned.size()));
+  if (side.trajectory) {
+    json.Field("pairs", side.trajectory->pairs);
+    WriteStatistics(json, "ate_translation_m", side.trajectory->ape.translation);
+    WriteStatistics(json, "ate_rotation_deg", side.trajectory->ape.rotation);
+  }
+  if (side.map_accuracy) WriteStatistics(json, "map_error_m", side.map_accuracy->error_m);
+  json.EndObject();
+}
+
+}  // namespace
+
+void WriteDisplacementCsv(const RefineReport& report, const std::string& path) {
+  const std::map<std::int64_t, double> before = MapErrors(report.before);
+  const std::map<std::int64_t, double> after = MapErrors(report.after);
+  core::AtomicFileWriter writer(path);
+  std::ofstream& out = writer.stream();
+  out << "#feature_id,known,refined,observations,x_before_W [m],y_before_W [m],z_before_W [m],"
+         "x_after_W [m],y_after_W [m],z_after_W [m],displacement [m],error_before [m],"
+         "error_after [m]\n";
+  for (const FeatureChange& f : report.result.features) {
+    out << f.id << ',' << (f.known ? 1 : 0) << ',' << (f.refined ? 1 : 0) << ',' << f.observations;
+    for (const Eigen::Vector3d* p : {&f.p_before_W_m, &f.p_after_W_m}) {
+      for (int i = 0; i < 3; ++i) out << ',' << core::FormatExact((*p)[i]);
+    }
+    out << ',' << core::FormatExact(f.displacement_m()) << ',' << core::FormatExact(ErrorOf(before, f.id))
+        << ',' << core::FormatExact(ErrorOf(after, f.id)) << '\n';
+  }
+  writer.Commit();
+}
+
+void WriteReportJson(const RefineReport& report, const std::string& path) {
+  const RefineResult& r = report.result;
+  const RefineFlags& flags = report.flags;
+  core::AtomicFileWriter writer(path);
+  eval::JsonWriter json(writer.stream());
+  json.BeginObject();
+  json.Key("inputs");
+  json.BeginObject();
+  json.Field("run", flags.run_dir);
+  json.Field("dataset", flags.dataset_dir);
+  json.Field("config", flags.config_file);
+  json.Field("scenario", flags.scenario_file);
+  json.EndObject();
+  json.Field("frames", r.frames);
+  json.Field("keyframes", r.keyframes);
+  json.Field("every_frame_a_keyframe", r.every_frame);
+  json.Field("matched_observations", r.matched_observations);
+  json.Field("residual_blocks", r.residual_blocks);
+  json.Field("pose_covariance", r.pose_covariance_from_run ? "run" : "none");
+  json.Field("orientation_source", r.orientation_source);
+  json.Key("alignment");
+  json.BeginObject();
+  json.Field("readings", r.alignment_readings);
+  json.NumberArray("q_WO_wxyz", {r.q_WO.w(), r.q_WO.x(), r.q_WO.y(), r.q_WO.z()});
+  const Eigen::Vector3d& d = r.solve.alignment_correction_rad;
+  json.NumberArray("correction_rad", {d.x(), d.y(), d.z()});
+  json.EndObject();
+  json.Key("solver");
+  json.BeginObject();
+  json.Field("iterations", r.solve.iterations);
+  json.Field("initial_cost", r.solve.initial_cost);
+  json.Field("final_cost", r.solve.final_cost);
+  json.Field("termination", r.solve.termination);
+  json.Field("usable", r.solve.usable);
+  json.Field("solve_time_s", r.solve.solve_time_s);
+  json.EndObject();
+  WriteChi2(json, "chi2_before", r.solve.before);
+  WriteChi2(json, "chi2_after", r.solve.after);
+  json.Field("refine_time_s", report.refine_time_s);
+  json.Key("features");
+  json.BeginObject();
+  json.Field("count", r.features.size());
+  json.Field("refined", CountFeatures(r, false, true));
+  json.Field("not_refined", CountFeatures(r, false, false));
+  json.Field("known", CountFeatures(r, true, false));
+  WriteStatistics(json, "displacement_m", eval::Summarize(RefinedDisplacements(r)));
+  json.EndObject();
+  WriteSide(json, "before", report.before);
+  WriteSide(json, "after", report.after);
+  json.Key("notes");
+  json.BeginArray();
+  for (const std::string& note : report.notes) json.String(note);
+  json.EndArray();
+  json.EndObject();
+  writer.stream() << '\n';
+  writer.Commit();
+}
+
+void WriteReportMarkdown(const RefineReport& report, const std::string& path) {
+  const RefineResult& r = report.result;
+  core::AtomicFileWriter writer(path);
+  std::ofstream& out = writer.stream();
+  out << "# mimic_refine report\n\n"
+      << "- run: `" << report.flags.run_dir << "`, dataset: `" << report.flags.dataset_dir
+      << "`, config: `" << report.flags.config_file << "`"
+      << (report.flags.scenario_file.empty() ? "" : ", scenario: `" + report.flags.scenario_file + "`")
+      << "\n"
+      << "- keyframes: " << r.keyframes << " of " << r.frames << " frames"
+      << (r.every_frame ? " (every frame)" : " (trajectory.tum holds the keyframes only)") << "\n"
+      << "- matched observations: " << r.matched_observations << "; residual blocks: "
+      << r.residual_blocks << "\n"
+      << "- start pose covariance: "
+      << (r.pose_covariance_from_run ? "pose_covariance.csv" : "none (the start prior's floors)") << "\n"
+      << "- orientation: " << r.orientation_source << "; R^WO from " << r.alignment_readings
+      << " readings, corrected by " << Significant(r.solve.alignment_correction_rad.norm() * kDegreesPerRadian)
+      << " deg\n"
+      << "- solver: " << r.solve.iterations << " iterations, cost " << Significant(r.solve.initial_cost)
+      << " -> " << Significant(r.solve.final_cost) << ", " << r.solve.termination
+      << (r.solve.usable ? "" : " (NOT usable)") << ", " << Significant(r.solve.solve_time_s)
+      << " s solving; " << Significant(report.refine_time_s) << " s in all\n\n";
+
+  out << "## Residuals (chi-square, without the robust loss)\n\n"
+      << "| kind | residuals | before | after |\n|---|---|---|---|\n";
+  const auto& b = r.solve.before;
+  const auto& a = r.solve.after;
+  out << "| reprojection | " << a.reprojection_residuals << " | " << Significant(b.reprojection_chi2)
+      << " | " << Significant(a.reprojection_chi2) << " |\n"
+      << "| orientation | " << a.orientation_residuals << " | " << Significant(b.orientation_chi2)
+      << " | " << Significant(a.orientation_chi2) << " |\n"
+      << "| accelerometer | " << a.accel_residuals << " | " << Significant(b.accel_chi2) << " | "
+      << Significant(a.accel_chi2) << " |\n\n";
+
+  out << "## Before and after (mimic_eval's figures)\n\n"
+      << "| | poses | ATE rmse [m] | ATE max [m] | rotation rmse [deg] | map rmse [m] | map median [m] | map max [m] | map features |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, side] : {std::pair<const char*, const eval::EvalReport*>{"filter", &report.before},
+                                   {"refined", &report.after}}) {
+    out << "| " << name << " | " << side->estimate_aligned.size() << " | ";
+    if (side->trajectory) {
+      const auto& ape = side->trajectory->ape;
+      out << Significant(ape.translation.rmse) << " | " << Significant(ape.translation.max) << " | "
+          << Significant(ape.rotation.rmse) << " | ";
+    } else {
+      out << "n/a | n/a | n/a | ";
+    }
+    if (side->map_accuracy) {
+      const auto& m = side->map_accuracy->error_m;
+      out << Significant(m.rmse) << " | " << Significant(m.median) << " | " << Significant(m.max)
+          << " | " << m.count << " |\n";
+    } else {
+      out << "n/a | n/a | n/a | n/a |\n";
+    }
+  }
+
+  const eval::ErrorStatistics moved = eval::Summarize(RefinedDisplacements(r));
+  out << "\n## Features\n\n"
+      << r.features.size() << " in map.csv: " << CountFeatures(r, false, true) << " refined, "
+      << CountFeatures(r, false, false) << " not in the problem (kept the filter's value), "
+      << CountFeatures(r, true, false) << " known (fixed). Displacement of the refined ones: "
+      << "rmse " << Significant(moved.rmse) << " m, median " << Significant(moved.median)
+      << " m, max " << Significant(moved.max) << " m. Per feature: `" << kDisplacementCsvFile << "`.\n";
+  if (!report.notes.empty()) {
+    out << "\n## Notes\n\n";
+    for (const std::string& note : report.notes) out << "- " << note << "\n";
+  }
+  writer.Commit();
+}
+
+}  // namespace mimic::tools::refine

@@ -1,0 +1,288 @@
+#include "tools/refine/refine_run.h"
+
+#include <ceres/types.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include "backend/smoother/smoother_feed.h"
+#include "core/ahrs.h"
+#include "core/camera.h"
+#include "core/error.h"
+#include "tools/common/dataset_input.h"
+#include "tools/refine/sensor_alignment.h"
+
+namespace mimic::tools::refine {
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace smoother = backend::smoother;
+
+constexpr double kSecondsPerNanosecond = 1e-9;
+
+using ObservationsByFrame = std::map<std::int64_t, std::vector<smoother::FeatureObservation>>;
+
+// tracks.csv's matched rows, per frame (a row behind the camera has no pixel: left out).
+ObservationsByFrame MatchedObservations(const std::vector<TrackObservation>& tracks,
+                                        std::size_t frames, const std::string& tracks_file,
+                                        int* count) {
+  ObservationsByFrame out;
+  *count = 0;
+  for (const TrackObservation& t : tracks) {
+    if (t.frame < 0 || t.frame >= static_cast<std::int64_t>(frames)) {
+      core::ThrowFileError(tracks_file, "frame " + std::to_string(t.frame) +
+                                            " is not a frame of trajectory.tum (" +
+                                            std::to_string(frames) + " frames)");
+    }
+    if (t.status != TrackStatus::kMatched || !std::isfinite(t.u_px) || !std::isfinite(t.v_px)) {
+      continue;
+    }
+    out[t.frame].push_back({static_cast<int>(t.feature_id), Eigen::Vector2d(t.u_px, t.v_px)});
+    ++*count;
+  }
+  return out;
+}
+
+// pose_covariance.csv row k is frame k's (docs/run-folder.md); checked, not assumed.
+void CheckPoseCovariance(const std::vector<PoseCovariance>& rows, const core::Trajectory& trajectory,
+                         const std::string& file) {
+  if (rows.size() != trajectory.size()) {
+    core::ThrowFileError(file, std::to_string(rows.size()) + " rows, but trajectory.tum has " +
+                                   std::to_string(trajectory.size()) + " frames");
+  }
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (rows[k].t_ns != trajectory[k].t_ns) {
+      core::ThrowFileError(file, "row " + std::to_string(k) + " has timestamp " +
+                                     std::to_string(rows[k].t_ns) + " ns, frame " + std::to_string(k) +
+                                     " of trajectory.tum " + std::to_string(trajectory[k].t_ns) + " ns");
+    }
+  }
+}
+
+std::vector<smoother::PointEstimate> PointsOf(const std::vector<MapFeature>& map) {
+  std::vector<smoother::PointEstimate> points;
+  for (const MapFeature& f : map) {
+    smoother::PointEstimate p;
+    p.id = static_cast<int>(f.id);
+    p.p_W_m = f.p_W_m;
+    p.P_p_W_m2 = f.P_p_W_m2;
+    p.known = f.known;
+    points.push_back(p);
+  }
+  return points;
+}
+
+// The dataset's orientation and inertial samples handed to the feed in time order, up to each
+// camera frame (a reading before a rate at the same time, so the rate carries it forward).
+class SensorReplay {
+ public:
+  SensorReplay(const std::vector<core::OrientationSample>& orientation,
+               const std::vector<core::InertialSample>& inertial)
+      : orientation_(orientation), inertial_(inertial) {}
+
+  void FeedUntil(core::Timestamp_ns t_ns, smoother::SmootherFeed* feed) {
+    while (true) {
+      const bool has_o = next_o_ < orientation_.size() && orientation_[next_o_].t_ns <= t_ns;
+      const bool has_i = next_i_ < inertial_.size() && inertial_[next_i_].t_ns <= t_ns;
+      if (!has_o && !has_i) return;
+      if (has_o && (!has_i || orientation_[next_o_].t_ns <= inertial_[next_i_].t_ns)) {
+        feed->AddOrientation(orientation_[next_o_++]);
+      } else {
+        feed->AddInertial(inertial_[next_i_++]);
+      }
+    }
+  }
+
+ private:
+  const std::vector<core::OrientationSample>& orientation_;
+  const std::vector<core::InertialSample>& inertial_;
+  std::size_t next_o_ = 0;
+  std::size_t next_i_ = 0;
+};
+
+RunFolder ReadInputRun(const std::string& run_dir) {
+  RunFolder run = ReadRunFolder(run_dir);
+  const RunFolderLayout layout(run_dir);
+  if (run.trajectory.empty()) core::ThrowFileError(layout.Trajectory(), "has no pose");
+  if (run.pose_covariance) CheckPoseCovariance(*run.pose_covariance, run.trajectory, layout.PoseCovariance());
+  return run;
+}
+
+core::Dataset ReadInputDataset(const RefineFlags& flags, const AppConfig& config, bool need_orientation,
+                               std::string* orientation_source) {
+  core::Dataset dataset = LoadInputDataset(flags.dataset_dir, config);
+  *orientation_source = dataset.has_orientation() ? "orient0" : "none";
+  // As mimic_teleop does: where orient0 is missing, the AHRS on imu0 stands in.
+  if (need_orientation && !dataset.has_orientation() && !dataset.inertial.empty()) {
+    dataset.orientation = core::RunAhrs(dataset.inertial, config.ahrs);
+    *orientation_source = "ahrs";
+  }
+  return dataset;
+}
+
+SolveOutcome OutcomeOf(const ceres::Solver::Summary& summary) {
+  SolveOutcome o;
+  o.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
+  o.initial_cost = summary.initial_cost;
+  o.final_cost = summary.final_cost;
+  o.solve_time_s = summary.total_time_in_seconds;
+  o.termination = ceres::TerminationTypeToString(summary.termination_type);
+  o.usable = summary.IsSolutionUsable();
+  return o;
+}
+
+}  // namespace
+
+void CheckInputFolders(const RefineFlags& flags) {
+  if (!fs::is_directory(flags.run_dir)) core::ThrowFileError(flags.run_dir, "flag --run: no such run folder");
+  if (!fs::is_directory(flags.dataset_dir)) {
+    core::ThrowFileError(flags.dataset_dir, "flag --dataset: no such dataset folder");
+  }
+  const RunFolderLayout layout(flags.run_dir);
+  if (!fs::exists(layout.Trajectory())) core::ThrowFileError(layout.Trajectory(), "missing (flag --run)");
+  if (!fs::exists(layout.Tracks())) {
+    core::ThrowFileError(layout.Tracks(), "missing: mimic_refine needs the matched features (flag --run)");
+  }
+  if (!flags.scenario_file.empty() && !fs::is_regular_file(flags.scenario_file)) {
+    core::ThrowFileError(flags.scenario_file, "flag --scenario: no such file");
+  }
+}
+
+std::vector<Eigen::Vector3d> FiniteDifferenceVelocities(const core::Trajectory& trajectory_WI) {
+  const std::size_t n = trajectory_WI.size();
+  std::vector<Eigen::Vector3d> v_W_mps(n, Eigen::Vector3d::Zero());
+  if (n < 2) return v_W_mps;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1;
+    const std::size_t b = k + 1 == n ? n - 1 : k + 1;
+    const double dt_s = static_cast<double>(trajectory_WI[b].t_ns - trajectory_WI[a].t_ns) *
+                        kSecondsPerNanosecond;
+    if (dt_s > 0.0) v_W_mps[k] = (trajectory_WI[b].p_RB - trajectory_WI[a].p_RB) / dt_s;
+  }
+  return v_W_mps;
+}
+
+RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
+                       ceres::IterationCallback* progress) {
+  const backend::FilterOptions& filter = config.filter;
+  const bool use_orientation = filter.sensors.use_orientation;
+  const bool use_accelerometer = filter.sensors.use_accelerometer;
+  const bool need_alignment = use_orientation || use_accelerometer;
+
+  CheckInputFolders(flags);
+  RefineResult result;
+  const RunFolder run = ReadInputRun(flags.run_dir);
+  const core::Dataset dataset =
+      ReadInputDataset(flags, config, need_alignment, &result.orientation_source);
+  const core::CameraCalibration calibration = config.camera ? *config.camera : dataset.camera;
+  const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(calibration);
+
+  result.frames = static_cast<int>(run.trajectory.size());
+  result.pose_covariance_from_run = run.pose_covariance.has_value();
+  const ObservationsByFrame observations = MatchedObservations(
+      run.tracks, run.trajectory.size(), RunFolderLayout(flags.run_dir).Tracks(),
+      &result.matched_observations);
+  const std::vector<smoother::PointEstimate> points = PointsOf(run.map);
+  const std::vector<Eigen::Vector3d> v_W_mps = FiniteDifferenceVelocities(run.trajectory);
+
+  smoother::SmootherFeed feed(config.refine.keyframes, filter.q_IS, use_orientation, use_accelerometer);
+  if (need_alignment) {
+    const std::optional<SensorAlignment> alignment =
+        MeanSensorAlignment(run.trajectory, dataset.orientation, filter.q_IS);
+    if (!alignment) {
+      core::ThrowFileError(flags.dataset_dir,
+                           "no orientation reading within the run's time span (needed by " +
+                               config.file + "'s orientation sensor or accelerometer)");
+    }
+    result.q_WO = alignment->q_WO;
+    result.alignment_readings = alignment->readings;
+  }
+  // Without either inertial sensor R^WO enters no residual; the feed still needs one to emit
+  // keyframes.
+  feed.SetAlignment(result.q_WO);
+
+  smoother::SmootherGraph graph(config.smoother, *camera);
+  SensorReplay replay(dataset.orientation, dataset.inertial);
+  for (std::size_t k = 0; k < run.trajectory.size(); ++k) {
+    const core::StampedPose& T_WI = run.trajectory[k];
+    replay.FeedUntil(T_WI.t_ns, &feed);
+    smoother::FeedFrame frame;
+    frame.frame = static_cast<std::int64_t>(k);
+    frame.t_ns = T_WI.t_ns;
+    frame.filter.p_WI_m = T_WI.p_RB;
+    frame.filter.q_WI = T_WI.q_RB;
+    frame.filter.v_W_mps = v_W_mps[k];
+    // The bias is not in the run folder; zero is the filter's own start value.
+    frame.filter.b_W_mps2 = Eigen::Vector3d::Zero();
+    if (run.pose_covariance) {
+      frame.filter.P_p_W_m2 = (*run.pose_covariance)[k].P_p_W_m2;
+      frame.filter.P_theta_W_rad2 = (*run.pose_covariance)[k].P_theta_W_rad2;
+    }
+    frame.points = points;
+    const auto it = observations.find(frame.frame);
+    if (it != observations.end()) frame.observations = it->second;
+    const std::optional<smoother::KeyframeInput> keyframe = feed.AddFrame(frame);
+    if (keyframe) graph.AddKeyframe(*keyframe);
+  }
+  result.keyframes = graph.num_keyframes();
+  result.every_frame = result.keyframes == result.frames;
+  result.residual_blocks = graph.num_residual_blocks();
+  LOG(INFO) << "refine: " << result.keyframes << " keyframes of " << result.frames << " frames, "
+            << result.matched_observations << " matched observations, " << result.residual_blocks
+            << " residual blocks";
+
+  result.solve.before = graph.Statistics();
+  const ceres::Solver::Summary summary = graph.Solve(config.refine.solver, progress);
+  const smoother::ResidualStatistics after = graph.Statistics();
+  const Eigen::Vector3d alignment_correction_rad = graph.alignment_rad();
+  const smoother::ResidualStatistics before = result.solve.before;
+  result.solve = OutcomeOf(summary);
+  result.solve.before = before;
+  result.solve.after = after;
+  result.solve.alignment_correction_rad = alignment_correction_rad;
+
+  // The refined folder: the run's own files, with the refined poses and points.
+  result.refined = run;
+  result.refined.trajectory.clear();
+  for (const smoother::KeyframeEstimate& k : graph.Keyframes()) {
+    core::StampedPose pose;
+    pose.t_ns = k.t_ns;
+    pose.p_RB = k.p_WI_m;
+    pose.q_RB = k.q_WI;
+    result.refined.trajectory.push_back(pose);
+  }
+  // The filter's covariances do not describe the refined poses; no NEES of them.
+  result.refined.pose_covariance.reset();
+  // summary.json is not read back (ReadRunFolder does not parse it): what was refined, how.
+  result.refined.summary.text = {{"refined_by", "mimic_refine"},
+                                 {"run", flags.run_dir},
+                                 {"dataset", flags.dataset_dir},
+                                 {"config", config.file},
+                                 {"termination", result.solve.termination}};
+  result.refined.summary.numbers = {{"frames", result.frames},
+                                    {"keyframes", result.keyframes},
+                                    {"iterations", result.solve.iterations},
+                                    {"initial_cost", result.solve.initial_cost},
+                                    {"final_cost", result.solve.final_cost}};
+  const std::map<int, Eigen::Vector3d> refined_points = graph.Points();
+  for (MapFeature& f : result.refined.map) {
+    FeatureChange change;
+    change.id = f.id;
+    change.known = f.known;
+    change.p_before_W_m = f.p_W_m;
+    const auto p = refined_points.find(static_cast<int>(f.id));
+    change.refined = p != refined_points.end() && !f.known;
+    if (change.refined) f.p_W_m = p->second;
+    change.p_after_W_m = f.p_W_m;
+    change.observations = graph.ObservationCount(static_cast<int>(f.id));
+    result.features.push_back(change);
+  }
+  return result;
+}
+
+}  // namespace mimic::tools::refine
