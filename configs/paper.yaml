@@ -142,6 +142,9 @@ robot:
   min_longitudinal_move_m: 0.2      # send a move only after 0.2 m along x^WE ...
   min_lateral_move_m: 0.8           # ... or 0.8 m along y^WE (the base cannot move sideways)
   max_speed_mps: 0.3                # maximum base speed sent with each move
+  doubtful_speed_scale: 0.5         # in (0, 1]: while the consistency monitor doubts the
+                                    # estimate, moves go at max_speed_mps times this (an
+                                    # inconsistent filter stops the robot instead)
   pan_min_rad: -1.5708              # the head's movable range: pan -90..+90 deg (+ left)
   pan_max_rad: 1.5708
   tilt_min_rad: -0.5236             # tilt -30..+30 deg (+ up)

@@ -17,6 +17,12 @@ using core::Timestamp_ns;
 
 bool IsFaultReason(DecisionReason r) { return IsStopReason(r) && r != DecisionReason::kShutdown; }
 
+// True for the fault reasons that only the estimator's verdict gives (HealthFault's values).
+bool IsHealthFaultReason(DecisionReason r) {
+  return r == DecisionReason::kTrackingLost || r == DecisionReason::kFilterUnhealthy ||
+         r == DecisionReason::kInconsistent;
+}
+
 // Replays the rows with the policy's state, collecting what does not fit.
 class Checker {
  public:
@@ -53,6 +59,7 @@ class Checker {
         Violation("after shutdown every decision has reason shutdown");
       return;
     }
+    HealthVerdict(d);
     switch (d.command.kind) {
       case CommandKind::kStop: Stop(d); break;
       case CommandKind::kMove: Move(d); break;
@@ -71,6 +78,23 @@ class Checker {
   void Violation(const std::string& message) {
     violations_.push_back("row " + std::to_string(row_) + " (t_ns " + std::to_string(t_ns_) +
                           "): " + message);
+  }
+
+  // The estimator's verdict comes before every other rule: a verdict that calls for a stop
+  // (tracking lost, filter unhealthy, inconsistent) gives its own reason to every row it
+  // covers, and those reasons come from no other verdict. With the fault rules below this
+  // makes an inconsistent filter stop the robot at once and send nothing while it lasts.
+  void HealthVerdict(const CommandDecision& d) {
+    // The shutdown stop is the caller's, whatever the last verdict was.
+    if (d.reason == DecisionReason::kShutdown) return;
+    const std::optional<DecisionReason> required = HealthFault(d.health);
+    if (required && d.reason != *required) {
+      Violation("health " + EstimateHealthName(d.health) + " requires reason " +
+                DecisionReasonName(*required) + ", not " + DecisionReasonName(d.reason));
+    } else if (!required && IsHealthFaultReason(d.reason)) {
+      Violation("reason " + DecisionReasonName(d.reason) + " under health " +
+                EstimateHealthName(d.health));
+    }
   }
 
   void Stop(const CommandDecision& d) {
@@ -137,9 +161,11 @@ class Checker {
     }
     const std::string invalid = ValidateCommand(d.command, limits_);
     if (!invalid.empty()) Violation("sent move is invalid: " + invalid);
-    if (d.command.max_speed_mps != options_.max_speed_mps) {
+    const double expected_speed_mps = MoveSpeed_mps(d.health, options_);
+    if (d.command.max_speed_mps != expected_speed_mps) {
       Violation("sent move has max_speed_mps " + FormatExact(d.command.max_speed_mps) +
-                ", expected " + FormatExact(options_.max_speed_mps));
+                ", expected " + FormatExact(expected_speed_mps) + " under health " +
+                EstimateHealthName(d.health));
     }
     if (!rate_ok) {
       Violation("move sent " + SinceText(last_move_sent_ns_) +

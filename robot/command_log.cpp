@@ -6,8 +6,8 @@ namespace mimic::robot {
 
 namespace {
 
-constexpr int kColumns = 9;
-enum Column { kTime, kKind, kX, kY, kMaxSpeed, kPan, kTilt, kDecision, kReason };
+constexpr int kColumns = 10;
+enum Column { kTime, kKind, kX, kY, kMaxSpeed, kPan, kTilt, kDecision, kReason, kHealth };
 constexpr char kSent[] = "sent";
 constexpr char kSuppressed[] = "suppressed";
 
@@ -31,7 +31,7 @@ std::string FormatCommandRow(const CommandDecision& d) {
          Value(move, d.command.x_m) + ',' + Value(move, d.command.y_m) + ',' +
          Value(move, d.command.max_speed_mps) + ',' + Value(head, d.command.pan_rad) + ',' +
          Value(head, d.command.tilt_rad) + ',' + (d.sent ? kSent : kSuppressed) + ',' +
-         DecisionReasonName(d.reason);
+         DecisionReasonName(d.reason) + ',' + EstimateHealthName(d.health);
 }
 
 CommandLogWriter::CommandLogWriter(const std::string& path) : writer_(path) {
@@ -75,6 +75,9 @@ std::vector<CommandDecision> ReadCommandsCsv(const std::string& path) {
     d.sent = decision == kSent;
     if (!ParseDecisionReason(reader.String(kReason), &d.reason)) {
       reader.Fail("reason '" + reader.String(kReason) + "' is not a known reason");
+    }
+    if (!ParseEstimateHealth(reader.String(kHealth), &d.health)) {
+      reader.Fail("health '" + reader.String(kHealth) + "' is not a known health");
     }
     RobotCommand& c = d.command;
     const bool has_x = OptionalDouble(reader, kX, &c.x_m);

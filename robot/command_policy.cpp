@@ -12,12 +12,33 @@ namespace {
 // Below this norm a quaternion holds no rotation (it cannot be normalized reliably).
 constexpr double kMinQuaternionNorm = 1e-6;
 
-struct ReasonName {
-  DecisionReason reason;
+// A name table over an enum: commands.csv spells reasons and health this way.
+template <typename Enum>
+struct EnumName {
+  Enum value;
   const char* name;
 };
 
-constexpr ReasonName kReasonNames[] = {
+template <typename Enum, std::size_t N>
+std::string NameIn(const EnumName<Enum> (&table)[N], Enum value) {
+  for (const EnumName<Enum>& e : table) {
+    if (e.value == value) return e.name;
+  }
+  return "unknown";
+}
+
+template <typename Enum, std::size_t N>
+bool ParseIn(const EnumName<Enum> (&table)[N], const std::string& name, Enum* value) {
+  for (const EnumName<Enum>& e : table) {
+    if (name == e.name) {
+      *value = e.value;
+      return true;
+    }
+  }
+  return false;
+}
+
+constexpr EnumName<DecisionReason> kReasonNames[] = {
     {DecisionReason::kMovedLongitudinal, "moved_longitudinal"},
     {DecisionReason::kMovedLateral, "moved_lateral"},
     {DecisionReason::kResumeAfterStop, "resume_after_stop"},
@@ -25,6 +46,7 @@ constexpr ReasonName kReasonNames[] = {
     {DecisionReason::kHeadClamped, "head_clamped"},
     {DecisionReason::kTrackingLost, "tracking_lost"},
     {DecisionReason::kFilterUnhealthy, "filter_unhealthy"},
+    {DecisionReason::kInconsistent, "inconsistent"},
     {DecisionReason::kNonFinitePose, "non_finite_pose"},
     {DecisionReason::kOutsideWorkspace, "outside_workspace"},
     {DecisionReason::kShutdown, "shutdown"},
@@ -32,6 +54,14 @@ constexpr ReasonName kReasonNames[] = {
     {DecisionReason::kBelowThreshold, "below_threshold"},
     {DecisionReason::kTimeBackwards, "time_backwards"},
     {DecisionReason::kLinkRejected, "link_rejected"},
+};
+
+constexpr EnumName<EstimateHealth> kHealthNames[] = {
+    {EstimateHealth::kTracking, "tracking"},
+    {EstimateHealth::kTrackingLost, "tracking_lost"},
+    {EstimateHealth::kFilterUnhealthy, "filter_unhealthy"},
+    {EstimateHealth::kDoubtful, "doubtful"},
+    {EstimateHealth::kInconsistent, "inconsistent"},
 };
 
 bool PoseIsFinite(const PoseInput& pose) {
@@ -59,32 +89,45 @@ CommandDecision StopDecision(core::Timestamp_ns t_ns, DecisionReason reason) {
 
 }  // namespace
 
-std::string DecisionReasonName(DecisionReason reason) {
-  for (const ReasonName& r : kReasonNames) {
-    if (r.reason == reason) return r.name;
-  }
-  return "unknown";
-}
+std::string DecisionReasonName(DecisionReason reason) { return NameIn(kReasonNames, reason); }
 
 bool ParseDecisionReason(const std::string& name, DecisionReason* reason) {
-  for (const ReasonName& r : kReasonNames) {
-    if (name == r.name) {
-      *reason = r.reason;
-      return true;
-    }
-  }
-  return false;
+  return ParseIn(kReasonNames, name, reason);
+}
+
+std::string EstimateHealthName(EstimateHealth health) { return NameIn(kHealthNames, health); }
+
+bool ParseEstimateHealth(const std::string& name, EstimateHealth* health) {
+  return ParseIn(kHealthNames, name, health);
 }
 
 bool IsStopReason(DecisionReason reason) {
   switch (reason) {
     case DecisionReason::kTrackingLost:
     case DecisionReason::kFilterUnhealthy:
+    case DecisionReason::kInconsistent:
     case DecisionReason::kNonFinitePose:
     case DecisionReason::kOutsideWorkspace:
     case DecisionReason::kShutdown: return true;
     default: return false;
   }
+}
+
+std::optional<DecisionReason> HealthFault(EstimateHealth health) {
+  // No default: a new verdict must be placed here, on one side or the other.
+  switch (health) {
+    case EstimateHealth::kTracking:
+    case EstimateHealth::kDoubtful: return std::nullopt;
+    case EstimateHealth::kTrackingLost: return DecisionReason::kTrackingLost;
+    case EstimateHealth::kFilterUnhealthy: return DecisionReason::kFilterUnhealthy;
+    case EstimateHealth::kInconsistent: return DecisionReason::kInconsistent;
+  }
+  return std::nullopt;
+}
+
+double MoveSpeed_mps(EstimateHealth health, const PolicyOptions& options) {
+  return health == EstimateHealth::kDoubtful ? options.max_speed_mps * options.doubtful_speed_scale
+                                             : options.max_speed_mps;
 }
 
 Eigen::Vector2d MoveTargetOf(const Eigen::Vector3d& p_WI_m) {
@@ -126,8 +169,7 @@ std::vector<CommandDecision> CommandPolicy::Decide(const PoseInput& pose) {
 std::optional<DecisionReason> CommandPolicy::FaultOf(const PoseInput& pose,
                                                      const Eigen::Vector2d& target) const {
   // The estimator's own verdict first: it explains a garbage pose better than the pose does.
-  if (pose.health == EstimateHealth::kTrackingLost) return DecisionReason::kTrackingLost;
-  if (pose.health == EstimateHealth::kFilterUnhealthy) return DecisionReason::kFilterUnhealthy;
+  if (const std::optional<DecisionReason> verdict = HealthFault(pose.health)) return verdict;
   if (!PoseIsFinite(pose)) return DecisionReason::kNonFinitePose;
   if (std::abs(target.x()) > options_.max_target_abs_m ||
       std::abs(target.y()) > options_.max_target_abs_m) {
@@ -137,6 +179,13 @@ std::optional<DecisionReason> CommandPolicy::FaultOf(const PoseInput& pose,
 }
 
 void CommandPolicy::Decide(const PoseInput& pose, std::vector<CommandDecision>* decisions) {
+  const std::size_t first = decisions->size();
+  DecideRules(pose, decisions);
+  // Each decision records the verdict it was made under (commands.csv's health column).
+  for (std::size_t i = first; i < decisions->size(); ++i) (*decisions)[i].health = pose.health;
+}
+
+void CommandPolicy::DecideRules(const PoseInput& pose, std::vector<CommandDecision>* decisions) {
   const core::Timestamp_ns t = pose.t_ns;
   if (shut_down_) {
     decisions->push_back(Suppressed(t, CommandKind::kMove, DecisionReason::kShutdown));
@@ -151,6 +200,7 @@ void CommandPolicy::Decide(const PoseInput& pose, std::vector<CommandDecision>* 
     return;
   }
   last_t_ns_ = t;
+  last_health_ = pose.health;
 
   const Eigen::Vector2d target_WE_m = MoveTargetOf(pose.p_WI_m);
   const std::optional<DecisionReason> fault = FaultOf(pose, target_WE_m);
@@ -166,15 +216,17 @@ void CommandPolicy::Decide(const PoseInput& pose, std::vector<CommandDecision>* 
     return;
   }
   in_fault_ = false;
-  decisions->push_back(DecideMove(t, target_WE_m));
+  decisions->push_back(DecideMove(t, target_WE_m, pose.health));
   decisions->push_back(DecideHead(t, pose.q_WI));
 }
 
 CommandDecision CommandPolicy::DecideMove(core::Timestamp_ns t_ns,
-                                          const Eigen::Vector2d& target_WE_m) {
+                                          const Eigen::Vector2d& target_WE_m,
+                                          EstimateHealth health) {
   CommandDecision d;
   d.t_ns = t_ns;
-  d.command = RobotCommand::MoveTo(target_WE_m.x(), target_WE_m.y(), options_.max_speed_mps);
+  d.command =
+      RobotCommand::MoveTo(target_WE_m.x(), target_WE_m.y(), MoveSpeed_mps(health, options_));
   d.has_values = true;
   if (!RatePermits(t_ns, last_move_sent_ns_, move_period_ns_)) {
     d.reason = DecisionReason::kRateLimit;
@@ -219,7 +271,9 @@ CommandDecision CommandPolicy::DecideHead(core::Timestamp_ns t_ns, const Eigen::
 
 CommandDecision CommandPolicy::Shutdown(core::Timestamp_ns t_ns) {
   shut_down_ = true;
-  return StopDecision(t_ns, DecisionReason::kShutdown);
+  CommandDecision stop = StopDecision(t_ns, DecisionReason::kShutdown);
+  stop.health = last_health_;
+  return stop;
 }
 
 }  // namespace mimic::robot

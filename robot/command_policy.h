@@ -24,7 +24,14 @@ enum class EstimateHealth {
   kTracking,         // a usable estimate
   kTrackingLost,     // vision lost the map (too few features matched)
   kFilterUnhealthy,  // the filter's own checks failed (covariance, innovations)
+  // The consistency monitor's verdicts (the sliding-window smoother checks the filter against
+  // its own re-estimate):
+  kDoubtful,      // the estimate may be off: moves are still sent, slower (doubtful_speed_scale)
+  kInconsistent,  // the filter is inconsistent: the robot is stopped, as for kFilterUnhealthy
 };
+
+std::string EstimateHealthName(EstimateHealth health);  // "tracking", "doubtful", ...
+bool ParseEstimateHealth(const std::string& name, EstimateHealth* health);
 
 struct PoseInput {
   core::Timestamp_ns t_ns = 0;  // the camera frame's timestamp
@@ -43,6 +50,7 @@ enum class DecisionReason {
   // Why a stop was sent, or (suppressed) why no move or head command was.
   kTrackingLost,
   kFilterUnhealthy,
+  kInconsistent,      // the consistency monitor found the filter inconsistent
   kNonFinitePose,     // the pose holds a NaN or infinity, or a zero quaternion
   kOutsideWorkspace,  // the move target lies beyond max_target_abs_m
   kShutdown,          // the policy was shut down (a stop, then nothing)
@@ -56,9 +64,17 @@ enum class DecisionReason {
 
 std::string DecisionReasonName(DecisionReason reason);  // "moved_longitudinal", ...
 bool ParseDecisionReason(const std::string& name, DecisionReason* reason);
-// True for the reasons that stop the robot: tracking lost, filter unhealthy, non-finite pose,
-// outside the workspace, shutdown.
+// True for the reasons that stop the robot: tracking lost, filter unhealthy, inconsistent,
+// non-finite pose, outside the workspace, shutdown.
 bool IsStopReason(DecisionReason reason);
+
+// The stop reason the estimator's verdict calls for: tracking_lost, filter_unhealthy or
+// inconsistent; none for a usable (tracking or doubtful) estimate. The policy and the check of
+// commands.csv both judge the verdict by it.
+std::optional<DecisionReason> HealthFault(EstimateHealth health);
+// The speed every move carries under `health`: max_speed_mps, times doubtful_speed_scale while
+// the estimate is doubtful (a wrong target then costs less distance before it is corrected).
+double MoveSpeed_mps(EstimateHealth health, const PolicyOptions& options);
 
 struct CommandDecision {
   core::Timestamp_ns t_ns = 0;  // of the pose that caused it
@@ -68,6 +84,10 @@ struct CommandDecision {
   bool has_values = false;
   bool sent = false;  // handed to the robot link (true) or suppressed (false)
   DecisionReason reason = DecisionReason::kRateLimit;
+  // The estimator's verdict on the pose behind the decision (the shutdown stop, which no pose
+  // caused: the last pose's). Recorded so a check of commands.csv can judge the move speed and
+  // the health stops without the poses.
+  EstimateHealth health = EstimateHealth::kTracking;
 };
 
 // The paper's mapping: (x^WE, y^WE) = (z^W, x^W). W's origin is the interface's start and WE's
@@ -109,9 +129,12 @@ class CommandPolicy {
   const PolicyOptions& options() const { return options_; }
 
  private:
+  // Decide without the health column (Decide fills it in).
+  void DecideRules(const PoseInput& pose, std::vector<CommandDecision>* decisions);
   // The fault that makes `pose` unusable, if any.
   std::optional<DecisionReason> FaultOf(const PoseInput& pose, const Eigen::Vector2d& target) const;
-  CommandDecision DecideMove(core::Timestamp_ns t_ns, const Eigen::Vector2d& target_WE_m);
+  CommandDecision DecideMove(core::Timestamp_ns t_ns, const Eigen::Vector2d& target_WE_m,
+                             EstimateHealth health);
   CommandDecision DecideHead(core::Timestamp_ns t_ns, const Eigen::Quaterniond& q_WI);
 
   PolicyOptions options_;
@@ -124,6 +147,7 @@ class CommandPolicy {
   // The robot starts at WE's origin, which is where the user's start maps to: that is the
   // "last target" until the first move is sent.
   Eigen::Vector2d last_target_WE_m_ = Eigen::Vector2d::Zero();
+  EstimateHealth last_health_ = EstimateHealth::kTracking;  // of the last pose decided on
   bool in_fault_ = false;        // a stop has been sent and no usable pose has arrived since
   bool resume_pending_ = false;  // a stop has been sent and no move since
   bool shut_down_ = false;

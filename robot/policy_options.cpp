@@ -18,6 +18,14 @@ PolicyOptions LoadPolicyOptions(const core::ConfigNode& node) {
       node.GetDouble("min_longitudinal_move_m", o.min_longitudinal_move_m, Range::AtLeast(0.0));
   o.min_lateral_move_m = node.GetDouble("min_lateral_move_m", o.min_lateral_move_m, Range::AtLeast(0.0));
   o.max_speed_mps = node.GetDouble("max_speed_mps", o.max_speed_mps, Range::Positive());
+  // (0, 1]: 0 would be a stop, which is the inconsistent verdict's, and above 1 the robot would
+  // go faster on a doubtful estimate than on a good one.
+  o.doubtful_speed_scale =
+      node.GetDouble("doubtful_speed_scale", o.doubtful_speed_scale, Range::Between(0.0, 1.0));
+  if (o.doubtful_speed_scale <= 0.0) {
+    node.Fail("doubtful_speed_scale",
+              "must be above 0 (in (0, 1]); an inconsistent filter stops the robot");
+  }
   const Range pan_range = Range::Between(-kMaxPanMagnitude_rad, kMaxPanMagnitude_rad);
   const Range tilt_range = Range::Between(-kMaxTiltMagnitude_rad, kMaxTiltMagnitude_rad);
   o.pan_min_rad = node.GetDouble("pan_min_rad", o.pan_min_rad, pan_range);

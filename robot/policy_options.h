@@ -20,6 +20,10 @@ struct PolicyOptions {
   double min_longitudinal_move_m = 0.2;
   double min_lateral_move_m = 0.8;
   double max_speed_mps = 0.3;  // maximum base speed sent with each move
+  // While the consistency monitor doubts the estimate (EstimateHealth::kDoubtful), each move is
+  // sent with max_speed_mps times this, in (0, 1]: the robot keeps following but covers less
+  // ground on a target that may be wrong. An inconsistent filter stops it instead.
+  double doubtful_speed_scale = 0.5;
   // The head's movable range; targets outside it are clamped to the nearest reachable angle.
   double pan_min_rad = -1.5708;   // -90 deg (right)
   double pan_max_rad = 1.5708;    // +90 deg (left)

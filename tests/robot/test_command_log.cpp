@@ -29,9 +29,10 @@ Eigen::Quaterniond Looking(double yaw_rad, double pitch_rad) {
                             Eigen::AngleAxisd(-pitch_rad, Eigen::Vector3d::UnitX()));
 }
 
-// A synthetic 40 s session at 30 Hz that exercises every rule: walking forward, stepping
-// sideways, looking around beyond the head's range, standing still, losing tracking, an
-// unhealthy filter, a non-finite pose, a diverged estimate, a late frame, then shutdown.
+// A synthetic 40 s session at 30 Hz that exercises every rule: walking forward (for a while
+// under a doubtful estimate), stepping sideways, looking around beyond the head's range,
+// standing still, losing tracking, an unhealthy filter, a non-finite pose, a diverged
+// estimate, an inconsistent filter between two doubtful spells, a late frame, then shutdown.
 std::vector<PoseInput> SyntheticSession() {
   std::vector<PoseInput> poses;
   const int frames = static_cast<int>(40 * kFrameRate_hz);
@@ -45,11 +46,14 @@ std::vector<PoseInput> SyntheticSession() {
     pose.p_WI_m = Eigen::Vector3d(x_m, 0.05 * std::sin(t_s), z_m);
     // Looking around, well past the head's +-90 deg and +-30 deg now and then.
     pose.q_WI = Looking(2.0 * std::sin(0.3 * t_s), 0.7 * std::sin(0.5 * t_s));
+    if (t_s >= 4 && t_s < 8) pose.health = EstimateHealth::kDoubtful;
     if (t_s >= 25 && t_s < 27) pose.health = EstimateHealth::kTrackingLost;
     if (t_s >= 29 && t_s < 29.5) pose.health = EstimateHealth::kFilterUnhealthy;
     if (frame == static_cast<int>(31 * kFrameRate_hz))
       pose.p_WI_m.z() = std::numeric_limits<double>::quiet_NaN();
     if (t_s >= 33 && t_s < 33.3) pose.p_WI_m.z() = 50.0;  // diverged
+    if (t_s >= 35 && t_s < 38) pose.health = EstimateHealth::kDoubtful;
+    if (t_s >= 36 && t_s < 36.5) pose.health = EstimateHealth::kInconsistent;
     poses.push_back(pose);
   }
   // A late frame, arriving after a newer one.
@@ -111,10 +115,23 @@ TEST_F(CommandLogTest, EveryCommandInCommandsCsvObeysThePolicy) {
   EXPECT_GE(sent["resume_after_stop"], 2);
   EXPECT_GE(sent["head_period"], 10);
   EXPECT_GE(sent["head_clamped"], 10);
-  for (const char* stop :
-       {"tracking_lost", "filter_unhealthy", "non_finite_pose", "outside_workspace", "shutdown"}) {
+  for (const char* stop : {"tracking_lost", "filter_unhealthy", "inconsistent", "non_finite_pose",
+                           "outside_workspace", "shutdown"}) {
     EXPECT_EQ(sent[stop], 1) << stop;
   }
+  // Moves under doubt went at 0.3 x 0.5 m/s (paper.yaml's max_speed_mps, doubtful_speed_scale),
+  // the others at 0.3; among the slowed ones, the resume after the inconsistent stop.
+  int slowed = 0;
+  bool resumed_slowly = false;
+  for (const CommandDecision& c : d) {
+    if (c.command.kind != CommandKind::kMove || !c.sent) continue;
+    const bool doubtful = c.health == EstimateHealth::kDoubtful;
+    EXPECT_DOUBLE_EQ(c.command.max_speed_mps, doubtful ? 0.15 : 0.3) << c.t_ns;
+    slowed += doubtful;
+    resumed_slowly |= doubtful && c.reason == DecisionReason::kResumeAfterStop;
+  }
+  EXPECT_GE(slowed, 3);
+  EXPECT_TRUE(resumed_slowly);
   EXPECT_GE(suppressed["rate_limit"], 100);
   EXPECT_GE(suppressed["below_threshold"], 100);
   EXPECT_EQ(suppressed["time_backwards"], 2);
@@ -159,18 +176,25 @@ TEST_F(CommandLogTest, RowsHaveTheDocumentedForm) {
   move.has_values = true;
   move.sent = true;
   move.reason = DecisionReason::kMovedLongitudinal;
-  EXPECT_EQ(FormatCommandRow(move), "5,move,0.2,-0.1,0.3,,,sent,moved_longitudinal");
+  EXPECT_EQ(FormatCommandRow(move), "5,move,0.2,-0.1,0.3,,,sent,moved_longitudinal,tracking");
+  move.command.max_speed_mps = 0.15;
+  move.health = EstimateHealth::kDoubtful;
+  EXPECT_EQ(FormatCommandRow(move), "5,move,0.2,-0.1,0.15,,,sent,moved_longitudinal,doubtful");
   CommandDecision head;
   head.t_ns = 6;
   head.command = RobotCommand::Head(0.5, -0.25);
   head.has_values = true;
   head.reason = DecisionReason::kRateLimit;
-  EXPECT_EQ(FormatCommandRow(head), "6,head,,,,0.5,-0.25,suppressed,rate_limit");
+  EXPECT_EQ(FormatCommandRow(head), "6,head,,,,0.5,-0.25,suppressed,rate_limit,tracking");
   CommandDecision stop;
   stop.t_ns = 7;
   stop.sent = true;
   stop.reason = DecisionReason::kTrackingLost;
-  EXPECT_EQ(FormatCommandRow(stop), "7,stop,,,,,,sent,tracking_lost");
+  stop.health = EstimateHealth::kTrackingLost;
+  EXPECT_EQ(FormatCommandRow(stop), "7,stop,,,,,,sent,tracking_lost,tracking_lost");
+  stop.reason = DecisionReason::kInconsistent;
+  stop.health = EstimateHealth::kInconsistent;
+  EXPECT_EQ(FormatCommandRow(stop), "7,stop,,,,,,sent,inconsistent,inconsistent");
 }
 
 TEST_F(CommandLogTest, MalformedFilesAreRejectedByLine) {
@@ -184,20 +208,29 @@ TEST_F(CommandLogTest, MalformedFilesAreRejectedByLine) {
     }
     return std::string();
   };
-  EXPECT_THAT(error_of("1,move,0.2,0,0.3,,,sent"), HasSubstr(":2: row has 8 fields, expected 9"));
-  EXPECT_THAT(error_of("1,jump,,,,,,sent,shutdown"), HasSubstr("kind 'jump'"));
-  EXPECT_THAT(error_of("1,move,0.2,0,0.3,,,maybe,moved_longitudinal"),
+  EXPECT_THAT(error_of("1,move,0.2,0,0.3,,,sent,moved_longitudinal"),
+              HasSubstr(":2: row has 9 fields, expected 10"));
+  EXPECT_THAT(error_of("1,jump,,,,,,sent,shutdown,tracking"), HasSubstr("kind 'jump'"));
+  EXPECT_THAT(error_of("1,move,0.2,0,0.3,,,maybe,moved_longitudinal,tracking"),
               HasSubstr("decision 'maybe'"));
-  EXPECT_THAT(error_of("1,move,0.2,0,0.3,,,sent,felt_like_it"), HasSubstr("reason 'felt_like_it'"));
-  EXPECT_THAT(error_of("1,move,nan,0,0.3,,,sent,moved_longitudinal"), HasSubstr("not finite"));
-  EXPECT_THAT(error_of("1,move,x,0,0.3,,,sent,moved_longitudinal"), HasSubstr("not a number"));
-  EXPECT_THAT(error_of("1,move,0.2,0,,,,sent,moved_longitudinal"), HasSubstr("needs all of"));
-  EXPECT_THAT(error_of("1,move,,,,,,sent,moved_longitudinal"),
+  EXPECT_THAT(error_of("1,move,0.2,0,0.3,,,sent,felt_like_it,tracking"),
+              HasSubstr("reason 'felt_like_it'"));
+  EXPECT_THAT(error_of("1,move,0.2,0,0.15,,,sent,moved_longitudinal,wobbly"),
+              HasSubstr("health 'wobbly'"));
+  EXPECT_THAT(error_of("1,move,nan,0,0.3,,,sent,moved_longitudinal,tracking"),
+              HasSubstr("not finite"));
+  EXPECT_THAT(error_of("1,move,x,0,0.3,,,sent,moved_longitudinal,tracking"),
+              HasSubstr("not a number"));
+  EXPECT_THAT(error_of("1,move,0.2,0,,,,sent,moved_longitudinal,tracking"),
+              HasSubstr("needs all of"));
+  EXPECT_THAT(error_of("1,move,,,,,,sent,moved_longitudinal,tracking"),
               HasSubstr("a sent move has no values"));
-  EXPECT_THAT(error_of("1,head,0.1,,,0.1,0.1,sent,head_period"),
+  EXPECT_THAT(error_of("1,head,0.1,,,0.1,0.1,sent,head_period,tracking"),
               HasSubstr("a head row has move values"));
-  EXPECT_THAT(error_of("1,stop,,,,,,suppressed,shutdown"), HasSubstr("a stop is never suppressed"));
-  EXPECT_THAT(error_of("1,stop,,,,0.1,0.1,sent,shutdown"), HasSubstr("a stop row has values"));
+  EXPECT_THAT(error_of("1,stop,,,,,,suppressed,shutdown,tracking"),
+              HasSubstr("a stop is never suppressed"));
+  EXPECT_THAT(error_of("1,stop,,,,0.1,0.1,sent,shutdown,tracking"),
+              HasSubstr("a stop row has values"));
 }
 
 // Each way a file can break the policy is found (so the check can fail).
@@ -278,12 +311,78 @@ TEST_F(BrokenCommandsTest, AMoveOutsideTheWorkspace) {
 TEST_F(BrokenCommandsTest, ANonFiniteValue) {
   const std::string path = dir_.Join("nan.csv");
   std::ofstream(path) << kCommandsCsvHeader << "\n"
-                      << "0,head,,,,nan,0,sent,head_period\n";
+                      << "0,head,,,,nan,0,sent,head_period,tracking\n";
   EXPECT_THAT(CheckCommandsCsv(path, options_), AnyHas("not finite"));
   std::vector<CommandDecision> d = good_;
   d[Nth(d, CommandKind::kHead, true, 0)].command.tilt_rad =
       std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT(CheckCommands(d, options_), AnyHas("not finite"));
+}
+
+// The first sent move made under `health`, or d.size().
+std::size_t FirstSentMoveUnder(const std::vector<CommandDecision>& d, EstimateHealth health) {
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (d[i].command.kind == CommandKind::kMove && d[i].sent && d[i].health == health) return i;
+  }
+  ADD_FAILURE() << "no move sent under health " << EstimateHealthName(health);
+  return d.size();
+}
+
+TEST_F(BrokenCommandsTest, AMoveUnderDoubtAtFullSpeed) {
+  EXPECT_THAT(ViolationsAfter([](std::vector<CommandDecision>& d) {
+                const std::size_t i = FirstSentMoveUnder(d, EstimateHealth::kDoubtful);
+                ASSERT_LT(i, d.size());
+                d[i].command.max_speed_mps = 0.3;
+              }),
+              AnyHas("max_speed_mps 0.3, expected 0.15 under health doubtful"));
+}
+
+TEST_F(BrokenCommandsTest, ASlowedMoveWithoutADoubt) {
+  // The slowed speed is accepted only where the record says the estimate was doubtful.
+  EXPECT_THAT(ViolationsAfter([](std::vector<CommandDecision>& d) {
+                const std::size_t i = FirstSentMoveUnder(d, EstimateHealth::kDoubtful);
+                ASSERT_LT(i, d.size());
+                d[i].health = EstimateHealth::kTracking;
+              }),
+              AnyHas("max_speed_mps 0.15, expected 0.3 under health tracking"));
+}
+
+// The index of the first decision with reason inconsistent (the stop).
+std::size_t FirstInconsistent(const std::vector<CommandDecision>& d) {
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    if (d[i].reason == DecisionReason::kInconsistent) return i;
+  }
+  ADD_FAILURE() << "no inconsistent decision";
+  return 0;
+}
+
+TEST_F(BrokenCommandsTest, AnInconsistentFilterWithoutAStop) {
+  EXPECT_THAT(ViolationsAfter([](std::vector<CommandDecision>& d) {
+                const std::size_t stop = FirstInconsistent(d);
+                ASSERT_EQ(d[stop].command.kind, CommandKind::kStop);
+                d.erase(d.begin() + static_cast<long>(stop));
+              }),
+              AnyHas("inconsistent without a stop before it"));
+}
+
+TEST_F(BrokenCommandsTest, AMoveSentWhileTheFilterIsInconsistent) {
+  // A policy that ignored the verdict: the move goes out with an ordinary reason.
+  EXPECT_THAT(ViolationsAfter([](std::vector<CommandDecision>& d) {
+                CommandDecision& move = d[FirstInconsistent(d) + 1];
+                ASSERT_EQ(move.command.kind, CommandKind::kMove);
+                move.sent = true;
+                move.has_values = true;
+                move.reason = DecisionReason::kResumeAfterStop;
+                move.command = RobotCommand::MoveTo(0.0, 0.0, 0.3);
+              }),
+              AnyHas("health inconsistent requires reason inconsistent, not resume_after_stop"));
+}
+
+TEST_F(BrokenCommandsTest, AnInconsistentStopUnderAnotherHealth) {
+  EXPECT_THAT(ViolationsAfter([](std::vector<CommandDecision>& d) {
+                d[FirstInconsistent(d)].health = EstimateHealth::kDoubtful;
+              }),
+              AnyHas("reason inconsistent under health doubtful"));
 }
 
 TEST_F(BrokenCommandsTest, ASuppressionThatWasNotNeeded) {
@@ -353,6 +452,23 @@ TEST_F(BrokenCommandsTest, ACommandTheLinkRefused) {
                 d[i].reason = DecisionReason::kLinkRejected;
               }),
               AnyHas("the link refused"));
+}
+
+TEST(CommandLog, ARunThatEndsInconsistentPassesWithItsShutdownStop) {
+  // The shutdown stop carries the last pose's health, but its reason is the caller's.
+  const PolicyOptions options;
+  CommandPolicy policy(options);
+  std::vector<CommandDecision> d;
+  for (int frame = 0; frame < 60; ++frame) {
+    PoseInput pose;
+    pose.t_ns = core::SecondsToNanoseconds(frame / kFrameRate_hz);
+    pose.p_WI_m = Eigen::Vector3d(0.0, 0.0, 0.5);
+    if (frame >= 40) pose.health = EstimateHealth::kInconsistent;
+    policy.Decide(pose, &d);
+  }
+  d.push_back(policy.Shutdown(d.back().t_ns));
+  EXPECT_EQ(d.back().health, EstimateHealth::kInconsistent);
+  EXPECT_THAT(CheckCommands(d, options), IsEmpty());
 }
 
 TEST(CommandLog, UnreadableFileIsOneViolationNamingIt) {

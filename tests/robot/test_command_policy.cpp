@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
+#include <utility>
 
 #include "core/rotation.h"
 #include "robot/command_policy.h"
@@ -57,6 +59,43 @@ class PolicyTest : public ::testing::Test {
   CommandDecision Head(double t_s, const Eigen::Quaterniond& q_WI) {
     return *Find(policy_.Decide(Pose(core::SecondsToNanoseconds(t_s), At(0, 0), q_WI)),
                  CommandKind::kHead);
+  }
+
+  // A verdict that stops the robot, 0.1 s after a move (inside the move period, so the stop is
+  // not rate-limited): one stop at once with `reason`, then for 2 s (past both periods and
+  // thresholds) nothing sent and no second stop, whatever the pose says; when the health
+  // returns, the resume rule, at full speed.
+  void ExpectOneStopNothingWhileItLastsThenResume(EstimateHealth bad, DecisionReason reason) {
+    ASSERT_TRUE(Move(0.0, At(0, 0.5)).sent);
+    const std::vector<CommandDecision> first =
+        policy_.Decide(Pose(core::SecondsToNanoseconds(0.1), At(0, 0.9), Looking(0, 0), bad));
+    ASSERT_EQ(first.size(), 3u);
+    EXPECT_EQ(first[0].command.kind, CommandKind::kStop);
+    EXPECT_TRUE(first[0].sent);
+    EXPECT_EQ(first[0].reason, reason);
+    for (const CommandDecision& d : {first[1], first[2]}) {
+      EXPECT_FALSE(d.sent);
+      EXPECT_FALSE(d.has_values);
+      EXPECT_EQ(d.reason, reason);
+    }
+    for (int i = 1; i <= 60; ++i) {
+      const std::vector<CommandDecision> more = policy_.Decide(Pose(
+          core::SecondsToNanoseconds(0.1 + i / kFrameRate_hz), At(0, 3.0), Looking(0.5, 0), bad));
+      ASSERT_EQ(more.size(), 2u);
+      for (const CommandDecision& d : more) {
+        EXPECT_FALSE(d.sent);
+        EXPECT_EQ(d.reason, reason);
+      }
+    }
+    // Back: the robot halted short of its 0.5 m target, so the next move is sent even though
+    // the user is only 0.05 m from that target (the threshold is 0.2 m).
+    const CommandDecision resumed = Move(3.0, At(0, 0.55));
+    EXPECT_TRUE(resumed.sent);
+    EXPECT_EQ(resumed.reason, DecisionReason::kResumeAfterStop);
+    EXPECT_EQ(resumed.command.x_m, 0.55);
+    EXPECT_EQ(resumed.command.max_speed_mps, 0.3);
+    // Then the thresholds apply again.
+    EXPECT_EQ(Move(5.0, At(0, 0.6)).reason, DecisionReason::kBelowThreshold);
   }
 
   PolicyOptions options_;
@@ -198,34 +237,8 @@ TEST_F(PolicyTest, HeadIsRateLimited) {
 }
 
 TEST_F(PolicyTest, LostTrackingStopsOnceAndSuppressesEverythingUntilItRecovers) {
-  ASSERT_TRUE(Move(0.0, At(0, 0.5)).sent);
-  // Tracking lost, 0.1 s after a move: the stop goes out at once, not rate-limited.
-  const std::vector<CommandDecision> lost = policy_.Decide(Pose(
-      core::SecondsToNanoseconds(0.1), At(0, 0.9), Looking(0, 0), EstimateHealth::kTrackingLost));
-  ASSERT_EQ(lost.size(), 3u);
-  EXPECT_EQ(lost[0].command.kind, CommandKind::kStop);
-  EXPECT_TRUE(lost[0].sent);
-  EXPECT_EQ(lost[0].reason, DecisionReason::kTrackingLost);
-  EXPECT_FALSE(lost[1].sent);
-  EXPECT_EQ(lost[1].reason, DecisionReason::kTrackingLost);
-  EXPECT_FALSE(lost[1].has_values);
-  EXPECT_FALSE(lost[2].sent);
-  // While it lasts: no second stop, nothing sent, whatever the pose says.
-  for (int i = 1; i <= 60; ++i) {
-    const std::vector<CommandDecision> more =
-        policy_.Decide(Pose(core::SecondsToNanoseconds(0.1 + i / kFrameRate_hz), At(0, 3.0),
-                            Looking(0, 0), EstimateHealth::kTrackingLost));
-    ASSERT_EQ(more.size(), 2u);
-    for (const CommandDecision& d : more) EXPECT_FALSE(d.sent);
-  }
-  // Back: the robot halted short of its target, so the next move is sent even though the user
-  // has not moved 0.2 m from that target.
-  const CommandDecision resumed = Move(3.0, At(0, 0.55));
-  EXPECT_TRUE(resumed.sent);
-  EXPECT_EQ(resumed.reason, DecisionReason::kResumeAfterStop);
-  EXPECT_EQ(resumed.command.x_m, 0.55);
-  // Then the thresholds apply again.
-  EXPECT_EQ(Move(5.0, At(0, 0.6)).reason, DecisionReason::kBelowThreshold);
+  ExpectOneStopNothingWhileItLastsThenResume(EstimateHealth::kTrackingLost,
+                                             DecisionReason::kTrackingLost);
 }
 
 TEST_F(PolicyTest, UnhealthyFilterStopsTheRobot) {
@@ -234,6 +247,76 @@ TEST_F(PolicyTest, UnhealthyFilterStopsTheRobot) {
   ASSERT_NE(Find(d, CommandKind::kStop), nullptr);
   EXPECT_EQ(Find(d, CommandKind::kStop)->reason, DecisionReason::kFilterUnhealthy);
   EXPECT_FALSE(Find(d, CommandKind::kMove)->sent);
+}
+
+TEST_F(PolicyTest, ADoubtfulEstimateKeepsTheRobotFollowingAtTheScaledSpeed) {
+  // configs/paper.yaml: max_speed_mps 0.3, doubtful_speed_scale 0.5.
+  ASSERT_EQ(options_.max_speed_mps, 0.3);
+  ASSERT_EQ(options_.doubtful_speed_scale, 0.5);
+  constexpr double kDoubtfulSpeed_mps = 0.15;
+  const std::vector<CommandDecision> d =
+      policy_.Decide(Pose(0, At(0, 0.5), Looking(0.2, 0), EstimateHealth::kDoubtful));
+  // No stop: a doubt slows the robot, it does not halt it.
+  EXPECT_EQ(Find(d, CommandKind::kStop), nullptr);
+  const CommandDecision* move = Find(d, CommandKind::kMove);
+  ASSERT_TRUE(move->sent);
+  EXPECT_EQ(move->reason, DecisionReason::kMovedLongitudinal);
+  EXPECT_EQ(move->command.x_m, 0.5);
+  EXPECT_DOUBLE_EQ(move->command.max_speed_mps, kDoubtfulSpeed_mps);
+  EXPECT_EQ(move->health, EstimateHealth::kDoubtful);
+  EXPECT_TRUE(Find(d, CommandKind::kHead)->sent);
+  // Every move while the doubt lasts is slowed, the rate-limited ones' recorded speed too.
+  const CommandDecision early = *Find(
+      policy_.Decide(Pose(core::SecondsToNanoseconds(0.5), At(0, 1.0), Looking(0, 0),
+                          EstimateHealth::kDoubtful)),
+      CommandKind::kMove);
+  EXPECT_EQ(early.reason, DecisionReason::kRateLimit);
+  EXPECT_DOUBLE_EQ(early.command.max_speed_mps, kDoubtfulSpeed_mps);
+  const CommandDecision next = *Find(
+      policy_.Decide(Pose(core::SecondsToNanoseconds(1.5), At(0, 1.0), Looking(0, 0),
+                          EstimateHealth::kDoubtful)),
+      CommandKind::kMove);
+  ASSERT_TRUE(next.sent);
+  EXPECT_DOUBLE_EQ(next.command.max_speed_mps, kDoubtfulSpeed_mps);
+  // Trusted again: full speed, and the thresholds count from the last target (no resume rule,
+  // since the robot was never stopped).
+  const CommandDecision trusted = Move(3.0, At(0, 1.3));
+  ASSERT_TRUE(trusted.sent);
+  EXPECT_EQ(trusted.reason, DecisionReason::kMovedLongitudinal);
+  EXPECT_EQ(trusted.command.max_speed_mps, 0.3);
+}
+
+TEST(PolicyDoubtful, TheScaleIsTheConfiguredOne) {
+  PolicyOptions options;
+  options.max_speed_mps = 0.4;
+  options.doubtful_speed_scale = 0.25;
+  CommandPolicy policy(options);
+  const CommandDecision move = *Find(
+      policy.Decide(Pose(0, At(0, 1.0), Looking(0, 0), EstimateHealth::kDoubtful)),
+      CommandKind::kMove);
+  ASSERT_TRUE(move.sent);
+  EXPECT_DOUBLE_EQ(move.command.max_speed_mps, 0.1);  // 0.4 m/s x 0.25
+}
+
+TEST_F(PolicyTest, AnInconsistentFilterStopsAtOnceAndSendsNothingUntilHealthReturns) {
+  ExpectOneStopNothingWhileItLastsThenResume(EstimateHealth::kInconsistent,
+                                             DecisionReason::kInconsistent);
+}
+
+TEST_F(PolicyTest, ResumingFromInconsistentIntoDoubtGoesAtTheScaledSpeed) {
+  ASSERT_TRUE(Move(0.0, At(0, 0.5)).sent);
+  ASSERT_EQ(policy_.Decide(Pose(core::SecondsToNanoseconds(0.5), At(0, 0.6), Looking(0, 0),
+                                EstimateHealth::kInconsistent))[0]
+                .reason,
+            DecisionReason::kInconsistent);
+  // The monitor still doubts, no longer condemns: the robot resumes, slowly (0.3 x 0.5).
+  const CommandDecision resumed = *Find(
+      policy_.Decide(Pose(core::SecondsToNanoseconds(2.0), At(0, 0.6), Looking(0, 0),
+                          EstimateHealth::kDoubtful)),
+      CommandKind::kMove);
+  ASSERT_TRUE(resumed.sent);
+  EXPECT_EQ(resumed.reason, DecisionReason::kResumeAfterStop);
+  EXPECT_DOUBLE_EQ(resumed.command.max_speed_mps, 0.15);
 }
 
 TEST_F(PolicyTest, ANonFinitePoseGivesNoCommandOnlyAStop) {
@@ -308,6 +391,8 @@ TEST(PolicyProperty, NothingSentIsEverNonFiniteOrOutOfRange) {
       case 1: pose.health = EstimateHealth::kTrackingLost; break;
       case 2: pose.health = EstimateHealth::kFilterUnhealthy; break;
       case 3: pose.q_WI = Eigen::Quaterniond(0, 0, 0, 0); break;
+      case 4: pose.health = EstimateHealth::kDoubtful; break;
+      case 5: pose.health = EstimateHealth::kInconsistent; break;
       default: break;
     }
     for (const CommandDecision& d : policy.Decide(pose)) {
@@ -328,6 +413,31 @@ TEST(PolicyReasons, NamesRoundTrip) {
   }
   DecisionReason r;
   EXPECT_FALSE(ParseDecisionReason("because", &r));
+  EXPECT_TRUE(IsStopReason(DecisionReason::kInconsistent));
+  EXPECT_EQ(DecisionReasonName(DecisionReason::kInconsistent), "inconsistent");
+}
+
+TEST(PolicyReasons, HealthNamesRoundTripAndOnlyTheBadOnesStop) {
+  const std::pair<EstimateHealth, const char*> names[] = {
+      {EstimateHealth::kTracking, "tracking"},
+      {EstimateHealth::kTrackingLost, "tracking_lost"},
+      {EstimateHealth::kFilterUnhealthy, "filter_unhealthy"},
+      {EstimateHealth::kDoubtful, "doubtful"},
+      {EstimateHealth::kInconsistent, "inconsistent"},
+  };
+  for (const auto& [health, name] : names) {
+    EXPECT_EQ(EstimateHealthName(health), name);
+    EstimateHealth back = EstimateHealth::kTracking;
+    ASSERT_TRUE(ParseEstimateHealth(name, &back)) << name;
+    EXPECT_EQ(back, health);
+  }
+  EstimateHealth h;
+  EXPECT_FALSE(ParseEstimateHealth("fine", &h));
+  EXPECT_EQ(HealthFault(EstimateHealth::kTracking), std::nullopt);
+  EXPECT_EQ(HealthFault(EstimateHealth::kDoubtful), std::nullopt);
+  EXPECT_EQ(HealthFault(EstimateHealth::kTrackingLost), DecisionReason::kTrackingLost);
+  EXPECT_EQ(HealthFault(EstimateHealth::kFilterUnhealthy), DecisionReason::kFilterUnhealthy);
+  EXPECT_EQ(HealthFault(EstimateHealth::kInconsistent), DecisionReason::kInconsistent);
 }
 
 }  // namespace

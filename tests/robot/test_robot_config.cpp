@@ -56,6 +56,8 @@ TEST(RobotConfig, PaperFileHoldsTheLinkAndEqualsTheCodeDefaults) {
   EXPECT_EQ(p.min_longitudinal_move_m, d.min_longitudinal_move_m);
   EXPECT_EQ(p.min_lateral_move_m, d.min_lateral_move_m);
   EXPECT_EQ(p.max_speed_mps, d.max_speed_mps);
+  EXPECT_EQ(p.doubtful_speed_scale, d.doubtful_speed_scale);
+  EXPECT_EQ(p.doubtful_speed_scale, 0.5);
   EXPECT_EQ(p.pan_min_rad, d.pan_min_rad);
   EXPECT_EQ(p.pan_max_rad, d.pan_max_rad);
   EXPECT_EQ(p.tilt_min_rad, d.tilt_min_rad);
@@ -101,6 +103,21 @@ TEST(RobotConfig, LinkErrorsNameTheKey) {
   EXPECT_THAT(RobotSectionError("  link:\n    retries: 3\n"),
               HasSubstr("unknown key 'robot.link.retries'"));
   EXPECT_THAT(RobotSectionError("  max_target_abs_m: 0.0\n"), HasSubstr("robot.max_target_abs_m"));
+}
+
+TEST(RobotConfig, DoubtfulSpeedScaleMustLieInZeroToOne) {
+  // 0 would be a stop (the inconsistent verdict's), above 1 faster than a trusted estimate.
+  for (const char* bad : {"0.0", "-0.2", "1.5"}) {
+    EXPECT_THAT(RobotSectionError(std::string("  doubtful_speed_scale: ") + bad + "\n"),
+                HasSubstr("'robot.doubtful_speed_scale'"))
+        << bad;
+  }
+  EXPECT_THAT(RobotSectionError("  doubtful_speed_scale: 0.0\n"), HasSubstr("must be above 0"));
+  EXPECT_THAT(RobotSectionError("  doubtful_speed_scale: 1.5\n"), HasSubstr("out of range [0, 1]"));
+  // The bounds' inside loads, 1 (no slowing) included.
+  for (const char* good : {"0.25", "1.0"}) {
+    EXPECT_EQ(RobotSectionError(std::string("  doubtful_speed_scale: ") + good + "\n"), "") << good;
+  }
 }
 
 TEST(RobotConfig, AddressesParse) {

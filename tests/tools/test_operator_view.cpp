@@ -237,6 +237,48 @@ TEST(OperatorViewRenderer, NonFiniteInputsAreSkipped) {
   EXPECT_NO_THROW(renderer.Render(GreyImage(), r, {m}, Eigen::Vector3d(1e9, 0, 1e9)));
 }
 
+// Pixels of exactly `color` in the map panel, where the status lines are (text is drawn
+// without anti-aliasing, so its colour appears as given).
+int MapPanelPixelsOf(const cv::Mat& canvas, const cv::Scalar& color) {
+  cv::Mat mask;
+  cv::inRange(canvas.colRange(static_cast<int>(kMapLeft), canvas.cols), color, color, mask);
+  return cv::countNonZero(mask);
+}
+
+TEST(OperatorViewRenderer, HealthLineIsAmberWhenDoubtfulAndRedWhenInconsistent) {
+  const cv::Scalar amber(0, 191, 255);  // BGR of amber, #FFBF00
+  const cv::Scalar red(80, 80, 255);    // the view's light red for what stops the robot
+  EXPECT_FALSE(HealthStatusLine(robot::EstimateHealth::kTracking).has_value());
+  const std::optional<HealthLine> doubtful = HealthStatusLine(robot::EstimateHealth::kDoubtful);
+  ASSERT_TRUE(doubtful.has_value());
+  EXPECT_EQ(doubtful->text, "DOUBTFUL: robot slowed");
+  EXPECT_EQ(doubtful->color, amber);
+  const std::optional<HealthLine> inconsistent = HealthStatusLine(robot::EstimateHealth::kInconsistent);
+  ASSERT_TRUE(inconsistent.has_value());
+  EXPECT_EQ(inconsistent->text, "INCONSISTENT: robot stopped");
+  EXPECT_EQ(inconsistent->color, red);
+  EXPECT_EQ(HealthStatusLine(robot::EstimateHealth::kTrackingLost)->color, red);
+  EXPECT_EQ(HealthStatusLine(robot::EstimateHealth::kFilterUnhealthy)->color, red);
+
+  // Drawn: a healthy, tracking frame has neither colour; each verdict adds its own.
+  OperatorViewOptions o = TestOptions();
+  o.draw_text = true;
+  const auto pixels_of = [&](robot::EstimateHealth health, const cv::Scalar& color) {
+    OperatorViewRenderer renderer(o, cv::Size(kWidth, kHeight));
+    OperatorViewFrame frame;
+    frame.image = GreyImage();
+    frame.result = BootstrappedResult();
+    frame.health = health;
+    return MapPanelPixelsOf(renderer.Render(frame), color);
+  };
+  EXPECT_EQ(pixels_of(robot::EstimateHealth::kTracking, amber), 0);
+  EXPECT_EQ(pixels_of(robot::EstimateHealth::kTracking, red), 0);
+  EXPECT_GT(pixels_of(robot::EstimateHealth::kDoubtful, amber), 0);
+  EXPECT_EQ(pixels_of(robot::EstimateHealth::kDoubtful, red), 0);
+  EXPECT_GT(pixels_of(robot::EstimateHealth::kInconsistent, red), 0);
+  EXPECT_EQ(pixels_of(robot::EstimateHealth::kInconsistent, amber), 0);
+}
+
 TEST(OperatorViewOptions, ValidationNamesTheOption) {
   OperatorViewOptions o;
   o.image_scale = 0.0;

@@ -36,7 +36,6 @@ const cv::Scalar kGridColor(70, 70, 70);
 const cv::Scalar kAxisColor(200, 200, 200);
 const cv::Scalar kTextColor(240, 240, 240);
 const cv::Scalar kTextShadow(0, 0, 0);
-const cv::Scalar kUnhealthyText(80, 80, 255);
 const cv::Scalar kKnownRing(255, 255, 255);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr int kTextMargin_px = 6;
@@ -273,8 +272,24 @@ void OperatorViewRenderer::DrawMapPanel(const backend::FrameResult& result,
   }
 }
 
+std::optional<HealthLine> HealthStatusLine(robot::EstimateHealth health) {
+  // Each line says what the robot does about the verdict, so the operator knows why it slowed
+  // down or stopped.
+  switch (health) {
+    case robot::EstimateHealth::kTracking: return std::nullopt;
+    case robot::EstimateHealth::kDoubtful: return HealthLine{"DOUBTFUL: robot slowed", view_colors::kDoubtful};
+    case robot::EstimateHealth::kInconsistent:
+      return HealthLine{"INCONSISTENT: robot stopped", view_colors::kFault};
+    case robot::EstimateHealth::kTrackingLost: return HealthLine{"LOST: robot stopped", view_colors::kFault};
+    case robot::EstimateHealth::kFilterUnhealthy:
+      return HealthLine{"UNHEALTHY: robot stopped", view_colors::kFault};
+  }
+  return std::nullopt;
+}
+
 void OperatorViewRenderer::DrawText(const backend::FrameResult& result,
-                                    const std::optional<Eigen::Vector3d>& p_W_robot_m) {
+                                    const std::optional<Eigen::Vector3d>& p_W_robot_m,
+                                    robot::EstimateHealth health) {
   int baseline = 0;
   const cv::Size text = cv::getTextSize("Ag", kFont, options_.font_scale, 1, &baseline);
   const int pitch = static_cast<int>(std::lround(text.height * kTextLineSpacing));
@@ -292,8 +307,9 @@ void OperatorViewRenderer::DrawText(const backend::FrameResult& result,
     std::snprintf(line, sizeof(line), "robot (x %.2f, z %.2f) m", p_W_robot_m->x(), p_W_robot_m->z());
     lines.emplace_back(line, view_colors::kRobot);
   }
-  if (!result.bootstrapped) lines.emplace_back("not bootstrapped", kUnhealthyText);
-  if (!result.health.ok()) lines.emplace_back("unhealthy: " + result.health.message, kUnhealthyText);
+  if (!result.bootstrapped) lines.emplace_back("not bootstrapped", view_colors::kFault);
+  if (!result.health.ok()) lines.emplace_back("unhealthy: " + result.health.message, view_colors::kFault);
+  if (const std::optional<HealthLine> h = HealthStatusLine(health)) lines.emplace_back(h->text, h->color);
   int y = map_rect_.y + map_rect_.height - kTextMargin_px - pitch * static_cast<int>(lines.size() - 1);
   for (const auto& [s, color] : lines) {
     const cv::Point at(map_rect_.x + kTextMargin_px, y);
@@ -316,7 +332,8 @@ void OperatorViewRenderer::DrawText(const backend::FrameResult& result,
 
 const cv::Mat& OperatorViewRenderer::Render(const cv::Mat& image, const backend::FrameResult& result,
                                             const std::vector<backend::MapPointReport>& map_points,
-                                            const std::optional<Eigen::Vector3d>& p_W_robot_m) {
+                                            const std::optional<Eigen::Vector3d>& p_W_robot_m,
+                                            robot::EstimateHealth health) {
   if (image.type() != CV_8UC1 || image.size() != image_size_) {
     throw core::Error("operator view: expected an 8-bit grey " + std::to_string(image_size_.width) + "x" +
                       std::to_string(image_size_.height) + " image, got type " + std::to_string(image.type()) +
@@ -324,7 +341,7 @@ const cv::Mat& OperatorViewRenderer::Render(const cv::Mat& image, const backend:
   }
   DrawCameraPanel(image, result);
   DrawMapPanel(result, map_points, p_W_robot_m);
-  if (options_.draw_text) DrawText(result, p_W_robot_m);
+  if (options_.draw_text) DrawText(result, p_W_robot_m, health);
   return canvas_;
 }
 

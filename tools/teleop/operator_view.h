@@ -31,6 +31,7 @@
 #include "backend/estimator.h"
 #include "backend/frame_result.h"
 #include "core/config.h"
+#include "robot/command_policy.h"
 #include "tools/common/view_options.h"
 
 namespace cv {
@@ -54,8 +55,19 @@ inline const cv::Scalar kInitializing(0, 255, 255); // yellow
 inline const cv::Scalar kTrajectory(255, 160, 0);
 inline const cv::Scalar kInterface(255, 0, 255);
 inline const cv::Scalar kRobot(0, 140, 255);  // orange
+// Status text: amber for a doubtful estimate (the robot slows down), red for what stops it.
+inline const cv::Scalar kDoubtful(0, 191, 255);  // amber
+inline const cv::Scalar kFault(80, 80, 255);     // red, light enough to read on the dark map
 }  // namespace view_colors
 cv::Scalar StatusColor(backend::FeatureTrackStatus status);
+
+// The status line for the robot layer's verdict on the estimate (what the policy does with it),
+// e.g. "DOUBTFUL: robot slowed" in amber; none while tracking, which needs no warning.
+struct HealthLine {
+  std::string text;
+  cv::Scalar color;
+};
+std::optional<HealthLine> HealthStatusLine(robot::EstimateHealth health);
 
 // What one view frame shows. `image` is CV_8UC1 at the camera's resolution.
 struct OperatorViewFrame {
@@ -63,6 +75,8 @@ struct OperatorViewFrame {
   backend::FrameResult result;
   std::vector<backend::MapPointReport> map_points;  // Estimator::MapPoints()
   std::optional<Eigen::Vector3d> p_W_robot_m;       // the robot's reported position, in W
+  // The verdict the command policy acted on for this frame (the caller copies FrameView::health).
+  robot::EstimateHealth health = robot::EstimateHealth::kTracking;
 };
 
 class OperatorViewRenderer {
@@ -75,9 +89,10 @@ class OperatorViewRenderer {
   // at image_size.
   const cv::Mat& Render(const cv::Mat& image, const backend::FrameResult& result,
                         const std::vector<backend::MapPointReport>& map_points,
-                        const std::optional<Eigen::Vector3d>& p_W_robot_m);
+                        const std::optional<Eigen::Vector3d>& p_W_robot_m,
+                        robot::EstimateHealth health = robot::EstimateHealth::kTracking);
   const cv::Mat& Render(const OperatorViewFrame& frame) {
-    return Render(frame.image, frame.result, frame.map_points, frame.p_W_robot_m);
+    return Render(frame.image, frame.result, frame.map_points, frame.p_W_robot_m, frame.health);
   }
 
   cv::Size canvas_size() const { return canvas_.size(); }
@@ -92,7 +107,8 @@ class OperatorViewRenderer {
   void DrawMapPanel(const backend::FrameResult& result,
                     const std::vector<backend::MapPointReport>& map_points,
                     const std::optional<Eigen::Vector3d>& p_W_robot_m);
-  void DrawText(const backend::FrameResult& result, const std::optional<Eigen::Vector3d>& p_W_robot_m);
+  void DrawText(const backend::FrameResult& result, const std::optional<Eigen::Vector3d>& p_W_robot_m,
+                robot::EstimateHealth health);
   void DrawCovarianceEllipse(cv::Mat* target, const cv::Point2d& center_px,
                              const Eigen::Matrix2d& cov_px2, const cv::Scalar& bgr) const;
 
