@@ -22,6 +22,9 @@
 #include "frontend/feature_selection.h"
 
 namespace mimic::backend {
+namespace {
+constexpr int kQuaternionNormRows = 1;
+}  // namespace
 
 namespace {
 
@@ -114,11 +117,12 @@ bool Estimator::PredictTo(core::Timestamp_ns t_ns) {
   return true;
 }
 
-void Estimator::ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally) {
+void Estimator::ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally,
+                            int unconstrained_rows) {
   if (stack.empty()) return;
   const UpdateResult result = Update(stack, state_.get());
   if (result.status == EkfStatus::kOk) {
-    tally->Add(result.nis, static_cast<int>(result.innovation.size()));
+    tally->Add(result.nis, static_cast<int>(result.innovation.size()) - unconstrained_rows);
   } else {
     ++rejected_updates_;
     LOG(WARNING) << what << " update at " << t_state_ns_ << " ns rejected: "
@@ -165,7 +169,9 @@ void Estimator::AddOrientation(const core::OrientationSample& sample) {
   MeasurementStack stack;
   AppendOrientationMeasurement(*state_, OrientationFromSensor(q_WO_, sample.q_OS, q_IS_),
                                filter_.measurement.sigma_orientation, &stack, alignment_.get());
-  ApplyUpdate(stack, "orientation", &innovations_.orientation);
+  // The measured quaternion's 4 components carry 3 degrees of freedom: along q itself (its
+  // norm) the innovation is ~0, so its NIS is χ²(3).
+  ApplyUpdate(stack, "orientation", &innovations_.orientation, kQuaternionNormRows);
 }
 
 void Estimator::AddInertial(const core::InertialSample& sample) {

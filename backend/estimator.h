@@ -102,8 +102,10 @@ class Estimator {
   // unusable), aligned with filter_.known_features.
   void LoadKnownPatches();
   bool PredictTo(core::Timestamp_ns t_ns);
-  // Applies the update and adds its NIS to `tally` (when accepted).
-  void ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally);
+  // Applies the update and adds its NIS to `tally` (when accepted), with the innovation's size
+  // less `unconstrained_rows` as its degrees of freedom.
+  void ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally,
+                   int unconstrained_rows = 0);
   // The per-frame steps (GoOneStep).
   void SelectFeatures(FrameWork* work) const;
   void Measure(const cv::Mat& image, FrameWork* work);

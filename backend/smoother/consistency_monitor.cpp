@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include <glog/logging.h>
+
 #include "core/chi_square.h"
 #include "core/rotation.h"
 
@@ -75,6 +77,9 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
       if (it == settled.shared_points.end()) continue;
       const auto d2 = Mahalanobis2(it->second - p.p_W_m, p.P_p_W_m2);
       if (!d2) continue;
+      VLOG(2) << "consistency: keyframe " << settled.input.frame << " feature " << p.id
+              << " d2 " << *d2 << " smoother " << it->second.transpose() << " filter "
+              << p.p_W_m.transpose() << " sigma_m " << p.P_p_W_m2.diagonal().cwiseSqrt().transpose();
       r.feature_nees += *d2;
       ++r.features;
       e.nees += *d2;
@@ -82,23 +87,29 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
     }
   }
   entries_.push_back(e);
-  while (static_cast<int>(entries_.size()) > options_.window_keyframes) entries_.pop_front();
+  // Keep what either test pools: the last window_keyframes, and everything within nis_window_s.
+  const auto within_nis_window = [&](const Entry& x) {
+    return static_cast<double>(e.t_ns - x.t_ns) * kSecondsPerNanosecond <= options_.nis_window_s;
+  };
+  while (static_cast<int>(entries_.size()) > options_.window_keyframes &&
+         !within_nis_window(entries_.front())) {
+    entries_.pop_front();
+  }
 
   double nees = 0.0;
   int nees_dof = 0;
-  for (const Entry& x : entries_) {
-    nees += x.nees;
-    nees_dof += x.nees_dof;
+  int pooled_keyframes = 0;
+  for (auto it = entries_.rbegin(); it != entries_.rend() && pooled_keyframes < options_.window_keyframes;
+       ++it, ++pooled_keyframes) {
+    nees += it->nees;
+    nees_dof += it->nees_dof;
   }
-  r.nees = Test(nees, nees_dof,
-                static_cast<int>(entries_.size()) >= options_.min_window_keyframes);
+  r.nees = Test(nees, nees_dof, pooled_keyframes >= options_.min_window_keyframes);
 
   // The innovations of the keyframes within nis_window_s of this one.
   InnovationTally pooled;
   for (const Entry& x : entries_) {
-    if (static_cast<double>(e.t_ns - x.t_ns) * kSecondsPerNanosecond <= options_.nis_window_s) {
-      pooled.Add(x.innovations);
-    }
+    if (within_nis_window(x)) pooled.Add(x.innovations);
   }
   r.nis_image = Test(pooled.image.nis, pooled.image.dof, true);
   r.nis_orientation = Test(pooled.orientation.nis, pooled.orientation.dof, true);
@@ -108,6 +119,10 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
   if (s.reprojection_residuals > 0) {
     r.reprojection_chi2_per_residual = s.reprojection_chi2 / s.reprojection_residuals;
   }
+  if (s.orientation_residuals > 0) {
+    r.orientation_chi2_per_residual = s.orientation_chi2 / s.orientation_residuals;
+  }
+  if (s.accel_residuals > 0) r.accel_chi2_per_residual = s.accel_chi2 / s.accel_residuals;
 
   const std::pair<const char*, const PooledTest*> tests[] = {{"nees", &r.nees},
                                                              {"nis_image", &r.nis_image},
@@ -118,7 +133,7 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
   }
   for (const auto& [name, test] : tests) {
     if (r.level != ConsistencyLevel::kConsistent && test->level == r.level) {
-      if (!r.reason.empty()) r.reason += ",";
+      if (!r.reason.empty()) r.reason += "+";
       r.reason += name;
     }
   }

@@ -45,8 +45,10 @@ struct ConsistencyReport {
   PooledTest nis_inertial;
   // The window's own fit (reprojection χ² per residual), logged for diagnosis.
   double reprojection_chi2_per_residual = 0.0;
+  double orientation_chi2_per_residual = 0.0;
+  double accel_chi2_per_residual = 0.0;
   ConsistencyLevel level = ConsistencyLevel::kConsistent;
-  std::string reason;          // the tests at the verdict's level, e.g. "nees,nis_image"
+  std::string reason;          // the tests at the verdict's level, e.g. "nees+nis_image"
 };
 
 class ConsistencyMonitor {

@@ -30,7 +30,12 @@ std::optional<SettledKeyframe> SlidingWindowSmoother::Add(const KeyframeInput& i
   for (const PointEstimate& p : settled.input.points) {
     if (p.known) continue;
     const auto it = points.find(p.id);
-    if (it != points.end()) settled.shared_points[p.id] = it->second;
+    // Only points the window constrains well enough to be a reference: with fewer views the
+    // smoother's depth is barely better determined than the filter's.
+    if (it != points.end() &&
+        graph_.ObservationCount(p.id) >= options_.consistency.min_feature_observations) {
+      settled.shared_points[p.id] = it->second;
+    }
   }
   graph_.MarginalizeOldest();
   return settled;

@@ -19,7 +19,8 @@ struct SettledKeyframe {
   KeyframeInput input;
   KeyframeEstimate estimate;
   // The smoother's points that the filter's map at this keyframe also held, id -> p_W (known
-  // features excluded: both hold them fixed).
+  // features excluded: both hold them fixed), among those the window's keyframes matched at
+  // least consistency.min_feature_observations times.
   std::map<int, Eigen::Vector3d> shared_points;
   ResidualStatistics statistics;  // of the window just before settling
 };

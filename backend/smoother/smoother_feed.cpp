@@ -8,6 +8,9 @@
 namespace mimic::backend::smoother {
 namespace {
 constexpr double kSecondsPerNanosecond = 1e-9;
+// Frame stamps are rounded to the nanosecond (and jitter on live cameras), so n frame periods
+// may fall just short of n periods: the intervals are compared with this slack.
+constexpr double kIntervalSlack_s = 1e-3;
 }  // namespace
 
 SmootherFeed::SmootherFeed(const KeyframeSelectionOptions& selection,
@@ -46,8 +49,8 @@ double MedianParallax_px(const std::vector<FeatureObservation>& a,
 bool SmootherFeed::IsKeyframe(const FeedFrame& frame) const {
   if (!last_keyframe_) return true;
   const double dt_s = static_cast<double>(frame.t_ns - last_keyframe_->t_ns) * kSecondsPerNanosecond;
-  if (dt_s <= 0.0 || dt_s < selection_.min_interval_s) return false;
-  if (dt_s >= selection_.max_interval_s) return true;
+  if (dt_s <= 0.0 || dt_s + kIntervalSlack_s < selection_.min_interval_s) return false;
+  if (dt_s + kIntervalSlack_s >= selection_.max_interval_s) return true;
   return MedianParallax_px(last_keyframe_->observations, frame.observations) >=
          selection_.min_parallax_px;
 }

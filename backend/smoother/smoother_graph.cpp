@@ -1,6 +1,7 @@
 #include "backend/smoother/smoother_graph.h"
 
 #include <algorithm>
+#include <Eigen/Cholesky>
 #include <ceres/loss_function.h>
 #include <glog/logging.h>
 #include <set>
@@ -35,6 +36,9 @@ struct SmootherGraph::PointNode {
   double p[3];
   bool known = false;
   bool in_problem = false;
+  // The filter's covariance of the point when it was first seen in the window (the prior).
+  Eigen::Matrix3d P_entry_m2 = Eigen::Matrix3d::Zero();
+  ceres::ResidualBlockId prior_id = nullptr;
   // Observations waiting for the point to enter the problem.
   std::vector<std::pair<KeyframeNode*, Eigen::Vector2d>> pending;
 };
@@ -166,6 +170,7 @@ void SmootherGraph::AddPoints(const KeyframeInput& input) {
     auto point = std::make_unique<PointNode>();
     point->id = estimate.id;
     point->known = estimate.known;
+    point->P_entry_m2 = estimate.P_p_W_m2;
     Store(estimate.p_W_m, point->p);
     if (point->known) {
       problem_.AddParameterBlock(point->p, 3);
@@ -203,15 +208,32 @@ void SmootherGraph::AddObservation(KeyframeNode* node, const FeatureObservation&
   if (static_cast<int>(point->pending.size()) < options_.min_observations) return;
   problem_.AddParameterBlock(point->p, 3);
   point->in_problem = true;
-  for (const auto& [kf, uv] : point->pending) AddReprojection(kf, point, uv);
+  int added = 0;
+  for (const auto& [kf, uv] : point->pending) added += AddReprojection(kf, point, uv) ? 1 : 0;
   point->pending.clear();
   // Every observation may have been behind a camera: then the point stays out.
-  std::vector<ceres::ResidualBlockId> ids;
-  problem_.GetResidualBlocksForParameterBlock(point->p, &ids);
-  if (ids.empty()) {
+  if (added == 0) {
     problem_.RemoveParameterBlock(point->p);
     point->in_problem = false;
+    return;
   }
+  AddPointPrior(point);
+}
+
+void SmootherGraph::AddPointPrior(PointNode* point) {
+  // What the filter knew of the point from the frames before the window: without it a point
+  // seen with little parallax (a turn on the spot) is free along its ray and runs off to
+  // infinity. The filter's covariance also holds this window's first view, counted twice;
+  // that one view is small beside the earlier ones.
+  const Eigen::LLT<Eigen::Matrix3d> llt(point->P_entry_m2);
+  if (llt.info() != Eigen::Success) return;  // no usable covariance: no prior
+  PriorBlock block;
+  block.parameters = point->p;
+  block.linearization_point = Eigen::Map<const Eigen::Vector3d>(point->p);
+  const ceres::ResidualBlockId id = problem_.AddResidualBlock(
+      LinearPriorCost::FromCovariance({block}, point->P_entry_m2), nullptr, point->p);
+  kinds_[id] = ResidualKind::kPointPrior;
+  point->prior_id = id;
 }
 
 ceres::Solver::Summary SmootherGraph::Solve(const SolverOptions& solver,
@@ -253,11 +275,12 @@ void SmootherGraph::MarginalizeOldest() {
     std::vector<ceres::ResidualBlockId> ids;
     problem_.GetResidualBlocksForParameterBlock(point->p, &ids);
     const bool only_here = std::all_of(ids.begin(), ids.end(), [&](ceres::ResidualBlockId r) {
-      return touching.count(r) > 0;
+      return touching.count(r) > 0 || r == point->prior_id;
     });
     if (only_here) {
       marginalized.insert(point->p);
       leaving_points.push_back(id);
+      if (point->prior_id != nullptr) touching.insert(point->prior_id);
     }
   }
   const std::vector<ceres::ResidualBlockId> residuals(touching.begin(), touching.end());
@@ -344,6 +367,7 @@ ResidualStatistics SmootherGraph::Statistics() {
         s.accel_residuals += m;
         break;
       case ResidualKind::kPrior:
+      case ResidualKind::kPointPrior:
         break;
     }
   }

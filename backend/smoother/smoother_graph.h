@@ -6,7 +6,8 @@
 // marginalizes the oldest; mimic_refine adds every keyframe of a run and solves once.
 //
 // A point enters the problem once options.min_observations keyframes have matched it (fewer
-// leave its depth unobserved); its earlier observations wait until then. Known features are
+// leave its depth unobserved); its earlier observations wait until then. It enters with a prior:
+// the filter's estimate and covariance at its first keyframe in the window (AddPointPrior). Known features are
 // constant blocks. Observations whose point is not in front of the camera at the current
 // values are skipped (logged at VLOG 1): a reprojection must be evaluable at the start.
 
@@ -80,12 +81,13 @@ class SmootherGraph {
  private:
   struct KeyframeNode;
   struct PointNode;
-  enum class ResidualKind { kReprojection, kOrientation, kAccel, kPrior };
+  enum class ResidualKind { kReprojection, kOrientation, kAccel, kPrior, kPointPrior };
 
   void AddStartPrior(const KeyframeInput& input, KeyframeNode* node);
   void AddPoints(const KeyframeInput& input);
   void AddObservation(KeyframeNode* node, const FeatureObservation& observation);
   bool AddReprojection(KeyframeNode* node, PointNode* point, const Eigen::Vector2d& uv_px);
+  void AddPointPrior(PointNode* point);
   void AddResidual(ResidualKind kind, ceres::CostFunction* cost, ceres::LossFunction* loss,
                    const std::vector<double*>& blocks);
   void SetPrior(std::unique_ptr<LinearPriorCost> prior);

@@ -56,8 +56,14 @@ SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOp
     m.min_window_keyframes =
         c.GetInt("min_window_keyframes", m.min_window_keyframes, Range::AtLeast(1));
     m.check_features = c.GetBool("check_features", m.check_features);
+    m.min_feature_observations =
+        c.GetInt("min_feature_observations", m.min_feature_observations, Range::AtLeast(2));
   }
 
+  return WithFilterNoise(o, filter);
+}
+
+SmootherOptions WithFilterNoise(SmootherOptions o, const FilterOptions& filter) {
   // The residuals weigh each measurement as the filter does.
   o.noise.sigma_pixel_px = filter.measurement.sigma_pixel_px;
   o.noise.sigma_orientation_rad =

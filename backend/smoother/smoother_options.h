@@ -9,11 +9,13 @@
 namespace mimic::backend::smoother {
 
 // A new keyframe is taken when the tracked features moved far enough in the image since the
-// last one, or when too long has passed; never sooner than min_interval_s.
+// last one, or when too long has passed; never sooner than min_interval_s. Both intervals are
+// compared with 1 ms of slack (frame stamps are rounded to the nanosecond: six 30 Hz periods
+// may come out 1 ns short of 0.2 s).
 struct KeyframeSelectionOptions {
   double min_parallax_px = 12.0;  // median displacement of the features matched in both
   double min_interval_s = 0.1;    // no keyframe sooner than this after the last one
-  double max_interval_s = 0.2;    // a keyframe at the latest after this (>= 5 per second)
+  double max_interval_s = 0.15;   // a keyframe at the latest after this (> 5 per second)
 };
 
 // The noise of each residual, from the filter's measurement and process noise.
@@ -53,6 +55,7 @@ struct ConsistencyOptions {
   double inconsistent_probability = 0.9999;  // above this one: inconsistent
   int min_window_keyframes = 3;          // no verdict on NEES before this many settled
   bool check_features = true;            // pool shared features' NEES with the pose's
+  int min_feature_observations = 4;      // ... of the features the window matched this often
 };
 
 struct SmootherOptions {
@@ -76,6 +79,9 @@ struct RefineOptions {
 // `node` is the `smoother:` section (absent keys take the defaults above); the noises come
 // from `filter`. Throws core::Error naming the key.
 SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOptions& filter);
+// `o` with the residual noises (and the start prior's sigmas) taken from `filter`: the
+// smoother's options when the config has no `smoother:` section.
+SmootherOptions WithFilterNoise(SmootherOptions o, const FilterOptions& filter);
 // `node` is the `refine:` section.
 RefineOptions LoadRefineOptions(const core::ConfigNode& node);
 

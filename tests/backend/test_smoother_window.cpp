@@ -446,7 +446,8 @@ TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
 
   // Sooner than min_interval_s: never, even with a large parallax.
   EXPECT_FALSE(feed.AddFrame(Frame(2, 100 * kMs, far)));  // 50 ms
-  EXPECT_FALSE(feed.AddFrame(Frame(3, 149 * kMs, far)));  // 99 ms
+  // 98 ms: the feed allows 1 ms of slack for frame stamps rounded to the nanosecond.
+  EXPECT_FALSE(feed.AddFrame(Frame(3, 148 * kMs, far)));  // 98 ms
   // Past min_interval_s but below min_parallax_px: no.
   EXPECT_FALSE(feed.AddFrame(Frame(4, 160 * kMs, Eigen::Vector2d(5.0, 0.0))));  // 110 ms
   // Exactly min_parallax_px (|(12, 0)| = 12 exactly): a keyframe.

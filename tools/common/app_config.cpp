@@ -14,11 +14,11 @@ AppConfig LoadAppConfig(const std::string& path) {
   if (root.Has("ahrs")) config.ahrs = core::LoadAhrsOptions(root.Section("ahrs"));
   if (root.Has("teleop")) config.teleop = LoadTeleopLoopOptions(root.Section("teleop"));
   if (root.Has("view")) config.view = LoadOperatorViewOptions(root.Section("view"));
-  // After `filter:`, whose noises the smoother's residuals take over. LoadSmootherOptions needs
-  // a node even for the defaults; without a `smoother:` section it is given the root, which
-  // holds none of its keys (they are all below a section name), so only the defaults apply.
-  config.smoother = backend::smoother::LoadSmootherOptions(
-      root.Has("smoother") ? root.Section("smoother") : root, config.filter);
+  // After `filter:`, whose noises the smoother's residuals take over.
+  config.smoother =
+      root.Has("smoother")
+          ? backend::smoother::LoadSmootherOptions(root.Section("smoother"), config.filter)
+          : backend::smoother::WithFilterNoise(backend::smoother::SmootherOptions{}, config.filter);
   if (root.Has("refine")) config.refine = backend::smoother::LoadRefineOptions(root.Section("refine"));
   file.CheckAllKeysUsed();
   return config;
