@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/number_format.h"
 #include "core/text_table.h"
+#include "tools/common/smoother_csv.h"
 
 namespace mimic::tools {
 
@@ -187,6 +188,10 @@ std::string RunFolderLayout::PoseCovariance() const {
 std::string RunFolderLayout::Tracks() const { return (fs::path(root_) / kTracksFile).string(); }
 std::string RunFolderLayout::Commands() const { return (fs::path(root_) / kCommandsFile).string(); }
 std::string RunFolderLayout::Summary() const { return (fs::path(root_) / kSummaryFile).string(); }
+std::string RunFolderLayout::Consistency() const {
+  return (fs::path(root_) / "consistency.csv").string();
+}
+std::string RunFolderLayout::Smoother() const { return (fs::path(root_) / "smoother.csv").string(); }
 
 std::string TrackStatusName(TrackStatus status) {
   switch (status) {
@@ -468,6 +473,8 @@ void WriteRunFolder(const std::string& dir, const RunFolder& run) {
   WriteTracksCsv(layout.Tracks(), run.tracks);
   robot::WriteCommandsCsv(layout.Commands(), run.commands);
   WriteSummaryJson(layout.Summary(), run.summary);
+  if (run.consistency) WriteConsistencyCsv(layout.Consistency(), *run.consistency);
+  if (run.smoother_updates) WriteSmootherCsv(layout.Smoother(), *run.smoother_updates);
 }
 
 }  // namespace mimic::tools

@@ -10,6 +10,8 @@
 //   RUN/tracks.csv            per frame and feature: where, and matched or not  optional
 //   RUN/commands.csv          robot commands, sent or suppressed and why        optional
 //   RUN/summary.json          what was run, on what, and how it ended           optional
+//   RUN/consistency.csv       the consistency monitor per settled keyframe     --smoother
+//   RUN/smoother.csv          the smoother's window solves                      --smoother
 //
 // "Required" is what ReadRunFolder needs; the teleoperation tool writes all of them.
 // Readers throw core::Error naming the file and line (or the missing file); writers go through
@@ -25,6 +27,8 @@
 
 #include "core/time.h"
 #include "core/trajectory.h"
+#include "backend/smoother/background_smoother.h"
+#include "backend/smoother/consistency_monitor.h"
 #include "robot/command_policy.h"
 
 namespace mimic::tools {
@@ -41,6 +45,8 @@ class RunFolderLayout {
   std::string Tracks() const;          // tracks.csv
   std::string Commands() const;        // commands.csv
   std::string Summary() const;         // summary.json
+  std::string Consistency() const;     // consistency.csv
+  std::string Smoother() const;        // smoother.csv
 
  private:
   std::string root_;
@@ -114,6 +120,9 @@ struct RunFolder {
   // empty when absent.
   std::vector<robot::CommandDecision> commands;
   RunSummary summary;
+  // Written when present (mimic_teleop --smoother; smoother_csv.h); not read back.
+  std::optional<std::vector<backend::smoother::ConsistencyReport>> consistency;
+  std::optional<std::vector<backend::smoother::SmootherUpdate>> smoother_updates;
 };
 
 // Reads the required files and those optional ones that exist (summary.json is not parsed).

@@ -18,7 +18,7 @@ const char* Usage() {
          "                [--camera_yaml FILE] [--live_timestamps arrival|sender]\n"
          "                [--camera_latency_s S] [--imu_latency_s S])\n"
          "             [--robot tcp://HOST:PORT] [--view | --headless --view_out DIR]\n"
-         "             [--no-inertial] [--no-vision] [--progress_every N]\n"
+         "             [--no-inertial] [--no-vision] [--smoother] [--progress_every N]\n"
          "  exit status: 0 done; 1 some frame's filter failed its health check; 2 bad input;\n"
          "  130 / 143 stopped by SIGINT / SIGTERM (robot stopped, run folder written)";
 }
@@ -118,6 +118,8 @@ CommandLine ParseCommandLine(int argc, char** argv) {
       o.use_vision = false;
     } else if (arg == "--realtime") {
       o.realtime = true;
+    } else if (arg == "--smoother") {
+      o.smoother = true;
     } else if (arg == "--headless") {
       o.headless = true;
     } else if (arg == "--view") {

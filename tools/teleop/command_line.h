@@ -19,6 +19,10 @@ struct TeleopOptions {
   bool use_vision = true;    // false: inertial only
   // Paced replay: each sample released at its dataset time relative to the first, as if live.
   bool realtime = false;
+  // --smoother: the sliding-window smoother and consistency monitor in a thread beside the
+  // filter (the config's `smoother:` section; docs/smoother.md); its verdict slows or stops
+  // the robot, and the run folder gets consistency.csv and smoother.csv.
+  bool smoother = false;
   // "tcp://HOST:PORT" of the robot (robot protocol, docs/robot-protocol.md); empty: no robot
   // (the policy still decides and commands.csv records it, through a recording link).
   std::string robot_address;

@@ -235,6 +235,40 @@ void AddLiveStats(const LiveSensorSource& live, RunFolder* run) {
   }
 }
 
+void AddSmootherStats(const backend::smoother::BackgroundSmoother& smoother,
+                      const TeleopOutcome& outcome, RunFolder* run) {
+  const backend::smoother::BackgroundSmootherStats stats = smoother.stats();
+  auto& n = run->summary.numbers;
+  double solve_ms_sum = 0.0, solve_ms_max = 0.0;
+  for (const auto& u : *run->smoother_updates) {
+    solve_ms_sum += u.solve.solve_ms;
+    solve_ms_max = std::max(solve_ms_max, u.solve.solve_ms);
+  }
+  const int updates = static_cast<int>(run->smoother_updates->size());
+  n.emplace_back("smoother_keyframes", static_cast<double>(stats.keyframes));
+  n.emplace_back("smoother_deferred_frames", static_cast<double>(stats.deferred_frames));
+  n.emplace_back("smoother_updates", static_cast<double>(updates));
+  n.emplace_back("smoother_updates_per_s", outcome.wall_s > 0.0 ? updates / outcome.wall_s : 0.0);
+  n.emplace_back("smoother_solve_ms_mean", updates > 0 ? solve_ms_sum / updates : 0.0);
+  n.emplace_back("smoother_solve_ms_max", solve_ms_max);
+  n.emplace_back("smoother_busy_s", stats.worker_busy_s);
+  n.emplace_back("doubtful_frames", static_cast<double>(outcome.doubtful_frames));
+  n.emplace_back("inconsistent_frames", static_cast<double>(outcome.inconsistent_frames));
+  // When the monitor first said inconsistent (s after the first frame), -1 when never.
+  double first_inconsistent_s = -1.0;
+  const auto& reports = *run->consistency;
+  for (const auto& r : reports) {
+    if (r.level == backend::smoother::ConsistencyLevel::kInconsistent) {
+      first_inconsistent_s = 1e-9 * static_cast<double>(r.t_ns - run->trajectory.front().t_ns);
+      break;
+    }
+  }
+  n.emplace_back("first_inconsistent_s", first_inconsistent_s);
+  run->summary.text.emplace_back(
+      "final_consistency",
+      reports.empty() ? "none" : backend::smoother::ToString(reports.back().level));
+}
+
 }  // namespace
 
 RunFolder RunTeleop(const TeleopOptions& options, const std::atomic<bool>* stop,
@@ -300,6 +334,7 @@ RunFolder RunTeleop(const TeleopOptions& options, const std::atomic<bool>* stop,
         shown.image = frame.frame->image;  // shared, not copied: the loop never writes into it
         shown.result = *frame.result;
         shown.map_points = frame.estimator->MapPoints();
+        shown.health = frame.health;  // the policy's verdict, the consistency monitor's included
         if (frame.robot_state) {
           const robot::RobotStateMessage& r = frame.robot_state->reported;
           shown.p_W_robot_m = robot::RobotPositionInW(Eigen::Vector2d(r.x_m, r.y_m), config.robot);
@@ -330,12 +365,27 @@ RunFolder RunTeleop(const TeleopOptions& options, const std::atomic<bool>* stop,
   }
   if (options.on_live_ready && input.live) options.on_live_ready(input.udp_port);
 
+  std::unique_ptr<backend::smoother::BackgroundSmoother> smoother;
+  if (options.smoother) {
+    backend::smoother::SmootherOptions smoother_options = config.smoother;
+    // The flags may have switched sensors off since the config was read.
+    smoother_options.noise.use_orientation = filter.sensors.use_orientation;
+    smoother_options.noise.use_accelerometer = filter.sensors.use_accelerometer;
+    smoother = std::make_unique<backend::smoother::BackgroundSmoother>(smoother_options, *camera,
+                                                                       filter.q_IS);
+  }
+
   RunFolder run;
   run.timing.stage_names = StageNames();
   run.pose_covariance.emplace();
-  const TeleopOutcome result =
-      RunTeleopLoop(loop, source, &estimator, &commander, link.get(), stop, frame_observer, &run);
+  const TeleopOutcome result = RunTeleopLoop(loop, source, &estimator, &commander, link.get(),
+                                             stop, frame_observer, &run, smoother.get());
   run.map = MapOf(estimator);
+  if (smoother) {
+    smoother->Finish();
+    run.consistency = smoother->Reports();
+    run.smoother_updates = smoother->Updates();
+  }
   if (input.live) input.live->Stop();
 
   OperatorViewStats view_stats;
@@ -383,6 +433,7 @@ RunFolder RunTeleop(const TeleopOptions& options, const std::atomic<bool>* stop,
        {"stops_sent", static_cast<double>(result.stops_sent)},
        {"decisions_suppressed", static_cast<double>(result.suppressed)}};
   if (input.paced) n.emplace_back("realtime_max_lateness_ms", 1e-6 * input.paced->max_lateness_ns());
+  if (smoother) AddSmootherStats(*smoother, result, &run);
   if (input.live) AddLiveStats(*input.live, &run);
   if (view) {
     n.emplace_back("view_frames", static_cast<double>(view_stats.frames));

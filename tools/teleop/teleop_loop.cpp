@@ -95,6 +95,8 @@ const char* HealthName(robot::EstimateHealth health) {
     case robot::EstimateHealth::kTracking: return "tracking";
     case robot::EstimateHealth::kTrackingLost: return "LOST";
     case robot::EstimateHealth::kFilterUnhealthy: return "UNHEALTHY";
+    case robot::EstimateHealth::kDoubtful: return "DOUBTFUL";
+    case robot::EstimateHealth::kInconsistent: return "INCONSISTENT";
   }
   return "?";
 }
@@ -158,12 +160,18 @@ const std::vector<std::string>& StageNames() {
 }
 
 robot::EstimateHealth HealthOf(const backend::FrameResult& result, int unmatched_frames_in_a_row,
-                               const TeleopLoopOptions& options) {
+                               const TeleopLoopOptions& options,
+                               backend::smoother::ConsistencyLevel consistency) {
   if (!result.health.ok()) return robot::EstimateHealth::kFilterUnhealthy;
   if (!result.bootstrapped) return robot::EstimateHealth::kTrackingLost;
   if (options.lost_after_unmatched_frames > 0 &&
       unmatched_frames_in_a_row >= options.lost_after_unmatched_frames) {
     return robot::EstimateHealth::kTrackingLost;
+  }
+  switch (consistency) {
+    case backend::smoother::ConsistencyLevel::kInconsistent: return robot::EstimateHealth::kInconsistent;
+    case backend::smoother::ConsistencyLevel::kDoubtful: return robot::EstimateHealth::kDoubtful;
+    case backend::smoother::ConsistencyLevel::kConsistent: break;
   }
   return robot::EstimateHealth::kTracking;
 }
@@ -171,7 +179,8 @@ robot::EstimateHealth HealthOf(const backend::FrameResult& result, int unmatched
 TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource* source,
                             backend::Estimator* estimator, robot::RobotCommander* commander,
                             robot::RobotLink* link, const std::atomic<bool>* stop,
-                            const FrameObserver& observer, RunFolder* run) {
+                            const FrameObserver& observer, RunFolder* run,
+                            backend::smoother::BackgroundSmoother* smoother) {
   CHECK(source != nullptr && estimator != nullptr && commander != nullptr && link != nullptr &&
         run != nullptr);
   if (run->timing.stage_names.empty()) run->timing.stage_names = StageNames();
@@ -212,11 +221,17 @@ TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource
       const core::Timestamp_ns arrival_ns = robot::SteadyNow_ns();
       const Clock::time_point sample_start = Clock::now();
       const std::optional<backend::FrameResult> frame = estimator->AddSample(sample);
-      if (!frame) continue;
+      if (!frame) {
+        if (smoother != nullptr) smoother->OnSample(sample);
+        continue;
+      }
       const double total_ms =
           std::chrono::duration<double, std::milli>(Clock::now() - sample_start).count();
       unmatched_in_a_row = frame->features_measured > 0 ? 0 : unmatched_in_a_row + 1;
-      const robot::EstimateHealth health = HealthOf(*frame, unmatched_in_a_row, options);
+      const robot::EstimateHealth health =
+          HealthOf(*frame, unmatched_in_a_row, options,
+                   smoother != nullptr ? smoother->level()
+                                       : backend::smoother::ConsistencyLevel::kConsistent);
 
       robot::PoseInput pose;
       pose.t_ns = frame->t_ns;
@@ -230,12 +245,15 @@ TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource
       if (SentMoveOrHead(decisions)) frame_to_queued.Add(queued_ns - arrival_ns);
       Record(decisions, &outcome, run);
       last_t_ns = std::max(last_t_ns, frame->t_ns);
+      if (smoother != nullptr) smoother->OnFrame(*frame, *estimator);
 
       AppendFrame(outcome.frames, *frame, total_ms, run);
       frame_ms_sum += total_ms;
       outcome.frame_ms_max = std::max(outcome.frame_ms_max, total_ms);
       if (!frame->health.ok()) ++outcome.unhealthy_frames;
       if (health == robot::EstimateHealth::kTrackingLost) ++outcome.lost_frames;
+      if (health == robot::EstimateHealth::kDoubtful) ++outcome.doubtful_frames;
+      if (health == robot::EstimateHealth::kInconsistent) ++outcome.inconsistent_frames;
 
       if (observer) {
         FrameView view;

@@ -19,6 +19,8 @@
 
 #include "backend/estimator.h"
 #include "backend/frame_result.h"
+#include "backend/smoother/background_smoother.h"
+#include "backend/smoother/consistency_monitor.h"
 #include "core/samples.h"
 #include "core/sensor_stream.h"
 #include "robot/command_policy.h"
@@ -55,6 +57,8 @@ struct TeleopOutcome {
   int frames = 0;
   int unhealthy_frames = 0;  // the filter's health check failed
   int lost_frames = 0;       // tracking lost (not bootstrapped, or no match for too long)
+  int doubtful_frames = 0;      // the consistency monitor doubted the estimate (slower moves)
+  int inconsistent_frames = 0;  // ... found the filter inconsistent (robot stopped)
   int rejected_updates = 0;
   double wall_s = 0.0;
   double frame_ms_mean = 0.0;  // estimator time per camera frame
@@ -76,15 +80,23 @@ struct TeleopOutcome {
 // `run` (trajectory, covariances, timing, tracks, commands; not the map or the summary), then
 // shuts `commander` down. `link` is the commander's (for its state and statistics). Exceptions
 // from the source (a sample that cannot be produced) propagate, after the shutdown.
+// With a `smoother` (mimic_teleop --smoother), every sample and frame result also goes to it,
+// after the frame's commands have left; its latest consistency verdict joins the health the
+// policy sees on the next frames (doubtful: slower, inconsistent: stop). The loop does not
+// finish the smoother.
 TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource* source,
                             backend::Estimator* estimator, robot::RobotCommander* commander,
                             robot::RobotLink* link, const std::atomic<bool>* stop,
-                            const FrameObserver& observer, RunFolder* run);
+                            const FrameObserver& observer, RunFolder* run,
+                            backend::smoother::BackgroundSmoother* smoother = nullptr);
 
 // The estimator's verdict on a frame as the policy sees it. `unmatched_frames_in_a_row`
-// includes this frame.
+// includes this frame. The filter's own checks and lost tracking come first; then the
+// consistency monitor's verdict (consistent when there is no smoother).
 robot::EstimateHealth HealthOf(const backend::FrameResult& result, int unmatched_frames_in_a_row,
-                               const TeleopLoopOptions& options);
+                               const TeleopLoopOptions& options,
+                               backend::smoother::ConsistencyLevel consistency =
+                                   backend::smoother::ConsistencyLevel::kConsistent);
 
 // The stages of timing.csv, in the order of backend::StageTimes.
 const std::vector<std::string>& StageNames();
