@@ -17,6 +17,7 @@
 #include "backend/image_measurement.h"
 #include "backend/known_feature_bootstrap.h"
 #include "backend/orientation_measurement.h"
+#include "backend/orientation_noise.h"
 #include "core/rotation.h"
 #include "frontend/active_search.h"
 #include "frontend/feature_selection.h"
@@ -167,8 +168,9 @@ void Estimator::AddOrientation(const core::OrientationSample& sample) {
   if (!filter_.sensors.use_orientation) return;  // no update, so no prediction to this time
   if (!PredictTo(sample.t_ns)) return;
   MeasurementStack stack;
-  AppendOrientationMeasurement(*state_, OrientationFromSensor(q_WO_, sample.q_OS, q_IS_),
-                               filter_.measurement.sigma_orientation, &stack, alignment_.get());
+  const Eigen::Quaterniond z = OrientationFromSensor(q_WO_, sample.q_OS, q_IS_);
+  AppendOrientationMeasurement(*state_, z, OrientationMeasurementCovariance(filter_.measurement, z),
+                               &stack, alignment_.get());
   // The measured quaternion's 4 components carry 3 degrees of freedom: along q itself (its
   // norm) the innovation is ~0, so its NIS is χ²(3).
   ApplyUpdate(stack, "orientation", &innovations_.orientation, kQuaternionNormRows);

@@ -84,6 +84,14 @@ ProcessNoiseOptions LoadProcess(const core::ConfigNode& node) {
 MeasurementNoiseOptions LoadMeasurement(const core::ConfigNode& node) {
   MeasurementNoiseOptions o;
   o.sigma_orientation = node.GetDouble("sigma_orientation", o.sigma_orientation, Range::Positive());
+  o.sigma_orientation_heading_rad = node.GetDouble(
+      "sigma_orientation_heading_rad", o.sigma_orientation_heading_rad, Range::AtLeast(0.0));
+  o.sigma_orientation_tilt_rad = node.GetDouble("sigma_orientation_tilt_rad",
+                                                o.sigma_orientation_tilt_rad, Range::AtLeast(0.0));
+  if ((o.sigma_orientation_heading_rad > 0.0) != (o.sigma_orientation_tilt_rad > 0.0)) {
+    node.Fail("sigma_orientation_tilt_rad",
+              "set both sigma_orientation_heading_rad and sigma_orientation_tilt_rad, or neither");
+  }
   o.sigma_accel_mps2 = node.GetDouble("sigma_accel_mps2", o.sigma_accel_mps2, Range::Positive());
   o.sigma_pixel_px = node.GetDouble("sigma_pixel_px", o.sigma_pixel_px, Range::Positive());
   o.sigma_gyro_radps = node.GetDouble("sigma_gyro_radps", o.sigma_gyro_radps, Range::Positive());

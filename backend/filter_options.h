@@ -31,6 +31,15 @@ struct ProcessNoiseOptions {
 // Standard deviations of the measurement noises.
 struct MeasurementNoiseOptions {
   double sigma_orientation = 3.0e-3;  // R_q = (3.0e-3)^2 I, on the quaternion's components
+  // Not in the paper: the orientation sensor's error as a rotation about the vertical
+  // (heading) and about the horizontal axes (tilt), as its spec gives it (the paper's Table I:
+  // 1 deg and 0.25 deg RMS). Both 0 (default): the isotropic R_q above. When set, R_q is the
+  // quaternion form of Σ_θ^W = diag(tilt², heading², tilt²) (y^W is up), orientation_noise.h.
+  double sigma_orientation_heading_rad = 0.0;
+  double sigma_orientation_tilt_rad = 0.0;
+  bool heading_tilt_orientation_noise() const {
+    return sigma_orientation_heading_rad > 0.0 && sigma_orientation_tilt_rad > 0.0;
+  }
   double sigma_accel_mps2 = 0.5;      // R_a = 0.5^2 I
   double sigma_pixel_px = 1.0;        // R_y = 1.0^2 I
   // Not in the paper (backend/gyro_measurement.h): R_w = sigma^2 I on the gyro's rate in I.

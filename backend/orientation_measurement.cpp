@@ -42,9 +42,15 @@ Eigen::Vector4d PredictAlignedOrientation(const Eigen::Vector4d& q_WI_wxyz,
 void AppendOrientationMeasurement(const EkfState& state, const Eigen::Quaterniond& q_WI_measured,
                                   double sigma, MeasurementStack* stack,
                                   const SensorAlignment* alignment) {
+  AppendOrientationMeasurement(state, q_WI_measured, sigma * sigma * Eigen::Matrix4d::Identity(),
+                               stack, alignment);
+}
+
+void AppendOrientationMeasurement(const EkfState& state, const Eigen::Quaterniond& q_WI_measured,
+                                  const Eigen::Matrix4d& R, MeasurementStack* stack,
+                                  const SensorAlignment* alignment) {
   CHECK(stack != nullptr);
   const Eigen::Vector4d q_state = state.Value(state.q_WI());
-  const Eigen::Matrix4d R = sigma * sigma * Eigen::Matrix4d::Identity();
   if (alignment == nullptr) {
     Eigen::Matrix4d H_q;
     const Eigen::Vector4d h = PredictOrientation(q_state, &H_q);

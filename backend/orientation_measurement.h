@@ -42,10 +42,14 @@ Eigen::Vector4d PredictAlignedOrientation(const Eigen::Vector4d& q_WI_wxyz,
                                           Eigen::Matrix<double, 4, 3>* H_dtheta = nullptr);
 
 // Appends the 4 rows of an orientation measurement (flipped to the state's hemisphere here)
-// with R = sigma² I₄. `alignment` (may be null: the paper's model) is the state's δθ, and
+// with R = sigma² I₄ (the paper), or with the given 4x4 R (orientation_noise.h; it is
+// unchanged by the flip, being even in z). `alignment` (may be null: the paper's model) is the state's δθ, and
 // q_WI_measured must then be made with the fixed R̂^WO.
 void AppendOrientationMeasurement(const EkfState& state, const Eigen::Quaterniond& q_WI_measured,
                                   double sigma, MeasurementStack* stack,
+                                  const SensorAlignment* alignment = nullptr);
+void AppendOrientationMeasurement(const EkfState& state, const Eigen::Quaterniond& q_WI_measured,
+                                  const Eigen::Matrix4d& R, MeasurementStack* stack,
                                   const SensorAlignment* alignment = nullptr);
 
 }  // namespace mimic::backend

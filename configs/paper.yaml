@@ -62,6 +62,12 @@ filter:
                                     # so the uncertainty grown over a fixed time is rate-independent
   measurement_noise:
     sigma_orientation: 3.0e-3       # R_q = (3.0e-3)^2 I on the measured quaternion's components
+    sigma_orientation_heading_rad: 0.0  # not in the paper: the orientation sensor's error as its
+    sigma_orientation_tilt_rad: 0.0     # spec gives it, about the vertical (heading) and the
+                                    # horizontal axes (tilt) [rad]; both 0: the isotropic R_q above.
+                                    # The paper's Table I sensor is 0.01745 / 0.004363 (1 / 0.25
+                                    # deg RMS); with R_q its orientation NIS is 3.8 per dof on
+                                    # faults_clean, with these 1.0 (docs/smoother.md)
     sigma_accel_mps2: 0.5           # R_a = 0.5^2 I on the world-frame acceleration
     sigma_pixel_px: 1.0             # R_y = 1.0^2 I on a feature's image position
     sigma_gyro_radps: 0.05          # not in the paper: R_w = 0.05^2 I on the gyro's rate in I

@@ -64,12 +64,16 @@ struct OrientationResidual {
     if (error[0] < T(0.0)) {
       for (T& e : error) e = -e;
     }
-    ceres::QuaternionToAngleAxis(error, residual);
-    for (int i = 0; i < 3; ++i) residual[i] *= T(inv_sigma_rad);
+    T theta[3];
+    ceres::QuaternionToAngleAxis(error, theta);
+    for (int i = 0; i < 3; ++i) {
+      residual[i] = T(sqrt_information(i, 0)) * theta[0] + T(sqrt_information(i, 1)) * theta[1] +
+                    T(sqrt_information(i, 2)) * theta[2];
+    }
     return true;
   }
   Eigen::Vector4d z_wxyz;
-  double inv_sigma_rad = 0.0;
+  Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();
 };
 
 struct AccelerationResidual {
@@ -103,9 +107,16 @@ struct AccelerationResidual {
 std::unique_ptr<ceres::CostFunction> MakeOrientationCost(const Eigen::Quaterniond& z_WI,
                                                          double sigma_rad) {
   CHECK_GT(sigma_rad, 0.0);
+  return MakeOrientationCost(z_WI, sigma_rad * sigma_rad * Eigen::Matrix3d::Identity());
+}
+
+std::unique_ptr<ceres::CostFunction> MakeOrientationCost(const Eigen::Quaterniond& z_WI,
+                                                         const Eigen::Matrix3d& covariance_W_rad2) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(covariance_W_rad2);
+  CHECK(llt.info() == Eigen::Success) << "orientation covariance not positive definite";
   auto* functor = new OrientationResidual;
   functor->z_wxyz = core::QuatToWxyz(z_WI.normalized());
-  functor->inv_sigma_rad = 1.0 / sigma_rad;
+  functor->sqrt_information = llt.matrixL().solve(Eigen::Matrix3d::Identity());
   return std::make_unique<ceres::AutoDiffCostFunction<OrientationResidual, 3, 4, 3>>(functor);
 }
 

@@ -44,6 +44,10 @@ class ReprojectionCost final : public ceres::SizedCostFunction<2, 3, 4, 3> {
 // Blocks q_WI, dtheta_WO. z_WI = q̂^WO ⊗ q^OS ⊗ q^IS* (OrientationFromSensor), sigma_rad = σ_θ.
 std::unique_ptr<ceres::CostFunction> MakeOrientationCost(const Eigen::Quaterniond& z_WI,
                                                          double sigma_rad);
+// The same with an anisotropic error covariance Σ_θ^W (the heading/tilt model): r = L⁻¹ θ,
+// Σ_θ = L Lᵀ.
+std::unique_ptr<ceres::CostFunction> MakeOrientationCost(const Eigen::Quaterniond& z_WI,
+                                                         const Eigen::Matrix3d& covariance_W_rad2);
 
 // Blocks p_i, v_i, b_i, p_j, v_j, b_j, dtheta_WO. gravity_mps2: g^W = (0, −gravity, 0);
 // sigma_bias_rate_mps3: the filter's σ_b' (random walk of the bias).

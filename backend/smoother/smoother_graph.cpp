@@ -147,7 +147,7 @@ void SmootherGraph::AddKeyframe(const KeyframeInput& input) {
 
   if (options_.noise.use_orientation && input.z_q_WI) {
     AddResidual(ResidualKind::kOrientation,
-                MakeOrientationCost(*input.z_q_WI, options_.noise.sigma_orientation_rad).release(),
+                MakeOrientationCost(*input.z_q_WI, options_.noise.OrientationCovariance_W()).release(),
                 nullptr, {node->q, alignment_rad_});
   }
   if (options_.noise.use_accelerometer && previous != nullptr && !input.accel.empty()) {

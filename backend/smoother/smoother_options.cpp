@@ -27,6 +27,14 @@ SolverOptions LoadSolver(const core::ConfigNode& node, SolverOptions o) {
 
 }  // namespace
 
+Eigen::Matrix3d ResidualNoise::OrientationCovariance_W() const {
+  if (sigma_orientation_heading_rad > 0.0 && sigma_orientation_tilt_rad > 0.0) {
+    const double h = sigma_orientation_heading_rad, t = sigma_orientation_tilt_rad;
+    return Eigen::Vector3d(t * t, h * h, t * t).asDiagonal();
+  }
+  return sigma_orientation_rad * sigma_orientation_rad * Eigen::Matrix3d::Identity();
+}
+
 SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOptions& filter) {
   SmootherOptions o;
   o.window_keyframes = node.GetInt("window_keyframes", o.window_keyframes, Range::AtLeast(2));
@@ -68,6 +76,8 @@ SmootherOptions WithFilterNoise(SmootherOptions o, const FilterOptions& filter) 
   o.noise.sigma_pixel_px = filter.measurement.sigma_pixel_px;
   o.noise.sigma_orientation_rad =
       kRotationVectorPerQuaternionComponent * filter.measurement.sigma_orientation;
+  o.noise.sigma_orientation_heading_rad = filter.measurement.sigma_orientation_heading_rad;
+  o.noise.sigma_orientation_tilt_rad = filter.measurement.sigma_orientation_tilt_rad;
   o.noise.sigma_accel_mps2 = filter.measurement.sigma_accel_mps2;
   o.noise.sigma_bias_rate_mps3 = filter.process.sigma_bias_rate_mps3;
   o.noise.gravity_mps2 = filter.gravity_mps2;

@@ -3,6 +3,8 @@
 // residual noises taken from the filter's own (FilterOptions): the smoother weighs every
 // measurement exactly as the filter does, so the two can be compared.
 
+#include <Eigen/Core>
+
 #include "backend/filter_options.h"
 #include "core/config.h"
 
@@ -22,6 +24,12 @@ struct KeyframeSelectionOptions {
 struct ResidualNoise {
   double sigma_pixel_px = 1.0;
   double sigma_orientation_rad = 6.0e-3;  // 2 σ_q: the rotation vector of the quaternion's σ_q
+  // The heading/tilt model (filter sigma_orientation_heading_rad / _tilt_rad); both 0: the
+  // isotropic sigma_orientation_rad above.
+  double sigma_orientation_heading_rad = 0.0;
+  double sigma_orientation_tilt_rad = 0.0;
+  // Σ_θ^W of the orientation residual [rad²].
+  Eigen::Matrix3d OrientationCovariance_W() const;
   double sigma_accel_mps2 = 0.5;
   double sigma_bias_rate_mps3 = 1.0e-5;
   double gravity_mps2 = 9.81;
