@@ -3,10 +3,6 @@
 #include "core/rotation.h"
 
 namespace mimic::backend {
-namespace {
-// σ_θ of a rotation vector whose quaternion has σ_q on each component: q(θ) ≈ (1, θ/2).
-constexpr double kRotationVectorPerQuaternionComponent = 2.0;
-}  // namespace
 
 Eigen::Matrix3d OrientationErrorCovariance_W(const MeasurementNoiseOptions& noise) {
   if (!noise.heading_tilt_orientation_noise()) {

@@ -17,6 +17,9 @@
 
 namespace mimic::backend {
 
+// σ_θ of a rotation vector whose quaternion has σ_q on each component: q(θ) ≈ (1, θ/2).
+inline constexpr double kRotationVectorPerQuaternionComponent = 2.0;
+
 // Σ_θ^W [rad²] of the configured model.
 Eigen::Matrix3d OrientationErrorCovariance_W(const MeasurementNoiseOptions& noise);
 // R_q for the measured quaternion z (the filter's update).

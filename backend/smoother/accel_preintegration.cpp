@@ -8,7 +8,6 @@
 namespace mimic::backend::smoother {
 namespace {
 
-constexpr double kSecondsPerNanosecond = 1e-9;
 
 // s(t) as a combination of at most two samples: (index, weight) pairs.
 using Combination = std::array<std::pair<int, double>, 2>;
@@ -42,11 +41,11 @@ PreintegratedAccel PreintegrateAccel(const std::vector<WorldAccelSample>& sample
   }
   knots.push_back(t_j_ns);
 
-  const double t_j_s = static_cast<double>(t_j_ns - t_i_ns) * kSecondsPerNanosecond;
+  const double t_j_s = core::NanosecondsToSeconds(t_j_ns - t_i_ns);
   std::vector<double> w(samples.size(), 0.0), u(samples.size(), 0.0);
   for (size_t m = 0; m + 1 < knots.size(); ++m) {
-    const double tau_s = static_cast<double>(knots[m] - t_i_ns) * kSecondsPerNanosecond;
-    const double h = static_cast<double>(knots[m + 1] - knots[m]) * kSecondsPerNanosecond;
+    const double tau_s = core::NanosecondsToSeconds(knots[m] - t_i_ns);
+    const double h = core::NanosecondsToSeconds(knots[m + 1] - knots[m]);
     const double D = t_j_s - tau_s;
     // With s linear from s_a to s_b over [τ, τ + h]: ∫ s = h (s_a + s_b)/2 and
     // ∫ (t_j − τ') s(τ') dτ' = h [s_a (D/2 − h/6) + s_b (D/2 − h/3)], D = t_j − τ.

@@ -43,14 +43,17 @@ void BackgroundSmoother::OnFrame(const FrameResult& result, const Estimator& est
       f.observations.push_back({r.id, r.matched_uv_px});
     }
   }
-  for (const MapPointReport& p : estimator.MapPoints()) {
-    f.points.push_back({p.id, p.p_W_m, p.P_p_W_m2, p.known});
-  }
   bool room = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     room = static_cast<int>(queue_.size()) < options_.queue_capacity && !finishing_;
     if (!room) ++stats_.deferred_frames;
+  }
+  // The map is copied for keyframes only (one frame in several), not on every frame.
+  if (room && feed_.WouldTakeKeyframe(f)) {
+    for (const MapPointReport& p : estimator.MapPoints()) {
+      f.points.push_back({p.id, p.p_W_m, p.P_p_W_m2, p.known});
+    }
   }
   std::optional<KeyframeInput> keyframe = feed_.AddFrame(f, room);
   if (!keyframe) return;

@@ -7,13 +7,13 @@
 
 #include "core/chi_square.h"
 #include "core/rotation.h"
+#include "core/time.h"
 
 namespace mimic::backend::smoother {
 namespace {
 
 constexpr int kPoseDof = 6;
 constexpr int kPointDof = 3;
-constexpr double kSecondsPerNanosecond = 1e-9;
 
 // xᵀ P⁻¹ x, or nullopt when P is not positive definite (a fixed or broken covariance).
 std::optional<double> Mahalanobis2(const Eigen::Vector3d& x, const Eigen::Matrix3d& P) {
@@ -89,7 +89,7 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
   entries_.push_back(e);
   // Keep what either test pools: the last window_keyframes, and everything within nis_window_s.
   const auto within_nis_window = [&](const Entry& x) {
-    return static_cast<double>(e.t_ns - x.t_ns) * kSecondsPerNanosecond <= options_.nis_window_s;
+    return core::NanosecondsToSeconds(e.t_ns - x.t_ns) <= options_.nis_window_s;
   };
   while (static_cast<int>(entries_.size()) > options_.window_keyframes &&
          !within_nis_window(entries_.front())) {

@@ -4,10 +4,10 @@
 #include <unordered_map>
 
 #include "backend/orientation_measurement.h"
+#include "core/time.h"
 
 namespace mimic::backend::smoother {
 namespace {
-constexpr double kSecondsPerNanosecond = 1e-9;
 // Frame stamps are rounded to the nanosecond (and jitter on live cameras), so n frame periods
 // may fall just short of n periods: the intervals are compared with this slack.
 constexpr double kIntervalSlack_s = 1e-3;
@@ -47,11 +47,11 @@ double MedianParallax_px(const std::vector<FeatureObservation>& a,
 }
 
 bool SmootherFeed::IsKeyframe(const FeedFrame& frame) const {
-  if (!last_keyframe_) return true;
-  const double dt_s = static_cast<double>(frame.t_ns - last_keyframe_->t_ns) * kSecondsPerNanosecond;
+  if (!last_keyframe_t_ns_) return true;
+  const double dt_s = core::NanosecondsToSeconds(frame.t_ns - *last_keyframe_t_ns_);
   if (dt_s <= 0.0 || dt_s + kIntervalSlack_s < selection_.min_interval_s) return false;
   if (dt_s + kIntervalSlack_s >= selection_.max_interval_s) return true;
-  return MedianParallax_px(last_keyframe_->observations, frame.observations) >=
+  return MedianParallax_px(last_keyframe_observations_, frame.observations) >=
          selection_.min_parallax_px;
 }
 
@@ -91,7 +91,8 @@ std::optional<KeyframeInput> SmootherFeed::AddFrame(const FeedFrame& frame, bool
   if (use_accelerometer_) k.accel = TakeAccel(frame.t_ns);
   k.innovations = innovations_;
   innovations_ = InnovationTally{};
-  last_keyframe_ = frame;
+  last_keyframe_t_ns_ = frame.t_ns;
+  last_keyframe_observations_ = frame.observations;
   return k;
 }
 

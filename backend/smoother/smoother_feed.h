@@ -39,6 +39,9 @@ class SmootherFeed {
   // R̂^WO, fixed from now on (the estimator's settled_q_WO).
   void SetAlignment(const Eigen::Quaterniond& q_WO);
   bool aligned() const { return q_WO_.has_value(); }
+  // True when AddFrame(frame) would make it a keyframe (it reads only the time and the
+  // observations): the caller fills the frame's points, a copy of the map, only then.
+  bool WouldTakeKeyframe(const FeedFrame& frame) const { return aligned() && IsKeyframe(frame); }
   // The keyframe, when this frame is one. With allow_keyframe false (the smoother is behind)
   // the frame only adds its innovations and the sensors keep accumulating for the next one.
   std::optional<KeyframeInput> AddFrame(const FeedFrame& frame, bool allow_keyframe = true);
@@ -58,7 +61,9 @@ class SmootherFeed {
   std::optional<Eigen::Quaterniond> q_WO_;
   OrientationTracker q_OS_;
   std::vector<ForceSample> forces_;
-  std::optional<FeedFrame> last_keyframe_;
+  // The last keyframe's time and matches (what the selection compares a frame with).
+  std::optional<core::Timestamp_ns> last_keyframe_t_ns_;
+  std::vector<FeatureObservation> last_keyframe_observations_;
   InnovationTally innovations_;  // since the last keyframe
 };
 

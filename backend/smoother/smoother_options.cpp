@@ -1,12 +1,11 @@
 #include "backend/smoother/smoother_options.h"
 
+#include "backend/orientation_noise.h"
+
 namespace mimic::backend::smoother {
 namespace {
 
 using core::Range;
-
-// σ_θ of a rotation vector whose quaternion has σ_q on each component: q(θ) ≈ (1, θ/2).
-constexpr double kRotationVectorPerQuaternionComponent = 2.0;
 
 KeyframeSelectionOptions LoadKeyframes(const core::ConfigNode& node, KeyframeSelectionOptions o) {
   o.min_parallax_px = node.GetDouble("min_parallax_px", o.min_parallax_px, Range::AtLeast(0.0));
@@ -28,11 +27,12 @@ SolverOptions LoadSolver(const core::ConfigNode& node, SolverOptions o) {
 }  // namespace
 
 Eigen::Matrix3d ResidualNoise::OrientationCovariance_W() const {
-  if (sigma_orientation_heading_rad > 0.0 && sigma_orientation_tilt_rad > 0.0) {
-    const double h = sigma_orientation_heading_rad, t = sigma_orientation_tilt_rad;
-    return Eigen::Vector3d(t * t, h * h, t * t).asDiagonal();
-  }
-  return sigma_orientation_rad * sigma_orientation_rad * Eigen::Matrix3d::Identity();
+  // The filter's model (orientation_noise.h), from the sigmas as this struct holds them.
+  MeasurementNoiseOptions filter_noise;
+  filter_noise.sigma_orientation = sigma_orientation_rad / kRotationVectorPerQuaternionComponent;
+  filter_noise.sigma_orientation_heading_rad = sigma_orientation_heading_rad;
+  filter_noise.sigma_orientation_tilt_rad = sigma_orientation_tilt_rad;
+  return OrientationErrorCovariance_W(filter_noise);
 }
 
 SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOptions& filter) {

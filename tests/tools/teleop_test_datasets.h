@@ -6,6 +6,7 @@
 
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/simulation.h"
+#include "tools/teleop/replay.h"
 
 namespace mimic::test {
 
@@ -38,6 +39,21 @@ inline tools::simulate::Scenario ForwardWalk(double distance_m, double walk_s, d
 inline std::string SimulateInto(const tools::simulate::Scenario& scenario, const std::string& dir) {
   tools::simulate::Simulate(scenario, scenario.seed, dir);
   return dir;
+}
+
+// mimic_teleop's pipeline over `dataset_dir` with `config_file`, its run folder written to
+// `run_dir` (no progress lines); returns run_dir.
+inline std::string TeleopInto(const std::string& dataset_dir, const std::string& config_file,
+                              const std::string& run_dir) {
+  tools::teleop::TeleopOptions teleop;
+  teleop.dataset_dir = dataset_dir;
+  teleop.config_file = config_file;
+  teleop.out_dir = run_dir;
+  teleop.loop.progress_every_frames = 0;
+  tools::teleop::TeleopOutcome outcome;
+  tools::teleop::WriteRunFolderAtomically(run_dir,
+                                          tools::teleop::RunTeleop(teleop, nullptr, {}, &outcome));
+  return run_dir;
 }
 
 }  // namespace mimic::test

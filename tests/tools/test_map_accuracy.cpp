@@ -25,7 +25,6 @@
 #include "tools/eval/map_accuracy.h"
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/scene.h"
-#include "tools/teleop/replay.h"
 
 namespace mimic::tools::eval {
 namespace {
@@ -210,14 +209,7 @@ TEST(MapAccuracyRun, ShortPaperMarkersRunAgreesWithTheTruthRecomputedHere) {
   simulate::Scenario scenario = simulate::LoadScenario(kScenario);
   scenario.duration_s = kShortRun_s;
   const std::string dataset_dir = test::SimulateInto(scenario, dir.Join("data"));
-  const std::string run_dir = dir.Join("run");
-  teleop::TeleopOptions teleop;
-  teleop.dataset_dir = dataset_dir;
-  teleop.config_file = kConfig;
-  teleop.out_dir = run_dir;
-  teleop.loop.progress_every_frames = 0;
-  teleop::TeleopOutcome outcome;
-  teleop::WriteRunFolderAtomically(run_dir, teleop::RunTeleop(teleop, nullptr, {}, &outcome));
+  const std::string run_dir = test::TeleopInto(dataset_dir, kConfig, dir.Join("run"));
 
   EvalOptions options;
   options.run_dir = run_dir;

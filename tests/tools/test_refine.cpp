@@ -27,7 +27,6 @@
 #include "tools/refine/refine_run.h"
 #include "tools/refine/sensor_alignment.h"
 #include "tools/simulate/scenario.h"
-#include "tools/teleop/replay.h"
 
 namespace mimic::tools::refine {
 namespace {
@@ -162,14 +161,7 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   scenario.duration_s = kShortRun_s;
   scenario.render.samples_per_pixel = 1;
   const std::string dataset_dir = test::SimulateInto(scenario, dir.Join("data"));
-  const std::string run_dir = dir.Join("run");
-  teleop::TeleopOptions teleop;
-  teleop.dataset_dir = dataset_dir;
-  teleop.config_file = kConfig;
-  teleop.out_dir = run_dir;
-  teleop.loop.progress_every_frames = 0;
-  teleop::TeleopOutcome outcome;
-  teleop::WriteRunFolderAtomically(run_dir, teleop::RunTeleop(teleop, nullptr, {}, &outcome));
+  const std::string run_dir = test::TeleopInto(dataset_dir, kConfig, dir.Join("run"));
 
   RefineReport report;
   report.flags.run_dir = run_dir;

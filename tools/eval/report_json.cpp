@@ -4,23 +4,11 @@
 #include "core/text_table.h"
 #include "tools/eval/json_writer.h"
 #include "tools/eval/report_files.h"
+#include "tools/eval/statistics_json.h"
 
 namespace mimic::tools::eval {
 
 namespace {
-
-void WriteStatistics(JsonWriter& json, const std::string& key, const ErrorStatistics& s) {
-  json.Key(key);
-  json.BeginObject();
-  json.Field("count", s.count);
-  json.Field("rmse", s.rmse);
-  json.Field("mean", s.mean);
-  json.Field("median", s.median);
-  json.Field("std", s.std);
-  json.Field("min", s.min);
-  json.Field("max", s.max);
-  json.EndObject();
-}
 
 void WriteVector(JsonWriter& json, const std::string& key, const Eigen::VectorXd& v) {
   json.NumberArray(key, std::vector<double>(v.data(), v.data() + v.size()));

@@ -9,6 +9,7 @@
 #include "core/text_table.h"
 #include "tools/eval/json_writer.h"
 #include "tools/eval/statistics.h"
+#include "tools/eval/statistics_json.h"
 
 namespace mimic::tools::refine {
 
@@ -52,17 +53,6 @@ int CountFeatures(const RefineResult& result, bool known, bool refined) {
   return n;
 }
 
-void WriteStatistics(eval::JsonWriter& json, const std::string& key, const eval::ErrorStatistics& s) {
-  json.Key(key);
-  json.BeginObject();
-  json.Field("count", s.count);
-  json.Field("rmse", s.rmse);
-  json.Field("mean", s.mean);
-  json.Field("median", s.median);
-  json.Field("max", s.max);
-  json.EndObject();
-}
-
 void WriteChi2(eval::JsonWriter& json, const std::string& key,
                const backend::smoother::ResidualStatistics& s) {
   json.Key(key);
@@ -83,10 +73,10 @@ void WriteSide(eval::JsonWriter& json, const std::string& key, const eval::EvalR
   json.Field("poses", static_cast<std::size_t>(side.estimate_aligned.size()));
   if (side.trajectory) {
     json.Field("pairs", side.trajectory->pairs);
-    WriteStatistics(json, "ate_translation_m", side.trajectory->ape.translation);
-    WriteStatistics(json, "ate_rotation_deg", side.trajectory->ape.rotation);
+    eval::WriteStatistics(json, "ate_translation_m", side.trajectory->ape.translation);
+    eval::WriteStatistics(json, "ate_rotation_deg", side.trajectory->ape.rotation);
   }
-  if (side.map_accuracy) WriteStatistics(json, "map_error_m", side.map_accuracy->error_m);
+  if (side.map_accuracy) eval::WriteStatistics(json, "map_error_m", side.map_accuracy->error_m);
   json.EndObject();
 }
 
@@ -156,7 +146,7 @@ void WriteReportJson(const RefineReport& report, const std::string& path) {
   json.Field("refined", CountFeatures(r, false, true));
   json.Field("not_refined", CountFeatures(r, false, false));
   json.Field("known", CountFeatures(r, true, false));
-  WriteStatistics(json, "displacement_m", eval::Summarize(RefinedDisplacements(r)));
+  eval::WriteStatistics(json, "displacement_m", eval::Summarize(RefinedDisplacements(r)));
   json.EndObject();
   WriteSide(json, "before", report.before);
   WriteSide(json, "after", report.after);

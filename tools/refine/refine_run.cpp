@@ -13,6 +13,7 @@
 #include "core/ahrs.h"
 #include "core/camera.h"
 #include "core/error.h"
+#include "core/time.h"
 #include "tools/common/dataset_input.h"
 #include "tools/refine/sensor_alignment.h"
 
@@ -23,7 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace smoother = backend::smoother;
 
-constexpr double kSecondsPerNanosecond = 1e-9;
 
 using ObservationsByFrame = std::map<std::int64_t, std::vector<smoother::FeatureObservation>>;
 
@@ -160,8 +160,7 @@ std::vector<Eigen::Vector3d> FiniteDifferenceVelocities(const core::Trajectory& 
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t a = k == 0 ? 0 : k - 1;
     const std::size_t b = k + 1 == n ? n - 1 : k + 1;
-    const double dt_s = static_cast<double>(trajectory_WI[b].t_ns - trajectory_WI[a].t_ns) *
-                        kSecondsPerNanosecond;
+    const double dt_s = core::NanosecondsToSeconds(trajectory_WI[b].t_ns - trajectory_WI[a].t_ns);
     if (dt_s > 0.0) v_W_mps[k] = (trajectory_WI[b].p_RB - trajectory_WI[a].p_RB) / dt_s;
   }
   return v_W_mps;

@@ -17,6 +17,7 @@
 #include "core/dataset.h"
 #include "core/error.h"
 #include "core/sensor_stream.h"
+#include "core/time.h"
 #include "robot/command_policy.h"
 #include "robot/link_options.h"
 #include "robot/policy_options.h"
@@ -259,7 +260,7 @@ void AddSmootherStats(const backend::smoother::BackgroundSmoother& smoother,
   const auto& reports = *run->consistency;
   for (const auto& r : reports) {
     if (r.level == backend::smoother::ConsistencyLevel::kInconsistent) {
-      first_inconsistent_s = 1e-9 * static_cast<double>(r.t_ns - run->trajectory.front().t_ns);
+      first_inconsistent_s = core::NanosecondsToSeconds(r.t_ns - run->trajectory.front().t_ns);
       break;
     }
   }
