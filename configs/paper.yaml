@@ -66,7 +66,7 @@ filter:
     sigma_orientation_tilt_rad: 0.0     # spec gives it, about the vertical (heading) and the
                                     # horizontal axes (tilt) [rad]; both 0: the isotropic R_q above.
                                     # The paper's Table I sensor is 0.01745 / 0.004363 (1 / 0.25
-                                    # deg RMS); with R_q its orientation NIS is 3.8 per dof on
+                                    # deg RMS); with R_q its orientation NIS is 3.7 per dof on
                                     # faults_clean, with these 1.0 (docs/smoother.md)
     sigma_accel_mps2: 0.5           # R_a = 0.5^2 I on the world-frame acceleration
     sigma_pixel_px: 1.0             # R_y = 1.0^2 I on a feature's image position
