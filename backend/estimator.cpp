@@ -547,6 +547,7 @@ void Estimator::FillPose(FrameResult* result) const {
   const Eigen::Matrix4d P_q = state_->Covariance(state_->q_WI());
   result->P_theta_W_rad2 = G * P_q * G.transpose();
   result->P_theta_W_rad2 = 0.5 * (result->P_theta_W_rad2 + result->P_theta_W_rad2.transpose()).eval();
+  result->P_p_theta_W = state_->Covariance(state_->p_WI(), state_->q_WI()) * G.transpose();
   result->v_W_mps = state_->Value(state_->v_W());
   result->b_W_mps2 = state_->Value(state_->b_W());
   if (result->features_in_map == 0 && result->features.empty()) {

@@ -69,6 +69,10 @@ struct FrameResult {
   Eigen::Matrix3d P_p_W_m2 = Eigen::Matrix3d::Zero();
   // Orientation error as a rotation vector in W, q_true = q(dθ^W) ⊗ q_est (docs/run-folder.md).
   Eigen::Matrix3d P_theta_W_rad2 = Eigen::Matrix3d::Zero();
+  // Their cross covariance, E[dp dθ^Wᵀ] [m rad]: the pose's 6x6 covariance is
+  // [P_p, P_p_theta; P_p_thetaᵀ, P_theta]. Heading and sideways position are strongly
+  // correlated when the features lie at one depth, so the two blocks alone misjudge errors.
+  Eigen::Matrix3d P_p_theta_W = Eigen::Matrix3d::Zero();
   Eigen::Vector3d v_W_mps = Eigen::Vector3d::Zero();   // velocity
   Eigen::Vector3d b_W_mps2 = Eigen::Vector3d::Zero();  // world-frame accelerometer bias
   // The updates applied since the previous frame's result (this frame's image update included).

@@ -246,6 +246,9 @@ smoother:
   marginalization_eigenvalue_floor: 1.0e-12  # relative; smaller eigenvalues count as unobserved
   min_observations: 2               # keyframes that must match a point before it enters (>= 2:
                                     # one view leaves its depth unobserved)
+  alignment_yaw_only: true          # R^WO about the vertical only (W's y is vertical, g^W, and the
+                                    # orientation sensor's reference is gravity-aligned), so the
+                                    # smoother corrects R^WO's yaw and takes no tilt from it
   queue_capacity: 32                # keyframes waiting for the smoother thread (when full, no
                                     # new keyframe until it catches up; no measurement is lost)
   min_start_sigma_position_m: 1.0e-3       # floor of the first keyframe's prior on p_WI [m] ...
@@ -272,3 +275,9 @@ refine:
     max_iterations: 100             # Levenberg-Marquardt iterations of the batch solve
     max_solve_time_s: 30.0          # wall-time bound of the batch solve [s]
     num_threads: 2                  # Ceres threads
+  point_prior_sigma_m: 1.0          # each point's isotropic prior around the filter's final
+                                    # estimate [m], a weak regularizer (the filter's final
+                                    # covariance would count every observation twice and pin
+                                    # the map); 0 takes that covariance after all
+  min_triangulation_angle_deg: 2.0  # points whose rays span less keep the filter's estimate
+                                    # (their depth is not observed) [deg]

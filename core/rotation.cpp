@@ -206,6 +206,12 @@ YawPitch YawPitchOf(const Eigen::Quaterniond& q_WI) {
   return yp;
 }
 
+Eigen::Quaterniond RotationAboutVertical(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  const double psi = std::atan2(R(0, 2) - R(2, 0), R(0, 0) + R(2, 2));
+  return Eigen::Quaterniond(Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitY()));
+}
+
 double InterfaceYaw_rad(const Eigen::Quaterniond& q_WI) { return YawPitchOf(q_WI).yaw_rad; }
 
 double InterfacePitch_rad(const Eigen::Quaterniond& q_WI) { return YawPitchOf(q_WI).pitch_rad; }

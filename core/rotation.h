@@ -18,6 +18,8 @@ namespace mimic::core {
 
 // ---- Storage form ---------------------------------------------------------------------------
 
+inline constexpr double kRadiansPerDegree = EIGEN_PI / 180.0;
+
 // (w, x, y, z) of q. No normalization either way.
 Eigen::Vector4d QuatToWxyz(const Eigen::Quaterniond& q);
 Eigen::Quaterniond QuatFromWxyz(const Eigen::Vector4d& q_wxyz);
@@ -94,6 +96,9 @@ struct YawPitch {
   double pitch_rad = 0.0;
 };
 double InterfaceYaw_rad(const Eigen::Quaterniond& q_WI);
+// The rotation about y (the vertical) nearest to q in the chordal sense: R_y(ψ) maximizing
+// trace(R_y(ψ)ᵀ R(q)), ψ = atan2(R02 − R20, R00 + R22).
+Eigen::Quaterniond RotationAboutVertical(const Eigen::Quaterniond& q);
 double InterfacePitch_rad(const Eigen::Quaterniond& q_WI);
 YawPitch YawPitchOf(const Eigen::Quaterniond& q_WI);
 

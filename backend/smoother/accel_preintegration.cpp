@@ -1,45 +1,18 @@
 #include "backend/smoother/accel_preintegration.h"
 
-#include <algorithm>
-#include <array>
 #include <glog/logging.h>
-#include <utility>
+
+#include "backend/smoother/sample_interpolation.h"
 
 namespace mimic::backend::smoother {
-namespace {
-
-
-// s(t) as a combination of at most two samples: (index, weight) pairs.
-using Combination = std::array<std::pair<int, double>, 2>;
-
-Combination ValueAt(const std::vector<WorldAccelSample>& samples, core::Timestamp_ns t_ns) {
-  const int n = static_cast<int>(samples.size());
-  const auto after = std::upper_bound(samples.begin(), samples.end(), t_ns,
-                                      [](core::Timestamp_ns t, const WorldAccelSample& s) {
-                                        return t < s.t_ns;
-                                      });
-  const int k1 = static_cast<int>(after - samples.begin());  // first sample later than t
-  if (k1 == 0) return {{{0, 1.0}, {0, 0.0}}};
-  if (k1 == n) return {{{n - 1, 1.0}, {n - 1, 0.0}}};
-  const int k0 = k1 - 1;
-  const double span = static_cast<double>(samples[k1].t_ns - samples[k0].t_ns);
-  const double alpha = span > 0.0 ? static_cast<double>(t_ns - samples[k0].t_ns) / span : 0.0;
-  return {{{k0, 1.0 - alpha}, {k1, alpha}}};
-}
-
-}  // namespace
 
 PreintegratedAccel PreintegrateAccel(const std::vector<WorldAccelSample>& samples,
                                      core::Timestamp_ns t_i_ns, core::Timestamp_ns t_j_ns,
                                      double sigma_accel_mps2) {
   CHECK(!samples.empty());
   CHECK_GT(t_j_ns, t_i_ns);
-  // Knots: both ends and every sample strictly between them.
-  std::vector<core::Timestamp_ns> knots{t_i_ns};
-  for (const WorldAccelSample& s : samples) {
-    if (s.t_ns > t_i_ns && s.t_ns < t_j_ns) knots.push_back(s.t_ns);
-  }
-  knots.push_back(t_j_ns);
+  const std::vector<core::Timestamp_ns> sample_t_ns = SampleTimes(samples);
+  const std::vector<core::Timestamp_ns> knots = IntegrationKnots(sample_t_ns, t_i_ns, t_j_ns);
 
   const double t_j_s = core::NanosecondsToSeconds(t_j_ns - t_i_ns);
   std::vector<double> w(samples.size(), 0.0), u(samples.size(), 0.0);
@@ -49,11 +22,11 @@ PreintegratedAccel PreintegrateAccel(const std::vector<WorldAccelSample>& sample
     const double D = t_j_s - tau_s;
     // With s linear from s_a to s_b over [τ, τ + h]: ∫ s = h (s_a + s_b)/2 and
     // ∫ (t_j − τ') s(τ') dτ' = h [s_a (D/2 − h/6) + s_b (D/2 − h/3)], D = t_j − τ.
-    for (const auto& [k, c] : ValueAt(samples, knots[m])) {
+    for (const auto& [k, c] : SampleAt(sample_t_ns, knots[m])) {
       w[k] += c * h / 2.0;
       u[k] += c * h * (D / 2.0 - h / 6.0);
     }
-    for (const auto& [k, c] : ValueAt(samples, knots[m + 1])) {
+    for (const auto& [k, c] : SampleAt(sample_t_ns, knots[m + 1])) {
       w[k] += c * h / 2.0;
       u[k] += c * h * (D / 2.0 - h / 3.0);
     }

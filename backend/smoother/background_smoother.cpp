@@ -11,7 +11,8 @@ BackgroundSmoother::BackgroundSmoother(const SmootherOptions& options,
                                        const core::CameraModel& camera,
                                        const Eigen::Quaterniond& q_IS)
     : options_(options),
-      feed_(options.keyframes, q_IS, options.noise.use_orientation, options.noise.use_accelerometer),
+      feed_(options.keyframes, q_IS, options.noise.use_orientation, options.noise.use_accelerometer,
+            options.noise.use_gyroscope),
       smoother_(options, camera),
       monitor_(options.consistency),
       worker_([this] { Work(); }) {}
@@ -26,7 +27,7 @@ void BackgroundSmoother::OnSample(const core::SensorSample& sample) {
 void BackgroundSmoother::OnFrame(const FrameResult& result, const Estimator& estimator) {
   if (!result.bootstrapped || !result.health.ok()) return;
   if (!feed_.aligned()) {
-    if (const auto q_WO = estimator.settled_q_WO()) feed_.SetAlignment(*q_WO);
+    if (const auto q_WO = estimator.settled_q_WO()) feed_.SetAlignment(AlignmentForSmoother(options_, *q_WO));
   }
   FeedFrame f;
   f.frame = estimator.frames_processed() - 1;
@@ -37,6 +38,7 @@ void BackgroundSmoother::OnFrame(const FrameResult& result, const Estimator& est
   f.filter.b_W_mps2 = result.b_W_mps2;
   f.filter.P_p_W_m2 = result.P_p_W_m2;
   f.filter.P_theta_W_rad2 = result.P_theta_W_rad2;
+  f.filter.P_p_theta_W = result.P_p_theta_W;
   f.innovations = result.innovations;
   for (const FeatureReport& r : result.features) {
     if (r.status == FeatureTrackStatus::kMeasured && r.matched()) {

@@ -16,8 +16,10 @@ constexpr int kPoseDof = 6;
 constexpr int kPointDof = 3;
 
 // xᵀ P⁻¹ x, or nullopt when P is not positive definite (a fixed or broken covariance).
-std::optional<double> Mahalanobis2(const Eigen::Vector3d& x, const Eigen::Matrix3d& P) {
-  const Eigen::LLT<Eigen::Matrix3d> llt(P);
+template <int N>
+std::optional<double> Mahalanobis2(const Eigen::Matrix<double, N, 1>& x,
+                                   const Eigen::Matrix<double, N, N>& P) {
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(P);
   if (llt.info() != Eigen::Success) return std::nullopt;
   return x.dot(llt.solve(x));
 }
@@ -62,12 +64,15 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
   Entry e;
   e.t_ns = settled.input.t_ns;
   e.innovations = settled.input.innovations;
-  const auto position = Mahalanobis2(settled.estimate.p_WI_m - f.p_WI_m, f.P_p_W_m2);
-  // dθ^W with q_smoother = q(dθ) ⊗ q_filter, the filter's covariance convention.
-  const auto orientation = Mahalanobis2(
-      core::RotationVectorFromQuat(settled.estimate.q_WI * f.q_WI.conjugate()), f.P_theta_W_rad2);
-  if (position && orientation) {
-    r.pose_nees = *position + *orientation;
+  // [dp; dθ^W] with q_smoother = q(dθ) ⊗ q_filter, the filter's covariance convention, under
+  // the filter's joint 6x6 pose covariance.
+  Eigen::Matrix<double, 6, 1> dx;
+  dx << settled.estimate.p_WI_m - f.p_WI_m,
+      core::RotationVectorFromQuat(settled.estimate.q_WI * f.q_WI.conjugate());
+  Eigen::Matrix<double, 6, 6> P_pose;
+  P_pose << f.P_p_W_m2, f.P_p_theta_W, f.P_p_theta_W.transpose(), f.P_theta_W_rad2;
+  if (const auto pose = Mahalanobis2<6>(dx, P_pose)) {
+    r.pose_nees = *pose;
     e.nees += r.pose_nees;
     e.nees_dof += kPoseDof;
   }
@@ -75,7 +80,7 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
     for (const PointEstimate& p : settled.input.points) {
       const auto it = settled.shared_points.find(p.id);
       if (it == settled.shared_points.end()) continue;
-      const auto d2 = Mahalanobis2(it->second - p.p_W_m, p.P_p_W_m2);
+      const auto d2 = Mahalanobis2<3>(it->second - p.p_W_m, p.P_p_W_m2);
       if (!d2) continue;
       VLOG(2) << "consistency: keyframe " << settled.input.frame << " feature " << p.id
               << " d2 " << *d2 << " smoother " << it->second.transpose() << " filter "
@@ -123,6 +128,7 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
     r.orientation_chi2_per_residual = s.orientation_chi2 / s.orientation_residuals;
   }
   if (s.accel_residuals > 0) r.accel_chi2_per_residual = s.accel_chi2 / s.accel_residuals;
+  if (s.gyro_residuals > 0) r.gyro_chi2_per_residual = s.gyro_chi2 / s.gyro_residuals;
 
   const std::pair<const char*, const PooledTest*> tests[] = {{"nees", &r.nees},
                                                              {"nis_image", &r.nis_image},

@@ -47,6 +47,7 @@ struct ConsistencyReport {
   double reprojection_chi2_per_residual = 0.0;
   double orientation_chi2_per_residual = 0.0;
   double accel_chi2_per_residual = 0.0;
+  double gyro_chi2_per_residual = 0.0;
   ConsistencyLevel level = ConsistencyLevel::kConsistent;
   std::string reason;          // the tests at the verdict's level, e.g. "nees+nis_image"
 };

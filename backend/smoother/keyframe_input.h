@@ -13,6 +13,7 @@
 
 #include "backend/frame_result.h"
 #include "backend/smoother/accel_preintegration.h"
+#include "backend/smoother/gyro_preintegration.h"
 #include "core/time.h"
 
 namespace mimic::backend::smoother {
@@ -38,6 +39,7 @@ struct FilterEstimate {
   Eigen::Vector3d b_W_mps2 = Eigen::Vector3d::Zero();
   Eigen::Matrix3d P_p_W_m2 = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d P_theta_W_rad2 = Eigen::Matrix3d::Zero();  // q_true = q(dθ^W) ⊗ q_est
+  Eigen::Matrix3d P_p_theta_W = Eigen::Matrix3d::Zero();     // E[dp dθᵀ] (FrameResult's)
 };
 
 struct KeyframeInput {
@@ -51,6 +53,8 @@ struct KeyframeInput {
   // s^W samples covering (previous keyframe, t_ns]: the last one at or before the previous
   // keyframe first, so the integral can interpolate at both ends. Empty without accelerometer.
   std::vector<WorldAccelSample> accel;
+  // The gyroscope's samples over the same span, the same way. Empty without gyroscope.
+  std::vector<RateSample> gyro;
   // The filter's NIS per stream since the previous keyframe.
   InnovationTally innovations;
 };

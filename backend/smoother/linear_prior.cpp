@@ -37,6 +37,7 @@ LinearPriorCost::LinearPriorCost(std::vector<PriorBlock> blocks, Eigen::MatrixXd
   for (const PriorBlock& b : blocks_) {
     CHECK(b.parameters != nullptr);
     CHECK(!b.rotation || b.linearization_point.size() == 4);
+    CHECK(b.tangent_basis.size() == 0 || b.tangent_basis.rows() == b.linearization_point.size());
     mutable_parameter_block_sizes()->push_back(b.ambient_size());
     tangent += b.tangent_size();
   }
@@ -68,10 +69,14 @@ bool LinearPriorCost::Evaluate(double const* const* parameters, double* residual
             jacobians[b], r0_.size(), 4) = J_b * D;
       }
     } else {
-      r += J_b * (Eigen::Map<const Eigen::VectorXd>(parameters[b], n) - block.linearization_point);
+      const int a = block.ambient_size();
+      const Eigen::MatrixXd J_ambient =
+          block.tangent_basis.size() > 0 ? Eigen::MatrixXd(J_b * block.tangent_basis.transpose())
+                                         : Eigen::MatrixXd(J_b);
+      r += J_ambient * (Eigen::Map<const Eigen::VectorXd>(parameters[b], a) - block.linearization_point);
       if (jacobians != nullptr && jacobians[b] != nullptr) {
         Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-            jacobians[b], r0_.size(), n) = J_b;
+            jacobians[b], r0_.size(), a) = J_ambient;
       }
     }
     col += n;

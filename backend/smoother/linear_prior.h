@@ -1,8 +1,8 @@
 #pragma once
 // A Gaussian prior that is linear in the tangent space of its blocks,
 //   r(x) = r₀ + Σ_b J_b (x_b ⊟ x̄_b),
-// with ⊟ the rotation manifold's Minus for orientation blocks and a plain difference
-// otherwise. It carries what the keyframes that left the window knew (the Schur complement of
+// with ⊟ the rotation manifold's Minus for orientation blocks and Bᵀ (x − x̄) otherwise, B the
+// block's tangent basis (the identity, or the columns a SubsetManifold keeps). It carries what the keyframes that left the window knew (the Schur complement of
 // their linearized residuals, marginalization.h) and the first keyframe's start prior.
 // Its Jacobian is exact: for orientations d θ(q ⊗ q̄⁻¹)/dq is computed, not the identity.
 
@@ -14,10 +14,16 @@ namespace mimic::backend::smoother {
 
 struct PriorBlock {
   double* parameters = nullptr;  // the block in the problem
-  bool rotation = false;         // a (w, x, y, z) quaternion on WorldRotationManifold (else R^3)
+  bool rotation = false;         // a (w, x, y, z) quaternion on WorldRotationManifold (else R^n)
   Eigen::VectorXd linearization_point;  // x̄ (ambient)
+  // For a linear block: ambient x tangent, orthonormal columns; empty means the identity.
+  Eigen::MatrixXd tangent_basis;
   int ambient_size() const { return rotation ? 4 : static_cast<int>(linearization_point.size()); }
-  int tangent_size() const { return rotation ? 3 : static_cast<int>(linearization_point.size()); }
+  int tangent_size() const {
+    if (rotation) return 3;
+    return tangent_basis.size() > 0 ? static_cast<int>(tangent_basis.cols())
+                                    : static_cast<int>(linearization_point.size());
+  }
 };
 
 class LinearPriorCost final : public ceres::CostFunction {

@@ -1,6 +1,7 @@
 #include "backend/smoother/marginalization.h"
 
 #include <Eigen/Eigenvalues>
+#include <ceres/manifold.h>
 #include <glog/logging.h>
 #include <map>
 
@@ -12,6 +13,7 @@ struct BlockSlot {
   int tangent_size = 0;
   int ambient_size = 0;
   bool rotation = false;
+  Eigen::MatrixXd tangent_basis;  // a linear block on a manifold (a SubsetManifold)
   int offset = 0;  // in H
 };
 
@@ -46,7 +48,16 @@ std::unique_ptr<LinearPriorCost> Marginalize(ceres::Problem* problem,
         s.parameters = b;
         s.ambient_size = problem->ParameterBlockSize(b);
         s.tangent_size = problem->ParameterBlockTangentSize(b);
-        s.rotation = problem->HasManifold(b) && s.ambient_size != s.tangent_size;
+        // A quaternion on the rotation manifold, or a linear block some of whose components
+        // are held (a SubsetManifold, whose Plus Jacobian is the same everywhere).
+        const ceres::Manifold* manifold = problem->GetManifold(b);
+        s.rotation = manifold != nullptr && s.ambient_size == 4 && s.tangent_size == 3;
+        if (manifold != nullptr && !s.rotation) {
+          Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basis(
+              s.ambient_size, s.tangent_size);
+          CHECK(manifold->PlusJacobian(b, basis.data()));
+          s.tangent_basis = basis;
+        }
         slot_of[b] = static_cast<int>(slots.size());
         slots.push_back(s);
       }
@@ -126,6 +137,7 @@ std::unique_ptr<LinearPriorCost> Marginalize(ceres::Problem* problem,
     PriorBlock b;
     b.parameters = slots[i].parameters;
     b.rotation = slots[i].rotation;
+    b.tangent_basis = slots[i].tangent_basis;
     b.linearization_point =
         Eigen::Map<const Eigen::VectorXd>(slots[i].parameters, slots[i].ambient_size);
     prior_blocks.push_back(std::move(b));

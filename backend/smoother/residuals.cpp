@@ -48,6 +48,25 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
 
 namespace {
 
+// The rotation vector of a unit quaternion (w, x, y, z), the short way round.
+template <typename T>
+void ShortRotationVector(T q[4], T theta[3]) {
+  // q and −q are one rotation: take the hemisphere with w >= 0.
+  if (q[0] < T(0.0)) {
+    for (int i = 0; i < 4; ++i) q[i] = -q[i];
+  }
+  ceres::QuaternionToAngleAxis(q, theta);
+}
+
+// r = L⁻¹ θ for a 3-vector.
+template <typename T>
+void Whiten(const Eigen::Matrix3d& sqrt_information, const T theta[3], T* residual) {
+  for (int i = 0; i < 3; ++i) {
+    residual[i] = T(sqrt_information(i, 0)) * theta[0] + T(sqrt_information(i, 1)) * theta[1] +
+                  T(sqrt_information(i, 2)) * theta[2];
+  }
+}
+
 // Ceres' quaternion helpers use (w, x, y, z), the smoother's storage order.
 struct OrientationResidual {
   template <typename T>
@@ -60,19 +79,30 @@ struct OrientationResidual {
     const T z_inv[4] = {z_aligned[0], -z_aligned[1], -z_aligned[2], -z_aligned[3]};
     T error[4];
     ceres::QuaternionProduct(q_WI, z_inv, error);
-    // q and −q are one rotation: take the error's hemisphere with w >= 0, so θ is the short way.
-    if (error[0] < T(0.0)) {
-      for (T& e : error) e = -e;
-    }
     T theta[3];
-    ceres::QuaternionToAngleAxis(error, theta);
-    for (int i = 0; i < 3; ++i) {
-      residual[i] = T(sqrt_information(i, 0)) * theta[0] + T(sqrt_information(i, 1)) * theta[1] +
-                    T(sqrt_information(i, 2)) * theta[2];
-    }
+    ShortRotationVector(error, theta);
+    Whiten(sqrt_information, theta, residual);
     return true;
   }
   Eigen::Vector4d z_wxyz;
+  Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();
+};
+
+struct GyroResidual {
+  template <typename T>
+  bool operator()(const T* q_i, const T* q_j, T* residual) const {
+    const T q_i_inv[4] = {q_i[0], -q_i[1], -q_i[2], -q_i[3]};
+    T relative[4];  // q_i⁻¹ ⊗ q_j, the rotation the poses say
+    ceres::QuaternionProduct(q_i_inv, q_j, relative);
+    const T dq_inv[4] = {T(dq_wxyz[0]), T(-dq_wxyz[1]), T(-dq_wxyz[2]), T(-dq_wxyz[3])};
+    T error[4];
+    ceres::QuaternionProduct(dq_inv, relative, error);
+    T theta[3];
+    ShortRotationVector(error, theta);
+    Whiten(sqrt_information, theta, residual);
+    return true;
+  }
+  Eigen::Vector4d dq_wxyz;
   Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity();
 };
 
@@ -137,6 +167,15 @@ std::unique_ptr<ceres::CostFunction> MakeAccelerationCost(const PreintegratedAcc
   functor->inv_sigma_bias_walk_mps2 = 1.0 / (sigma_bias_rate_mps3 * std::sqrt(preintegrated.dt_s));
   return std::make_unique<
       ceres::AutoDiffCostFunction<AccelerationResidual, 9, 3, 3, 3, 3, 3, 3, 3>>(functor);
+}
+
+std::unique_ptr<ceres::CostFunction> MakeGyroCost(const PreintegratedRotation& preintegrated) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(preintegrated.covariance_rad2);
+  CHECK(llt.info() == Eigen::Success) << "gyro covariance not positive definite";
+  auto* functor = new GyroResidual;
+  functor->dq_wxyz = core::QuatToWxyz(preintegrated.dq_I.normalized());
+  functor->sqrt_information = llt.matrixL().solve(Eigen::Matrix3d::Identity());
+  return std::make_unique<ceres::AutoDiffCostFunction<GyroResidual, 3, 4, 4>>(functor);
 }
 
 }  // namespace mimic::backend::smoother

@@ -13,6 +13,8 @@
 //   orientation    r = θ(q_WI ⊗ (q(δθ) ⊗ ẑ_WI)⁻¹) / σ_θ              3   (automatic)
 //   accelerometer  the (Δp, Δv) of accel_preintegration.h against p, v, b of the two keyframes,
 //                  whitened by its covariance, and the bias walk (b_j − b_i)/(σ_b' √T)   9
+//   gyroscope      r = L⁻¹ θ(ΔR^I⁻¹ ⊗ q_WI,i⁻¹ ⊗ q_WI,j), ΔR^I of gyro_preintegration.h,
+//                  Σ = L Lᵀ its covariance (in I_j)                                     3   (automatic)
 //
 // The orientation sensor's σ: the filter's R_q = σ_q² I on the quaternion's components is
 // σ_θ = 2 σ_q on the rotation vector (q(θ) ≈ (1, θ/2)).
@@ -23,6 +25,7 @@
 #include <memory>
 
 #include "backend/smoother/accel_preintegration.h"
+#include "backend/smoother/gyro_preintegration.h"
 #include "core/camera.h"
 
 namespace mimic::backend::smoother {
@@ -54,5 +57,8 @@ std::unique_ptr<ceres::CostFunction> MakeOrientationCost(const Eigen::Quaternion
 std::unique_ptr<ceres::CostFunction> MakeAccelerationCost(const PreintegratedAccel& preintegrated,
                                                           double gravity_mps2,
                                                           double sigma_bias_rate_mps3);
+
+// Blocks q_i, q_j (the two keyframes' q_WI).
+std::unique_ptr<ceres::CostFunction> MakeGyroCost(const PreintegratedRotation& preintegrated);
 
 }  // namespace mimic::backend::smoother

@@ -11,19 +11,39 @@ namespace {
 // Frame stamps are rounded to the nanosecond (and jitter on live cameras), so n frame periods
 // may fall just short of n periods: the intervals are compared with this slack.
 constexpr double kIntervalSlack_s = 1e-3;
+
+// The samples of `buffer` at or before t_ns, in order; the buffer keeps the last of them (the
+// next integral interpolates from it) and everything later.
+template <typename Sample>
+std::vector<Sample> TakeUpTo(std::vector<Sample>* buffer, core::Timestamp_ns t_ns) {
+  const auto first_later = std::upper_bound(
+      buffer->begin(), buffer->end(), t_ns,
+      [](core::Timestamp_ns t, const Sample& s) { return t < s.t_ns; });
+  std::vector<Sample> out(buffer->begin(), first_later);
+  buffer->erase(buffer->begin(), first_later == buffer->begin() ? first_later : first_later - 1);
+  return out;
+}
+
+// Before the alignment nothing is integrated: only the latest sample is kept.
+template <typename Sample>
+void KeepLatest(std::vector<Sample>* buffer) {
+  if (buffer->size() > 1) buffer->erase(buffer->begin(), buffer->end() - 1);
+}
 }  // namespace
 
 SmootherFeed::SmootherFeed(const KeyframeSelectionOptions& selection,
                            const Eigen::Quaterniond& q_IS, bool use_orientation,
-                           bool use_accelerometer)
+                           bool use_accelerometer, bool use_gyroscope)
     : selection_(selection),
       q_IS_(q_IS.normalized()),
       use_orientation_(use_orientation),
-      use_accelerometer_(use_accelerometer) {}
+      use_accelerometer_(use_accelerometer),
+      use_gyroscope_(use_gyroscope) {}
 
 void SmootherFeed::AddOrientation(const core::OrientationSample& sample) { q_OS_.AddReading(sample); }
 
 void SmootherFeed::AddInertial(const core::InertialSample& sample) {
+  if (use_gyroscope_) rates_.push_back({sample.t_ns, q_IS_ * sample.w_S_radps});
   if (!q_OS_.has_reading()) return;
   q_OS_.AddRate(sample.t_ns, sample.w_S_radps);
   if (!use_accelerometer_) return;
@@ -55,26 +75,12 @@ bool SmootherFeed::IsKeyframe(const FeedFrame& frame) const {
          selection_.min_parallax_px;
 }
 
-std::vector<WorldAccelSample> SmootherFeed::TakeAccel(core::Timestamp_ns t_ns) {
-  std::vector<WorldAccelSample> out;
-  for (const ForceSample& f : forces_) {
-    if (f.t_ns > t_ns) break;
-    out.push_back({f.t_ns, *q_WO_ * f.f_O_mps2});
-  }
-  // Keep the last sample at or before t_ns (the next integral interpolates from it) and later.
-  const auto first_later = std::upper_bound(
-      forces_.begin(), forces_.end(), t_ns,
-      [](core::Timestamp_ns t, const ForceSample& f) { return t < f.t_ns; });
-  const auto keep_from = first_later == forces_.begin() ? first_later : first_later - 1;
-  forces_.erase(forces_.begin(), keep_from);
-  return out;
-}
-
 std::optional<KeyframeInput> SmootherFeed::AddFrame(const FeedFrame& frame, bool allow_keyframe) {
   innovations_.Add(frame.innovations);
   if (!q_WO_) {
-    // Before the alignment the forces cannot be turned into W; keep the latest only.
-    if (forces_.size() > 1) forces_.erase(forces_.begin(), forces_.end() - 1);
+    // Before the alignment the forces cannot be turned into W.
+    KeepLatest(&forces_);
+    KeepLatest(&rates_);
     innovations_ = InnovationTally{};
     return std::nullopt;
   }
@@ -88,7 +94,12 @@ std::optional<KeyframeInput> SmootherFeed::AddFrame(const FeedFrame& frame, bool
   if (use_orientation_ && q_OS_.has_reading()) {
     k.z_q_WI = OrientationFromSensor(*q_WO_, q_OS_.At(frame.t_ns), q_IS_);
   }
-  if (use_accelerometer_) k.accel = TakeAccel(frame.t_ns);
+  if (use_accelerometer_) {
+    for (const ForceSample& f : TakeUpTo(&forces_, frame.t_ns)) {
+      k.accel.push_back({f.t_ns, *q_WO_ * f.f_O_mps2});
+    }
+  }
+  if (use_gyroscope_) k.gyro = TakeUpTo(&rates_, frame.t_ns);
   k.innovations = innovations_;
   innovations_ = InnovationTally{};
   last_keyframe_t_ns_ = frame.t_ns;

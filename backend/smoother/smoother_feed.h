@@ -32,7 +32,7 @@ struct FeedFrame {
 class SmootherFeed {
  public:
   SmootherFeed(const KeyframeSelectionOptions& selection, const Eigen::Quaterniond& q_IS,
-               bool use_orientation, bool use_accelerometer);
+               bool use_orientation, bool use_accelerometer, bool use_gyroscope);
 
   void AddOrientation(const core::OrientationSample& sample);
   void AddInertial(const core::InertialSample& sample);
@@ -52,15 +52,16 @@ class SmootherFeed {
     Eigen::Vector3d f_O_mps2 = Eigen::Vector3d::Zero();  // R^OS f^S
   };
   bool IsKeyframe(const FeedFrame& frame) const;
-  std::vector<WorldAccelSample> TakeAccel(core::Timestamp_ns t_ns);
 
   KeyframeSelectionOptions selection_;
   Eigen::Quaterniond q_IS_;
   bool use_orientation_;
   bool use_accelerometer_;
+  bool use_gyroscope_;
   std::optional<Eigen::Quaterniond> q_WO_;
   OrientationTracker q_OS_;
   std::vector<ForceSample> forces_;
+  std::vector<RateSample> rates_;
   // The last keyframe's time and matches (what the selection compares a frame with).
   std::optional<core::Timestamp_ns> last_keyframe_t_ns_;
   std::vector<FeatureObservation> last_keyframe_observations_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <Eigen/Cholesky>
 #include <ceres/loss_function.h>
+#include <ceres/manifold.h>
 #include <glog/logging.h>
 #include <set>
 #include <utility>
@@ -99,7 +100,8 @@ void SmootherGraph::AddStartPrior(const KeyframeInput& input, KeyframeNode* node
     add(node->v, false, 3, s.sigma_velocity_mps * s.sigma_velocity_mps * I);
     add(node->b, false, 3, s.sigma_bias_mps2 * s.sigma_bias_mps2 * I);
   }
-  if (alignment_in_problem_) {
+  // A zero sigma holds R^WO constant (AddKeyframe): then it needs no prior.
+  if (alignment_in_problem_ && s.sigma_alignment_rad > 0.0) {
     add(alignment_rad_, false, 3, s.sigma_alignment_rad * s.sigma_alignment_rad * I);
   }
   int dim = 0;
@@ -137,6 +139,10 @@ void SmootherGraph::AddKeyframe(const KeyframeInput& input) {
   const bool needs_alignment = options_.noise.use_orientation || options_.noise.use_accelerometer;
   if (!alignment_in_problem_ && needs_alignment) {
     problem_.AddParameterBlock(alignment_rad_, 3);
+    // δθ = (0, ψ, 0): a yaw correction only (SmootherOptions::alignment_yaw_only).
+    if (options_.alignment_yaw_only) {
+      problem_.SetManifold(alignment_rad_, new ceres::SubsetManifold(3, {0, 2}));
+    }
     alignment_in_problem_ = true;
     // Without a start sigma the filter holds R^WO fixed; so does the smoother.
     if (!(options_.start_prior.sigma_alignment_rad > 0.0)) {
@@ -159,6 +165,13 @@ void SmootherGraph::AddKeyframe(const KeyframeInput& input) {
                     .release(),
                 nullptr,
                 {previous->p, previous->v, previous->b, node->p, node->v, node->b, alignment_rad_});
+  }
+  if (options_.noise.use_gyroscope && previous != nullptr && !input.gyro.empty()) {
+    AddResidual(ResidualKind::kGyro,
+                MakeGyroCost(PreintegrateGyro(input.gyro, previous->t_ns, node->t_ns,
+                                              options_.noise.sigma_gyro_radps))
+                    .release(),
+                nullptr, {previous->q, node->q});
   }
   AddPoints(input);
   for (const FeatureObservation& o : input.observations) AddObservation(node, o);
@@ -339,6 +352,36 @@ int SmootherGraph::ObservationCount(int point_id) const {
   }));
 }
 
+std::vector<int> SmootherGraph::HoldPointsBelowParallax(double min_angle_rad) {
+  std::vector<int> held;
+  for (auto& [id, point] : points_) {
+    if (!point->in_problem || point->known) continue;
+    const Eigen::Vector3d p_W = Eigen::Map<const Eigen::Vector3d>(point->p);
+    std::vector<ceres::ResidualBlockId> ids;
+    problem_.GetResidualBlocksForParameterBlock(point->p, &ids);
+    std::vector<Eigen::Vector3d> rays;
+    for (const ceres::ResidualBlockId r : ids) {
+      if (kinds_.at(r) != ResidualKind::kReprojection) continue;
+      std::vector<double*> blocks;
+      problem_.GetParameterBlocksForResidualBlock(r, &blocks);
+      rays.push_back((p_W - Eigen::Map<const Eigen::Vector3d>(blocks[0])).normalized());  // p_WI
+    }
+    // The widest pair: cos is smallest there.
+    double min_cos = 1.0;
+    for (size_t a = 0; a < rays.size(); ++a) {
+      for (size_t b = a + 1; b < rays.size(); ++b) min_cos = std::min(min_cos, rays[a].dot(rays[b]));
+    }
+    const double angle_rad = std::acos(std::clamp(min_cos, -1.0, 1.0));
+    VLOG(1) << "smoother: point " << id << " seen from " << rays.size()
+            << " keyframes over " << angle_rad << " rad";
+    if (angle_rad < min_angle_rad) {
+      problem_.SetParameterBlockConstant(point->p);
+      held.push_back(id);
+    }
+  }
+  return held;
+}
+
 Eigen::Vector3d SmootherGraph::alignment_rad() const {
   return Eigen::Map<const Eigen::Vector3d>(alignment_rad_);
 }
@@ -365,6 +408,10 @@ ResidualStatistics SmootherGraph::Statistics() {
       case ResidualKind::kAccel:
         s.accel_chi2 += chi2;
         s.accel_residuals += m;
+        break;
+      case ResidualKind::kGyro:
+        s.gyro_chi2 += chi2;
+        s.gyro_residuals += m;
         break;
       case ResidualKind::kPrior:
       case ResidualKind::kPointPrior:

@@ -49,6 +49,8 @@ struct ResidualStatistics {
   int orientation_residuals = 0;
   double accel_chi2 = 0.0;
   int accel_residuals = 0;
+  double gyro_chi2 = 0.0;
+  int gyro_residuals = 0;
 };
 
 class SmootherGraph {
@@ -75,13 +77,18 @@ class SmootherGraph {
   // The keyframes that see each point in the problem (its reprojection residuals).
   int ObservationCount(int point_id) const;
   Eigen::Vector3d alignment_rad() const;
+  // Holds constant (at their current values) the points whose observing rays span less than
+  // min_angle_rad: the largest angle between two keyframes' rays to the point. Their depth is
+  // not observed, so the solve would move them along the ray by the noise alone. Returns the
+  // held points' ids.
+  std::vector<int> HoldPointsBelowParallax(double min_angle_rad);
   ResidualStatistics Statistics();
   int num_residual_blocks() const { return problem_.NumResidualBlocks(); }
 
  private:
   struct KeyframeNode;
   struct PointNode;
-  enum class ResidualKind { kReprojection, kOrientation, kAccel, kPrior, kPointPrior };
+  enum class ResidualKind { kReprojection, kOrientation, kAccel, kGyro, kPrior, kPointPrior };
 
   void AddStartPrior(const KeyframeInput& input, KeyframeNode* node);
   void AddPoints(const KeyframeInput& input);

@@ -1,6 +1,7 @@
 #include "backend/smoother/smoother_options.h"
 
 #include "backend/orientation_noise.h"
+#include "core/rotation.h"
 
 namespace mimic::backend::smoother {
 namespace {
@@ -35,6 +36,10 @@ Eigen::Matrix3d ResidualNoise::OrientationCovariance_W() const {
   return OrientationErrorCovariance_W(filter_noise);
 }
 
+Eigen::Quaterniond AlignmentForSmoother(const SmootherOptions& o, const Eigen::Quaterniond& q_WO) {
+  return o.alignment_yaw_only ? core::RotationAboutVertical(q_WO) : q_WO.normalized();
+}
+
 SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOptions& filter) {
   SmootherOptions o;
   o.window_keyframes = node.GetInt("window_keyframes", o.window_keyframes, Range::AtLeast(2));
@@ -45,6 +50,7 @@ SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOp
       "marginalization_eigenvalue_floor", o.marginalization_eigenvalue_floor, Range::Positive());
   o.min_observations = node.GetInt("min_observations", o.min_observations, Range::AtLeast(2));
   o.queue_capacity = node.GetInt("queue_capacity", o.queue_capacity, Range::AtLeast(1));
+  o.alignment_yaw_only = node.GetBool("alignment_yaw_only", o.alignment_yaw_only);
   o.start_prior.min_sigma_position_m = node.GetDouble(
       "min_start_sigma_position_m", o.start_prior.min_sigma_position_m, Range::Positive());
   o.start_prior.min_sigma_orientation_rad = node.GetDouble(
@@ -80,9 +86,11 @@ SmootherOptions WithFilterNoise(SmootherOptions o, const FilterOptions& filter) 
   o.noise.sigma_orientation_tilt_rad = filter.measurement.sigma_orientation_tilt_rad;
   o.noise.sigma_accel_mps2 = filter.measurement.sigma_accel_mps2;
   o.noise.sigma_bias_rate_mps3 = filter.process.sigma_bias_rate_mps3;
+  o.noise.sigma_gyro_radps = filter.measurement.sigma_gyro_radps;
   o.noise.gravity_mps2 = filter.gravity_mps2;
   o.noise.use_orientation = filter.sensors.use_orientation;
   o.noise.use_accelerometer = filter.sensors.use_accelerometer;
+  o.noise.use_gyroscope = filter.sensors.use_gyroscope;
   o.start_prior.sigma_velocity_mps = filter.initial_sigma_velocity_mps;
   o.start_prior.sigma_bias_mps2 = filter.initial_sigma_bias_mps2;
   o.start_prior.sigma_alignment_rad = filter.initial_sigma_alignment_rad;
@@ -93,6 +101,10 @@ RefineOptions LoadRefineOptions(const core::ConfigNode& node) {
   RefineOptions o;
   if (node.Has("keyframes")) o.keyframes = LoadKeyframes(node.Section("keyframes"), o.keyframes);
   if (node.Has("solver")) o.solver = LoadSolver(node.Section("solver"), o.solver);
+  o.point_prior_sigma_m =
+      node.GetDouble("point_prior_sigma_m", o.point_prior_sigma_m, Range::AtLeast(0.0));
+  o.min_triangulation_angle_deg = node.GetDouble(
+      "min_triangulation_angle_deg", o.min_triangulation_angle_deg, Range::Between(0.0, 90.0));
   return o;
 }
 

@@ -32,10 +32,12 @@ struct ResidualNoise {
   Eigen::Matrix3d OrientationCovariance_W() const;
   double sigma_accel_mps2 = 0.5;
   double sigma_bias_rate_mps3 = 1.0e-5;
+  double sigma_gyro_radps = 0.05;  // per gyroscope sample, on each axis (the filter's R_w)
   double gravity_mps2 = 9.81;
   double huber_sigma = 2.0;  // reprojection residuals beyond this many σ count linearly
   bool use_orientation = true;
   bool use_accelerometer = true;
+  bool use_gyroscope = true;
 };
 
 // The first keyframe's prior: the filter's pose covariance there (with a floor, since the
@@ -76,12 +78,30 @@ struct SmootherOptions {
   int min_observations = 2;  // keyframes that must see a point before it enters
   int queue_capacity = 32;   // keyframes waiting for the smoother thread (oldest dropped)
   ConsistencyOptions consistency;
+  // R^WO a rotation about the vertical only: W's y is the vertical (the filter's g^W = (0, −g,
+  // 0)) and the orientation sensor's reference O is gravity-aligned (the InertiaCube3's is), so
+  // any tilt in the estimated R̂^WO is an error. The smoother then starts from R̂^WO's rotation
+  // about the vertical (AlignmentForSmoother) and corrects its yaw only.
+  bool alignment_yaw_only = true;
 };
+
+// R̂^WO as the smoother uses it: `q_WO`, or its rotation about the vertical when
+// o.alignment_yaw_only.
+Eigen::Quaterniond AlignmentForSmoother(const SmootherOptions& o, const Eigen::Quaterniond& q_WO);
 
 // mimic_refine: the same residuals over every keyframe of a run.
 struct RefineOptions {
   KeyframeSelectionOptions keyframes{0.0, 0.0, 0.0};  // every frame a keyframe
   SolverOptions solver{100, 30.0, 2, true};
+  // Standard deviation of each point's isotropic prior around the filter's final estimate
+  // [m]. The filter's final covariance already holds every observation the batch re-uses, so
+  // as a prior it would count them twice and pin the map where the filter left it; the batch
+  // keeps only this weak regularizer, which holds the depth of a point seen without
+  // parallax. 0: the filter's final covariance after all.
+  double point_prior_sigma_m = 1.0;
+  // Points whose observing rays span less than this stay at the filter's estimate (their depth
+  // is not observed; SmootherGraph::HoldPointsBelowParallax) [deg].
+  double min_triangulation_angle_deg = 2.0;
 };
 
 // `node` is the `smoother:` section (absent keys take the defaults above); the noises come

@@ -51,6 +51,10 @@ constexpr int kMinVisiblePoints = 15;  // a sanity bound on the simulated views
 // Simulated noise; the smoother's options are set to the same values.
 constexpr double kSigmaPixel_px = 0.5;
 constexpr double kSigmaAccel_mps2 = 0.1;
+constexpr double kSigmaGyro_radps = 0.03;  // per 200 Hz sample, as imu0's noise density gives
+// The true body rate by central differences of TrueOrientation over ±kRateStep_s (error
+// O(step²), far below the gyro noise).
+constexpr double kRateStep_s = 1e-5;
 constexpr double kGravity_mps2 = 9.81;
 
 // The filter's errors (one sigma per axis), which its stated covariance matches.
@@ -132,9 +136,15 @@ Simulation Simulate(const core::CameraModel& camera, const SmootherOptions& opti
   // intervals, with the same noise): s = a − g + b + n (alignment exact, δθ = 0).
   const Eigen::Vector3d g_W = GravityInWorld(kGravity_mps2);
   std::vector<WorldAccelSample> accel;
+  std::vector<RateSample> gyro;  // ω^I = rotation vector of q(t − h)⁻¹ q(t + h) / 2h, plus noise
   for (core::Timestamp_ns t = 0; core::NanosecondsToSeconds(t) <= kDuration_s; t += kAccelPeriod_ns) {
     const double t_s = core::NanosecondsToSeconds(t);
     accel.push_back({t, TrueAcceleration(t_s) - g_W + kTrueBias_W + Gaussian3(&rng, kSigmaAccel_mps2)});
+    const Eigen::Vector3d w_I = core::RotationVectorFromQuat(
+                                    TrueOrientation(t_s - kRateStep_s).conjugate() *
+                                    TrueOrientation(t_s + kRateStep_s)) /
+                                (2.0 * kRateStep_s);
+    gyro.push_back({t, w_I + Gaussian3(&rng, kSigmaGyro_radps)});
   }
 
   const double stated_p = covariance_scale * kSigmaFilterPosition_m * kSigmaFilterPosition_m;
@@ -184,6 +194,9 @@ Simulation Simulate(const core::CameraModel& camera, const SmootherOptions& opti
       for (const WorldAccelSample& s : accel) {
         if (s.t_ns >= in.t_ns - kKeyframePeriod_ns && s.t_ns <= in.t_ns) in.accel.push_back(s);
       }
+      for (const RateSample& s : gyro) {
+        if (s.t_ns >= in.t_ns - kKeyframePeriod_ns && s.t_ns <= in.t_ns) in.gyro.push_back(s);
+      }
     }
     sim.keyframes.push_back(std::move(in));
   }
@@ -194,6 +207,7 @@ SmootherOptions TestOptions() {
   SmootherOptions o;
   o.noise.sigma_pixel_px = kSigmaPixel_px;
   o.noise.sigma_accel_mps2 = kSigmaAccel_mps2;
+  o.noise.sigma_gyro_radps = kSigmaGyro_radps;
   o.noise.gravity_mps2 = kGravity_mps2;
   o.start_prior.sigma_velocity_mps = kSigmaFilterVelocity_mps;  // the first input's error
   // A solve time limit would make the result depend on the machine's load; the iteration
@@ -428,7 +442,7 @@ TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
   selection.min_interval_s = 0.1;
   selection.max_interval_s = 0.2;
   SmootherFeed feed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/false,
-                    /*use_accelerometer=*/false);
+                    /*use_accelerometer=*/false, /*use_gyroscope=*/false);
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   const Eigen::Vector2d far(50.0, 0.0);  // well beyond min_parallax_px
 
@@ -483,7 +497,7 @@ TEST(SmootherFeed, KeyframeAccelCoversSincePreviousKeyframe) {
   const Eigen::Quaterniond q_WO = core::QuatFromRotationVector(Eigen::Vector3d(0.1, -0.4, 0.2));
   const Eigen::Quaterniond q_OS = core::QuatFromRotationVector(Eigen::Vector3d(-0.3, 0.2, 0.5));
   SmootherFeed feed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/true,
-                    /*use_accelerometer=*/true);
+                    /*use_accelerometer=*/true, /*use_gyroscope=*/true);
   feed.AddOrientation({0, q_OS});
   feed.SetAlignment(q_WO);
   const Eigen::Vector3d f_S(0.5, 9.7, -0.3);

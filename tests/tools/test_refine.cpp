@@ -211,17 +211,12 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   return figures;
 }
 
-TEST(RefineRun, ShortPaperMarkersRunWritesACompleteRunWithNoLargerTrajectoryError) {
+// The refined trajectory's error is no larger than the filter's, and its map's error is below
+// the filter's (issue #7 asks for at most half on the whole paper_markers run, which this 12 s
+// run cannot show: docs/refine.md, "Measured figures").
+TEST(RefineRun, ShortPaperMarkersRunRefinesTrajectoryAndMap) {
   const ShortRunFigures figures = RefineShortPaperMarkersRun();
   EXPECT_LE(figures.refined_ate_m, figures.filter_ate_m);
-}
-
-// Issue #7's map target, on the short run. Disabled because mimic_refine does not meet it yet
-// (docs/refine.md, "Measured figures": points seen in few keyframes with little baseline
-// drift along their rays without the filter's depth prior). Run it with
-// --gtest_also_run_disabled_tests.
-TEST(RefineRun, DISABLED_ShortPaperMarkersRunRefinesTheMap) {
-  const ShortRunFigures figures = RefineShortPaperMarkersRun();
   EXPECT_LT(figures.refined_map_m, figures.filter_map_m);
 }
 

@@ -24,7 +24,8 @@ void WriteConsistencyCsv(const std::string& path,
     out << ',' << test << ',' << test << "_dof," << test << "_doubtful_bound," << test
         << "_inconsistent_bound";
   }
-  out << ",reprojection_chi2_per_residual,orientation_chi2_per_residual,accel_chi2_per_residual\n";
+  out << ",reprojection_chi2_per_residual,orientation_chi2_per_residual,accel_chi2_per_residual"
+         ",gyro_chi2_per_residual\n";
   for (const auto& r : reports) {
     out << r.frame << ',' << r.t_ns << ',' << backend::smoother::ToString(r.level) << ','
         << (r.reason.empty() ? "-" : r.reason) << ',' << core::FormatExact(r.pose_nees) << ','
@@ -35,7 +36,8 @@ void WriteConsistencyCsv(const std::string& path,
     WriteTest(out, r.nis_inertial);
     out << ',' << core::FormatExact(r.reprojection_chi2_per_residual) << ','
         << core::FormatExact(r.orientation_chi2_per_residual) << ','
-        << core::FormatExact(r.accel_chi2_per_residual) << '\n';
+        << core::FormatExact(r.accel_chi2_per_residual) << ','
+        << core::FormatExact(r.gyro_chi2_per_residual) << '\n';
   }
   writer.Commit();
 }

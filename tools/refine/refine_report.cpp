@@ -63,6 +63,8 @@ void WriteChi2(eval::JsonWriter& json, const std::string& key,
   json.Field("orientation_residuals", s.orientation_residuals);
   json.Field("accel_chi2", s.accel_chi2);
   json.Field("accel_residuals", s.accel_residuals);
+  json.Field("gyro_chi2", s.gyro_chi2);
+  json.Field("gyro_residuals", s.gyro_residuals);
   json.EndObject();
 }
 
@@ -191,7 +193,9 @@ void WriteReportMarkdown(const RefineReport& report, const std::string& path) {
       << "| orientation | " << a.orientation_residuals << " | " << Significant(b.orientation_chi2)
       << " | " << Significant(a.orientation_chi2) << " |\n"
       << "| accelerometer | " << a.accel_residuals << " | " << Significant(b.accel_chi2) << " | "
-      << Significant(a.accel_chi2) << " |\n\n";
+      << Significant(a.accel_chi2) << " |\n"
+      << "| gyroscope | " << a.gyro_residuals << " | " << Significant(b.gyro_chi2) << " | "
+      << Significant(a.gyro_chi2) << " |\n\n";
 
   out << "## Before and after (mimic_eval's figures)\n\n"
       << "| | poses | ATE rmse [m] | ATE max [m] | rotation rmse [deg] | map rmse [m] | map median [m] | map max [m] | map features |\n"

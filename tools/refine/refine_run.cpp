@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "backend/smoother/smoother_feed.h"
 #include "core/ahrs.h"
 #include "core/camera.h"
 #include "core/error.h"
+#include "core/rotation.h"
 #include "core/time.h"
 #include "tools/common/dataset_input.h"
 #include "tools/refine/sensor_alignment.h"
@@ -64,13 +66,16 @@ void CheckPoseCovariance(const std::vector<PoseCovariance>& rows, const core::Tr
   }
 }
 
-std::vector<smoother::PointEstimate> PointsOf(const std::vector<MapFeature>& map) {
+// The map's points, each with its prior: sigma_m (RefineOptions::point_prior_sigma_m)
+// isotropic, or the filter's final covariance where sigma_m is 0.
+std::vector<smoother::PointEstimate> PointsOf(const std::vector<MapFeature>& map, double sigma_m) {
   std::vector<smoother::PointEstimate> points;
   for (const MapFeature& f : map) {
     smoother::PointEstimate p;
     p.id = static_cast<int>(f.id);
     p.p_W_m = f.p_W_m;
-    p.P_p_W_m2 = f.P_p_W_m2;
+    p.P_p_W_m2 = sigma_m > 0.0 ? Eigen::Matrix3d(sigma_m * sigma_m * Eigen::Matrix3d::Identity())
+                               : f.P_p_W_m2;
     p.known = f.known;
     points.push_back(p);
   }
@@ -186,10 +191,11 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
   const ObservationsByFrame observations = MatchedObservations(
       run.tracks, run.trajectory.size(), RunFolderLayout(flags.run_dir).Tracks(),
       &result.matched_observations);
-  const std::vector<smoother::PointEstimate> points = PointsOf(run.map);
+  const std::vector<smoother::PointEstimate> points = PointsOf(run.map, config.refine.point_prior_sigma_m);
   const std::vector<Eigen::Vector3d> v_W_mps = FiniteDifferenceVelocities(run.trajectory);
 
-  smoother::SmootherFeed feed(config.refine.keyframes, filter.q_IS, use_orientation, use_accelerometer);
+  smoother::SmootherFeed feed(config.refine.keyframes, filter.q_IS, use_orientation, use_accelerometer,
+                              filter.sensors.use_gyroscope);
   if (need_alignment) {
     const std::optional<SensorAlignment> alignment =
         MeanSensorAlignment(run.trajectory, dataset.orientation, filter.q_IS);
@@ -198,7 +204,7 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
                            "no orientation reading within the run's time span (needed by " +
                                config.file + "'s orientation sensor or accelerometer)");
     }
-    result.q_WO = alignment->q_WO;
+    result.q_WO = smoother::AlignmentForSmoother(config.smoother, alignment->q_WO);
     result.alignment_readings = alignment->readings;
   }
   // Without either inertial sensor R^WO enters no residual; the feed still needs one to emit
@@ -231,6 +237,9 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
   result.keyframes = graph.num_keyframes();
   result.every_frame = result.keyframes == result.frames;
   result.residual_blocks = graph.num_residual_blocks();
+  const std::vector<int> held =
+      graph.HoldPointsBelowParallax(config.refine.min_triangulation_angle_deg * core::kRadiansPerDegree);
+  const std::set<int> held_ids(held.begin(), held.end());
   LOG(INFO) << "refine: " << result.keyframes << " keyframes of " << result.frames << " frames, "
             << result.matched_observations << " matched observations, " << result.residual_blocks
             << " residual blocks";
@@ -275,7 +284,7 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
     change.known = f.known;
     change.p_before_W_m = f.p_W_m;
     const auto p = refined_points.find(static_cast<int>(f.id));
-    change.refined = p != refined_points.end() && !f.known;
+    change.refined = p != refined_points.end() && !f.known && held_ids.count(static_cast<int>(f.id)) == 0;
     if (change.refined) f.p_W_m = p->second;
     change.p_after_W_m = f.p_W_m;
     change.observations = graph.ObservationCount(static_cast<int>(f.id));
