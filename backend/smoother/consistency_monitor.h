@@ -2,10 +2,10 @@
 // The filter-consistency monitor. For each keyframe the smoother settles it computes the
 // Mahalanobis distance of the filter's pose (and of each point both hold) from the smoother's,
 // under the filter's own covariance,
-//   d² = [Δp; Δθ]ᵀ blockdiag(P_p, P_θ)⁻¹ [Δp; Δθ] + Σ_f Δp_fᵀ P_f⁻¹ Δp_f,
-// (the pose's position-orientation cross covariance is not reported by the filter, hence the
-// block diagonal) and pools it over the last window_keyframes settled keyframes; it pools the
-// filter's normalized innovations squared per sensor stream over nis_window_s. A consistent
+//   d² = [Δp; Δθ]ᵀ P_pose⁻¹ [Δp; Δθ] + Σ_f Δp_fᵀ P_f⁻¹ Δp_f,
+// P_pose the filter's joint 6x6 covariance of position and orientation, and pools it over the
+// last window_keyframes settled keyframes; it pools the filter's normalized innovations
+// squared per sensor stream over nis_window_s. A consistent
 // filter keeps each pooled sum below the χ² quantile of its degrees of freedom: the smoother,
 // having seen the keyframe's future too, is closer to the truth than the filter, so its
 // difference from the filter is at most the filter's error. Any sum above the
