@@ -91,9 +91,14 @@ std::unique_ptr<LinearPriorCost> Marginalize(ceres::Problem* problem,
       jacobian_ptrs[b] = J[b].data();
     }
     double cost = 0.0;
-    CHECK(problem->EvaluateResidualBlock(id, /*apply_loss_function=*/true, &cost, r.data(),
-                                         jacobian_ptrs.data()))
-        << "a residual in the window cannot be evaluated at its current values";
+    if (!problem->EvaluateResidualBlock(id, /*apply_loss_function=*/true, &cost, r.data(),
+                                        jacobian_ptrs.data())) {
+      // E.g. a point that ended up behind the leaving keyframe: the measurement says nothing
+      // linearizable here, so it leaves no information (it would only abort the thread).
+      LOG(WARNING) << "marginalization: a residual cannot be evaluated at the current values; "
+                      "it is dropped";
+      continue;
+    }
     for (size_t a = 0; a < blocks.size(); ++a) {
       if (jacobian_ptrs[a] == nullptr) continue;
       const BlockSlot& sa = slots[slot_of.at(blocks[a])];

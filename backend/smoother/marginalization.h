@@ -8,7 +8,8 @@
 // eigen-decomposition, directions with eigenvalues below the threshold dropped), a
 // LinearPriorCost on the kept blocks, linearized at their current values.
 // Residuals are taken with their robust loss applied (as the solver sees them); constant
-// blocks (known features) are not variables and stay out of H.
+// blocks (known features) are not variables and stay out of H. A residual that cannot be
+// evaluated at the current values (a point behind the camera) is dropped with a warning.
 
 #include <ceres/problem.h>
 #include <memory>

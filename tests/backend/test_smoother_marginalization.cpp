@@ -13,6 +13,7 @@
 #include <ceres/manifold.h>
 #include <ceres/problem.h>
 #include <ceres/rotation.h>
+#include <ceres/sized_cost_function.h>
 #include <ceres/solver.h>
 #include <gtest/gtest.h>
 
@@ -257,6 +258,65 @@ TEST(Marginalize, LinearProblemGivesSchurComplementAndSameOptimum) {
 }
 
 // Residuals that touch only the leaving block leave nothing to keep.
+// A cost that cannot be evaluated anywhere (as a reprojection whose point is behind the camera).
+class RefusingResidual final : public ceres::SizedCostFunction<2, 3, 3> {
+ public:
+  bool Evaluate(double const* const*, double*, double**) const override { return false; }
+};
+
+// Such a residual among those touching the leaving block is dropped: the prior is the one the
+// other residuals give alone (the process goes on instead of aborting).
+TEST(Marginalize, ResidualThatCannotBeEvaluatedIsDropped) {
+  std::mt19937 rng(300);
+  const std::vector<LinearTerm> terms = RandomLinearTerms(&rng);
+  auto prior_information = [&](bool with_refusing) {
+    std::vector<Eigen::Vector3d> x(4, Eigen::Vector3d::Zero());
+    ceres::Problem problem;
+    std::vector<ceres::ResidualBlockId> touching;
+    for (const LinearTerm& t : terms) {
+      std::vector<double*> blocks;
+      for (int b : t.blocks) blocks.push_back(x[b].data());
+      const ceres::ResidualBlockId id =
+          problem.AddResidualBlock(new LinearResidual(t.A, t.c), nullptr, blocks);
+      if (std::count(t.blocks.begin(), t.blocks.end(), 0)) touching.push_back(id);
+    }
+    if (with_refusing) {
+      touching.push_back(
+          problem.AddResidualBlock(new RefusingResidual, nullptr, x[0].data(), x[1].data()));
+    }
+    const std::unique_ptr<LinearPriorCost> prior =
+        Marginalize(&problem, touching, {x[0].data()}, kEigenvalueFloor);
+    EXPECT_NE(prior, nullptr);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(1, 1);
+    if (prior == nullptr) return J;
+    std::vector<const double*> parameters;
+    int cols = 0;
+    for (const PriorBlock& b : prior->blocks()) {
+      parameters.push_back(b.parameters);
+      cols += b.tangent_size();
+    }
+    J = Eigen::MatrixXd::Zero(prior->num_residuals(), cols);
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jb;
+    std::vector<double*> jacobians;
+    for (const PriorBlock& b : prior->blocks()) {
+      Jb.emplace_back(prior->num_residuals(), b.ambient_size());
+      jacobians.push_back(Jb.back().data());
+    }
+    Eigen::VectorXd r(prior->num_residuals());
+    EXPECT_TRUE(prior->Evaluate(parameters.data(), r.data(), jacobians.data()));
+    int col = 0;
+    for (size_t b = 0; b < Jb.size(); ++b) {
+      J.middleCols(col, Jb[b].cols()) = Jb[b];
+      col += static_cast<int>(Jb[b].cols());
+    }
+    return Eigen::MatrixXd(J.transpose() * J);
+  };
+  const Eigen::MatrixXd expected = prior_information(false);
+  const Eigen::MatrixXd with_refusing = prior_information(true);
+  ASSERT_EQ(with_refusing.rows(), expected.rows());
+  EXPECT_LT((with_refusing - expected).norm(), 1e-10 * expected.norm());
+}
+
 TEST(Marginalize, NothingToKeepGivesNoPrior) {
   Eigen::Vector3d x0 = Eigen::Vector3d::Random();
   ceres::Problem problem;
