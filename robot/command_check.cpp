@@ -151,6 +151,8 @@ class Checker {
         if (resume_pending_)
           Violation(
               "move suppressed below_threshold, but the first move after a stop is always sent");
+        if (d.has_values && SlowDownDue(last_move_speed_mps_, d.command.max_speed_mps))
+          Violation("move suppressed below_threshold, but its lower speed calls for slow_down");
         if (!d.has_values) Violation("move suppressed below_threshold without its target");
         if (crossed != ThresholdCrossed::kNone)
           Violation("move suppressed below_threshold, but a threshold was crossed");
@@ -176,10 +178,19 @@ class Checker {
       case DecisionReason::kResumeAfterStop:
         if (!resume_pending_) Violation("move sent as resume_after_stop without a stop before it");
         break;
+      case DecisionReason::kSlowDown:
+        if (resume_pending_)
+          Violation("the first move after a stop must have reason resume_after_stop");
+        if (!SlowDownDue(last_move_speed_mps_, d.command.max_speed_mps))
+          Violation("move sent as slow_down, but the last move was not faster");
+        break;
       case DecisionReason::kMovedLongitudinal:
       case DecisionReason::kMovedLateral: {
         if (resume_pending_)
           Violation("the first move after a stop must have reason resume_after_stop");
+        if (SlowDownDue(last_move_speed_mps_, d.command.max_speed_mps))
+          Violation("move sent as " + DecisionReasonName(d.reason) +
+                    ", but its lower speed calls for slow_down");
         const ThresholdCrossed claimed = d.reason == DecisionReason::kMovedLongitudinal
                                              ? ThresholdCrossed::kLongitudinal
                                              : ThresholdCrossed::kLateral;
@@ -197,6 +208,7 @@ class Checker {
     }
     last_move_sent_ns_ = t_ns_;
     last_target_WE_m_ = target;
+    last_move_speed_mps_ = d.command.max_speed_mps;
     resume_pending_ = false;
   }
 
@@ -240,6 +252,7 @@ class Checker {
   Eigen::Vector2d last_target_WE_m_ = Eigen::Vector2d::Zero();
   bool in_fault_ = false;
   bool resume_pending_ = false;
+  std::optional<double> last_move_speed_mps_;
   bool shut_down_ = false;
   std::vector<std::string> violations_;
 };

@@ -42,6 +42,7 @@ constexpr EnumName<DecisionReason> kReasonNames[] = {
     {DecisionReason::kMovedLongitudinal, "moved_longitudinal"},
     {DecisionReason::kMovedLateral, "moved_lateral"},
     {DecisionReason::kResumeAfterStop, "resume_after_stop"},
+    {DecisionReason::kSlowDown, "slow_down"},
     {DecisionReason::kHeadPeriod, "head_period"},
     {DecisionReason::kHeadClamped, "head_clamped"},
     {DecisionReason::kTrackingLost, "tracking_lost"},
@@ -155,6 +156,10 @@ bool RatePermits(core::Timestamp_ns t_ns, const std::optional<core::Timestamp_ns
   return !last_sent_ns || t_ns - *last_sent_ns >= period_ns - kRateTolerance_ns;
 }
 
+bool SlowDownDue(const std::optional<double>& last_move_speed_mps, double speed_mps) {
+  return last_move_speed_mps && speed_mps < *last_move_speed_mps;
+}
+
 CommandPolicy::CommandPolicy(const PolicyOptions& options)
     : options_(options),
       move_period_ns_(core::SecondsToNanoseconds(options.move_period_s)),
@@ -234,6 +239,8 @@ CommandDecision CommandPolicy::DecideMove(core::Timestamp_ns t_ns,
   }
   if (resume_pending_) {
     d.reason = DecisionReason::kResumeAfterStop;
+  } else if (SlowDownDue(last_move_speed_mps_, d.command.max_speed_mps)) {
+    d.reason = DecisionReason::kSlowDown;
   } else {
     switch (MoveThresholdCrossed(target_WE_m - last_target_WE_m_, options_)) {
       case ThresholdCrossed::kLongitudinal: d.reason = DecisionReason::kMovedLongitudinal; break;
@@ -244,6 +251,7 @@ CommandDecision CommandPolicy::DecideMove(core::Timestamp_ns t_ns,
   d.sent = true;
   last_move_sent_ns_ = t_ns;
   last_target_WE_m_ = target_WE_m;
+  last_move_speed_mps_ = d.command.max_speed_mps;
   resume_pending_ = false;
   return d;
 }

@@ -45,6 +45,8 @@ enum class DecisionReason {
   kMovedLongitudinal,  // move: at least min_longitudinal_move_m along x^WE since the last target
   kMovedLateral,       // move: at least min_lateral_move_m along y^WE since the last target
   kResumeAfterStop,    // move: the first target after a stop (the robot halted short of the last)
+  kSlowDown,           // move: the speed fell (a doubt began) below the last move's, which the
+                       // robot may still be driving at: the current target again, slower
   kHeadPeriod,         // head: head_period_s since the last head command, target inside the range
   kHeadClamped,        // head: as kHeadPeriod, target clamped into the head's movable range
   // Why a stop was sent, or (suppressed) why no move or head command was.
@@ -112,6 +114,9 @@ inline constexpr core::Timestamp_ns kRateTolerance_ns = 1000000;  // 1 ms
 // True when a command last sent at `last_sent_ns` may be sent again at `t_ns`.
 bool RatePermits(core::Timestamp_ns t_ns, const std::optional<core::Timestamp_ns>& last_sent_ns,
                  core::Timestamp_ns period_ns);
+// True when a move at speed_mps must be sent as kSlowDown: the last move sent went faster, so
+// the robot may still be driving toward it at that speed.
+bool SlowDownDue(const std::optional<double>& last_move_speed_mps, double speed_mps);
 
 class CommandPolicy {
  public:
@@ -150,6 +155,7 @@ class CommandPolicy {
   EstimateHealth last_health_ = EstimateHealth::kTracking;  // of the last pose decided on
   bool in_fault_ = false;        // a stop has been sent and no usable pose has arrived since
   bool resume_pending_ = false;  // a stop has been sent and no move since
+  std::optional<double> last_move_speed_mps_;  // of the last move sent
   bool shut_down_ = false;
 };
 

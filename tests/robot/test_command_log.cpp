@@ -347,6 +347,30 @@ TEST_F(BrokenCommandsTest, ASlowedMoveWithoutADoubt) {
               AnyHas("max_speed_mps 0.15, expected 0.3 under health tracking"));
 }
 
+// The first move sent under the doubt re-sends the target slower (the robot may still be
+// driving at the earlier speed); calling it a threshold move, or dropping it, is caught.
+TEST_F(BrokenCommandsTest, ADoubtWithoutTheSlowDown) {
+  const std::size_t first = FirstSentMoveUnder(good_, EstimateHealth::kDoubtful);
+  ASSERT_LT(first, good_.size());
+  ASSERT_EQ(good_[first].reason, DecisionReason::kSlowDown);
+  EXPECT_THAT(ViolationsAfter([first](std::vector<CommandDecision>& d) {
+                d[first].reason = DecisionReason::kMovedLongitudinal;
+              }),
+              AnyHas("its lower speed calls for slow_down"));
+  EXPECT_THAT(ViolationsAfter([first](std::vector<CommandDecision>& d) {
+                d[first].sent = false;
+                d[first].reason = DecisionReason::kBelowThreshold;
+              }),
+              AnyHas("calls for slow_down"));
+  // A slow_down whose speed did not fall.
+  EXPECT_THAT(ViolationsAfter([](std::vector<CommandDecision>& d) {
+                const std::size_t i = Nth(d, CommandKind::kMove, true, 1);
+                ASSERT_EQ(d[i].health, EstimateHealth::kTracking);
+                d[i].reason = DecisionReason::kSlowDown;
+              }),
+              AnyHas("the last move was not faster"));
+}
+
 // The index of the first decision with reason inconsistent (the stop).
 std::size_t FirstInconsistent(const std::vector<CommandDecision>& d) {
   for (std::size_t i = 0; i < d.size(); ++i) {

@@ -286,6 +286,37 @@ TEST_F(PolicyTest, ADoubtfulEstimateKeepsTheRobotFollowingAtTheScaledSpeed) {
   EXPECT_EQ(trusted.command.max_speed_mps, 0.3);
 }
 
+// A doubt that begins while the robot drives toward a full-speed target: the next move the rate
+// allows re-sends the current target at the scaled speed, whatever the distance; after that
+// the thresholds apply again.
+TEST_F(PolicyTest, ADoubtSlowsTheMoveInFlight) {
+  const CommandDecision fast = Move(0.0, At(0, 0.5));
+  ASSERT_TRUE(fast.sent);
+  EXPECT_EQ(fast.command.max_speed_mps, 0.3);
+  // Inside the move period: rate-limited, even though the speed fell.
+  const CommandDecision early = *Find(
+      policy_.Decide(Pose(core::SecondsToNanoseconds(0.5), At(0, 0.52), Looking(0, 0),
+                          EstimateHealth::kDoubtful)),
+      CommandKind::kMove);
+  EXPECT_EQ(early.reason, DecisionReason::kRateLimit);
+  // 2 cm from the last target, far below the 0.2 m threshold: sent anyway, slower.
+  const CommandDecision slowed = *Find(
+      policy_.Decide(Pose(core::SecondsToNanoseconds(1.5), At(0, 0.52), Looking(0, 0),
+                          EstimateHealth::kDoubtful)),
+      CommandKind::kMove);
+  ASSERT_TRUE(slowed.sent);
+  EXPECT_EQ(slowed.reason, DecisionReason::kSlowDown);
+  EXPECT_DOUBLE_EQ(slowed.command.max_speed_mps, 0.15);
+  EXPECT_DOUBLE_EQ(slowed.command.x_m, 0.52);
+  // Still doubtful and not moved: nothing more to send.
+  const CommandDecision still = *Find(
+      policy_.Decide(Pose(core::SecondsToNanoseconds(3.0), At(0, 0.53), Looking(0, 0),
+                          EstimateHealth::kDoubtful)),
+      CommandKind::kMove);
+  EXPECT_FALSE(still.sent);
+  EXPECT_EQ(still.reason, DecisionReason::kBelowThreshold);
+}
+
 TEST(PolicyDoubtful, TheScaleIsTheConfiguredOne) {
   PolicyOptions options;
   options.max_speed_mps = 0.4;
