@@ -227,9 +227,10 @@ view:
   font_scale: 0.45                  # their size (cv::putText font scale)
 
 # The smoother (backend/smoother/, issue #7): a Ceres factor graph over keyframes with the
-# same measurements as the filter (reprojections, orientation sensor, accelerometer). Its
-# residual noises are not set here: they are the filter's (measurement_noise: sigma_pixel_px,
-# sigma_orientation (x2 on the rotation vector), sigma_accel_mps2; process_noise:
+# same measurements as the filter (reprojections, orientation sensor, accelerometer,
+# gyroscope). Its residual noises are not set here: they are the filter's (measurement_noise:
+# sigma_pixel_px, sigma_orientation (x2 on the rotation vector) or the heading/tilt sigmas,
+# sigma_accel_mps2, sigma_gyro_radps; process_noise:
 # sigma_bias_rate_mps3; gravity_mps2; sensors:), and its start prior on velocity, bias and
 # alignment uses filter.initial_sigma_*_mps, _mps2, _rad. The sliding window's settings:
 smoother:
