@@ -32,6 +32,8 @@ EkfStatus Predict(const ProcessNoiseOptions& noise, double dt_s, EkfState* state
   const InterfaceMatrix Q_II = G * ProcessNoiseCovariance(noise, dt_s) * G.transpose();
   if (!F.allFinite() || !Q_II.allFinite()) return EkfStatus::kNonFiniteResult;
   state->PropagateInterface(x_I_new, F, Q_II);
+  state->AddPointFeatureNoise(noise.sigma_point_drift_m_per_sqrt_s *
+                              noise.sigma_point_drift_m_per_sqrt_s * dt_s);
   return EkfStatus::kOk;
 }
 

@@ -276,4 +276,14 @@ void EkfState::NormalizeUnitVariables() {
   for (const auto& v : variables_) NormalizeVariable(*v);
 }
 
+void EkfState::AddPointFeatureNoise(double variance_m2) {
+  CHECK(std::isfinite(variance_m2) && variance_m2 >= 0.0);
+  if (variance_m2 == 0.0) return;
+  for (const auto& v : variables_) {
+    const auto* point = dynamic_cast<const PointFeature*>(v.get());
+    if (point == nullptr || point->known()) continue;
+    P_.block<3, 3>(v->index(), v->index()).diagonal().array() += variance_m2;
+  }
+}
+
 }  // namespace mimic::backend

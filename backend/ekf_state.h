@@ -123,6 +123,9 @@ class EkfState {
   // the (meaningless) radial part of those variables' covariance, leaving it tangent to the
   // unit sphere.
   void NormalizeUnitVariables();
+  // P_yy ← P_yy + variance I for every point feature that is not known (a random walk of the
+  // map points; ProcessNoiseOptions::sigma_point_drift_m_per_sqrt_s).
+  void AddPointFeatureNoise(double variance_m2);
 
  private:
   static constexpr int kNumInterfaceVariables = 6;

@@ -74,6 +74,8 @@ ProcessNoiseOptions LoadProcess(const core::ConfigNode& node) {
       node.GetDouble("sigma_angular_accel_radps2", o.sigma_angular_accel_radps2, Range::Positive());
   o.sigma_bias_rate_mps3 =
       node.GetDouble("sigma_bias_rate_mps3", o.sigma_bias_rate_mps3, Range::AtLeast(0.0));
+  o.sigma_point_drift_m_per_sqrt_s = node.GetDouble(
+      "sigma_point_drift_m_per_sqrt_s", o.sigma_point_drift_m_per_sqrt_s, Range::AtLeast(0.0));
   o.sigma_jerk_with_accelerometer_mps3 =
       node.GetDouble("sigma_jerk_with_accelerometer_mps3", o.sigma_jerk_with_accelerometer_mps3,
                      Range::Positive());

@@ -22,6 +22,13 @@ struct ProcessNoiseOptions {
   double sigma_jerk_with_accelerometer_mps3 = 100.0;
   double sigma_angular_accel_radps2 = 9.0;  // Q_alpha = 9.0^2 I
   double sigma_bias_rate_mps3 = 1.0e-5;     // Q_b' = (1.0e-5)^2 I
+  // Not in the paper (whose map is static): a random walk on each mapped point's position,
+  // P_yy += sigma² dt I per prediction [m/√s]. It models the tracker's drift: the patch matched
+  // without warping wanders over the surface as the view changes (up to 1 px over hundreds of
+  // frames on paper_markers), which no white pixel noise describes, so without it the points'
+  // covariance shrinks below their real error and the filter turns overconfident
+  // (docs/smoother.md). Known features are left alone. 0: the paper's static map.
+  double sigma_point_drift_m_per_sqrt_s = 0.0;
   // The step the paper's Q belongs to (its 30 Hz camera period). A step of dt_s uses the noise
   // covariance Q * nominal_period_s / dt_s, so the uncertainty accumulated over a fixed time
   // does not depend on the step rate (backend/motion_model.h, docs/filter.md).

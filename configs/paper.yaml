@@ -57,6 +57,10 @@ filter:
                                     # paper_rapid ATE rmse 2.3 m instead of 0.014 m (docs/filter.md)
     sigma_angular_accel_radps2: 9.0 # Q_alpha = 9.0^2 I (angular acceleration)
     sigma_bias_rate_mps3: 1.0e-5    # Q_b' = (1.0e-5)^2 I (variation of the accelerometer bias)
+    sigma_point_drift_m_per_sqrt_s: 0.0  # not in the paper (static map): a random walk of each
+                                    # mapped point [m/sqrt(s)], the tracker's patch drift; 0.01
+                                    # makes the filter's NEES consistent on faults_clean with the
+                                    # heading/tilt model (docs/smoother.md)
     nominal_period_s: 0.033333333333333333  # the step these Q belong to (1/30 s, the paper's
                                     # camera period); a step of dt uses Q * nominal_period_s / dt,
                                     # so the uncertainty grown over a fixed time is rate-independent

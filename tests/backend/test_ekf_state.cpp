@@ -109,6 +109,30 @@ TEST(EkfState, KnownPointsAreIndependentWithTheirOwnSigma) {
   EXPECT_EQ(Eigen::MatrixXd(state.Covariance(*loose, *fixed)), Eigen::MatrixXd::Zero(3, 3));
 }
 
+// The point drift (ProcessNoiseOptions::sigma_point_drift_m_per_sqrt_s): only the unknown
+// points' diagonal blocks grow, by exactly the variance; known points, rays, the interface and
+// every cross covariance stay as they were.
+TEST(EkfState, PointFeatureNoiseGrowsOnlyTheUnknownPointsOwnBlocks) {
+  EkfState state = MakeState();
+  const auto known = state.AddKnownPoint({0.61, 0.455, 2.0}, 1e-3);
+  const Eigen::Matrix3d N = 0.3 * Eigen::Matrix3d::Identity();
+  const auto point = state.AddPointFeature({1.0, 2.0, 3.0}, {{&state.p_WI(), Eigen::MatrixXd::Identity(3, 3)}}, N);
+  RayFeature::Vector ray_value;
+  ray_value << 0.0, 0.0, 0.0, 0.0, 0.0, 1.0;
+  const auto ray = state.AddRayFeature(ray_value, {{&state.p_WI(), Eigen::MatrixXd::Identity(6, 3)}},
+                                       0.01 * Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::MatrixXd P0 = state.P();
+  constexpr double kVariance_m2 = 2.5e-5;
+  state.AddPointFeatureNoise(kVariance_m2);
+  Eigen::MatrixXd expected = P0;
+  expected.block<3, 3>(point->index(), point->index()) += kVariance_m2 * Eigen::Matrix3d::Identity();
+  EXPECT_EQ(state.P(), expected);
+  EXPECT_EQ(Eigen::MatrixXd(state.Covariance(*known)), Eigen::MatrixXd(P0.block(known->index(), known->index(), 3, 3)));
+  EXPECT_EQ(Eigen::MatrixXd(state.Covariance(*ray)), Eigen::MatrixXd(P0.block(ray->index(), ray->index(), 6, 6)));
+  state.AddPointFeatureNoise(0.0);
+  EXPECT_EQ(state.P(), expected);
+}
+
 TEST(EkfState, SensorAlignmentIsIndependentAndNotAFeature) {
   EkfState state = MakeState();
   const auto point = state.AddKnownPoint(Eigen::Vector3d(1.0, 2.0, 3.0), 0.01);

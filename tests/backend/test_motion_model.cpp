@@ -270,6 +270,32 @@ TEST(Predict, EqualsTheDenseEkfPrediction) {
   EXPECT_LT((state.Covariance(state.q_WI()) * q).norm(), 1e-15);
 }
 
+// With sigma_point_drift_m_per_sqrt_s the map block grows by σ² dt on each point's diagonal,
+// and nothing else changes against the static-map prediction.
+TEST(Predict, PointDriftAddsSigmaSquaredDtToEachPoint) {
+  const InterfaceState s = MovingInterface();
+  EkfState static_map(s, InterfaceCovariance(s.q_WI, BootstrapSigmas()));
+  EkfState drifting(s, InterfaceCovariance(s.q_WI, BootstrapSigmas()));
+  std::mt19937 rng(4);
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d y = UniformVector(&rng, 3.0);
+    const Eigen::MatrixXd J = Eigen::MatrixXd::Random(3, 3);
+    for (EkfState* state : {&static_map, &drifting}) {
+      state->AddPointFeature(y, {{&state->p_WI(), J}}, 0.01 * Eigen::Matrix3d::Identity());
+    }
+  }
+  ASSERT_EQ(static_map.P(), drifting.P());
+  ProcessNoiseOptions noise;
+  ASSERT_EQ(Predict(noise, kCameraPeriod_s, &static_map), EkfStatus::kOk);
+  noise.sigma_point_drift_m_per_sqrt_s = 0.01;
+  ASSERT_EQ(Predict(noise, kCameraPeriod_s, &drifting), EkfStatus::kOk);
+  const Eigen::MatrixXd delta = drifting.P() - static_map.P();
+  const int n = drifting.dim();
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(n, n);
+  expected.bottomRightCorner(n - L::kSize, n - L::kSize).diagonal().setConstant(1e-4 * kCameraPeriod_s);
+  EXPECT_LT((delta - expected).norm(), 1e-15);  // rounding of P (entries ~1e-2)
+}
+
 TEST(Predict, RejectsBadTimeSteps) {
   const InterfaceState s = MovingInterface();
   EkfState state(s, InterfaceCovariance(s.q_WI, BootstrapSigmas()));
