@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
@@ -11,9 +13,15 @@
 
 namespace mimic::core {
 
-struct ConfigState {
+// One file of the chain: the opened file first, then its base, the base's base, ...
+struct ConfigLayer {
   std::string file;
   cv::FileStorage storage;
+};
+
+struct ConfigState {
+  std::string file;  // the opened file
+  std::vector<ConfigLayer> layers;
   std::set<std::string> used;  // dotted key paths that a getter has read
 };
 
@@ -51,15 +59,33 @@ std::string JoinAllowed(const std::vector<std::string>& allowed) {
   return out;
 }
 
-// Walks the tree and returns the first leaf key path not in `used` ("" when all are used).
+// True for a dotted path (no list indices) that `root` holds as something other than a map: a
+// value that replaces whatever a base has there.
+bool HoldsValueAt(const cv::FileNode& root, const std::string& path) {
+  cv::FileNode node = root;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    if (!node.isMap()) return false;
+    node = node[path.substr(start, dot == std::string::npos ? std::string::npos : dot - start)];
+    if (node.isNone()) return false;
+    if (dot == std::string::npos) return !node.isMap();
+    start = dot + 1;
+  }
+}
+
+// Walks the tree and returns the first leaf key path not in `used` ("" when all are used);
+// subtrees `shadowed` (replaced by a file higher in the chain) count as used.
 std::string FirstUnused(const cv::FileNode& node, const std::string& path,
-                        const std::set<std::string>& used) {
+                        const std::set<std::string>& used,
+                        const std::function<bool(const std::string&)>& shadowed) {
   if (!path.empty() && used.count(path)) return "";
+  if (!path.empty() && path.find('[') == std::string::npos && shadowed(path)) return "";
   if (node.isMap()) {
     for (auto it = node.begin(); it != node.end(); ++it) {
       const cv::FileNode child = *it;
       const std::string child_path = path.empty() ? child.name() : path + "." + child.name();
-      const std::string unused = FirstUnused(child, child_path, used);
+      const std::string unused = FirstUnused(child, child_path, used, shadowed);
       if (!unused.empty()) return unused;
     }
     return "";
@@ -72,7 +98,7 @@ std::string FirstUnused(const cv::FileNode& node, const std::string& path,
     for (auto it = node.begin(); it != node.end(); ++it, ++index) {
       if (!(*it).isMap()) return path;
       const std::string unused =
-          FirstUnused(*it, path + "[" + std::to_string(index) + "]", used);
+          FirstUnused(*it, path + "[" + std::to_string(index) + "]", used, shadowed);
       if (!unused.empty()) return unused;
     }
     return "";
@@ -82,28 +108,58 @@ std::string FirstUnused(const cv::FileNode& node, const std::string& path,
 
 }  // namespace
 
-ConfigNode::ConfigNode(std::shared_ptr<ConfigState> state, cv::FileNode node, std::string path)
-    : state_(std::move(state)), node_(std::move(node)), path_(std::move(path)) {}
+ConfigNode::ConfigNode(std::shared_ptr<ConfigState> state, std::vector<cv::FileNode> nodes,
+                       std::string path)
+    : state_(std::move(state)), nodes_(std::move(nodes)), path_(std::move(path)) {}
 
 const std::string& ConfigNode::file() const { return state_->file; }
+
+std::vector<cv::FileNode> ConfigNode::OnlyIn(int layer, const cv::FileNode& node) const {
+  std::vector<cv::FileNode> nodes(nodes_.size());
+  nodes[layer] = node;
+  return nodes;
+}
+
+int ConfigNode::LayerOf(const std::string& key) const {
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].isMap() && !nodes_[i][key].isNone()) return static_cast<int>(i);
+  }
+  // Absent everywhere: the first file that holds this section at all.
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    if (nodes_[i].isMap()) return static_cast<int>(i);
+  }
+  return 0;
+}
 
 std::string ConfigNode::KeyPath(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }
 
 void ConfigNode::Fail(const std::string& key, const std::string& message) const {
-  ThrowFileError(state_->file, "key '" + KeyPath(key) + "': " + message);
+  // An element key ("list[2]") lives where its list does.
+  const std::string base_key = key.substr(0, key.find('['));
+  ThrowFileError(state_->layers[LayerOf(base_key)].file, "key '" + KeyPath(key) + "': " + message);
 }
 
 bool ConfigNode::Has(const std::string& key) const {
-  return node_.isMap() && !node_[key].isNone();
+  for (const cv::FileNode& node : nodes_) {
+    if (node.isMap() && !node[key].isNone()) return true;
+  }
+  return false;
 }
 
 cv::FileNode ConfigNode::Child(const std::string& key, bool mark_used) const {
-  if (!node_.isMap()) ThrowFileError(state_->file, "'" + path_ + "' is not a map");
-  cv::FileNode child = node_[key];
-  if (mark_used && !child.isNone()) state_->used.insert(KeyPath(key));
-  return child;
+  bool any_map = false;
+  for (const cv::FileNode& node : nodes_) {
+    if (!node.isMap()) continue;
+    any_map = true;
+    cv::FileNode child = node[key];
+    if (child.isNone()) continue;
+    if (mark_used) state_->used.insert(KeyPath(key));
+    return child;
+  }
+  if (!any_map) ThrowFileError(state_->file, "'" + path_ + "' is not a map");
+  return cv::FileNode();
 }
 
 cv::FileNode ConfigNode::RequireChild(const std::string& key) const {
@@ -116,7 +172,15 @@ ConfigNode ConfigNode::Section(const std::string& key) const {
   const cv::FileNode child = Child(key, /*mark_used=*/false);
   if (child.isNone()) Fail(key, "missing section (required)");
   if (!child.isMap()) Fail(key, "expected a map, got " + TypeName(child));
-  return ConfigNode(state_, child, KeyPath(key));
+  // The section of every file that has it, in the chain's order (a file's later value for the
+  // same key wins over its base's because Child looks in order).
+  std::vector<cv::FileNode> children;
+  for (const cv::FileNode& node : nodes_) {
+    cv::FileNode c = node.isMap() ? node[key] : cv::FileNode();
+    if (!c.isNone() && !c.isMap()) Fail(key, "expected a map, got " + TypeName(c));
+    children.push_back(c);
+  }
+  return ConfigNode(state_, std::move(children), KeyPath(key));
 }
 
 std::vector<ConfigNode> ConfigNode::Sequence(const std::string& key) const {
@@ -128,7 +192,7 @@ std::vector<ConfigNode> ConfigNode::Sequence(const std::string& key) const {
   for (auto it = child.begin(); it != child.end(); ++it, ++index) {
     const std::string element_key = key + "[" + std::to_string(index) + "]";
     if (!(*it).isMap()) Fail(element_key, "expected a map, got " + TypeName(*it));
-    out.push_back(ConfigNode(state_, *it, KeyPath(element_key)));
+    out.push_back(ConfigNode(state_, OnlyIn(LayerOf(key), *it), KeyPath(element_key)));
   }
   if (out.empty()) state_->used.insert(KeyPath(key));
   return out;
@@ -233,7 +297,7 @@ Eigen::MatrixXd ConfigNode::RequireMatrix(const std::string& key, int rows, int 
   cv::FileNode data = child;
   if (child.isMap()) {
     // EuRoC's {cols, rows, data} form.
-    const ConfigNode matrix(state_, child, KeyPath(key));
+    const ConfigNode matrix(state_, OnlyIn(LayerOf(key), child), KeyPath(key));
     const int file_rows = matrix.RequireInt("rows");
     const int file_cols = matrix.RequireInt("cols");
     if (file_rows != rows || file_cols != cols) {
@@ -250,29 +314,75 @@ Eigen::MatrixXd ConfigNode::RequireMatrix(const std::string& key, int rows, int 
   return out;
 }
 
-ConfigFile ConfigFile::Open(const std::string& path) {
-  if (!std::ifstream(path).good()) ThrowFileError(path, "cannot open file");
-  auto state = std::make_shared<ConfigState>();
-  state->file = path;
+namespace {
+
+// Opens one file of the chain into `layer`; `from` names the file whose base it is ("" for the
+// opened file), for the error message.
+void OpenLayer(const std::string& path, const std::string& from, ConfigLayer* layer) {
+  layer->file = path;
+  if (!std::ifstream(path).good()) {
+    ThrowFileError(path, from.empty() ? "cannot open file" : "cannot open file (the base of " + from + ")");
+  }
   try {
-    if (!state->storage.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML)) {
+    if (!layer->storage.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML)) {
       ThrowFileError(path, "cannot parse as YAML");
     }
   } catch (const cv::Exception& e) {
     // OpenCV's message carries the parser's line number.
     ThrowFileError(path, "cannot parse as YAML: " + e.msg);
   }
-  if (!state->storage.root().isMap()) ThrowFileError(path, "expected a YAML map at the top level");
+  if (!layer->storage.root().isMap()) ThrowFileError(path, "expected a YAML map at the top level");
+}
+
+}  // namespace
+
+ConfigFile ConfigFile::Open(const std::string& path) {
+  auto state = std::make_shared<ConfigState>();
+  state->file = path;
+  std::set<std::string> seen;
+  std::string next = path, from;
+  while (!next.empty()) {
+    std::error_code ec;
+    const std::string canonical = std::filesystem::weakly_canonical(next, ec).string();
+    if (!seen.insert(ec ? next : canonical).second) {
+      ThrowFileError(from, "key 'base': '" + next + "' is already in the chain of bases (a cycle)");
+    }
+    state->layers.emplace_back();
+    OpenLayer(next, from, &state->layers.back());
+    const cv::FileNode base = state->layers.back().storage.root()["base"];
+    from = next;
+    next.clear();
+    if (base.isNone()) break;
+    if (!base.isString()) ThrowFileError(from, "key 'base': expected a file name, got " + TypeName(base));
+    const std::string name = ScalarText(base);
+    if (name.empty()) ThrowFileError(from, "key 'base': expected a file name, got an empty string");
+    const std::filesystem::path base_path(name);
+    next = base_path.is_absolute() ? name : (std::filesystem::path(from).parent_path() / base_path).string();
+  }
+  state->used.insert("base");
   return ConfigFile(std::move(state));
 }
 
-ConfigNode ConfigFile::Root() const { return ConfigNode(state_, state_->storage.root(), ""); }
+ConfigNode ConfigFile::Root() const {
+  std::vector<cv::FileNode> roots;
+  for (const ConfigLayer& layer : state_->layers) roots.push_back(layer.storage.root());
+  return ConfigNode(state_, std::move(roots), "");
+}
 
 const std::string& ConfigFile::file() const { return state_->file; }
 
 void ConfigFile::CheckAllKeysUsed() const {
-  const std::string unused = FirstUnused(state_->storage.root(), "", state_->used);
-  if (!unused.empty()) ThrowFileError(state_->file, "unknown key '" + unused + "'");
+  const std::vector<ConfigLayer>& layers = state_->layers;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const auto shadowed = [&](const std::string& path) {
+      for (std::size_t upper = 0; upper < i; ++upper) {
+        if (HoldsValueAt(layers[upper].storage.root(), path)) return true;
+      }
+      return false;
+    };
+    const std::string unused = FirstUnused(layers[i].storage.root(), "", state_->used, shadowed);
+    if (!unused.empty()) ThrowFileError(layers[i].file, "unknown key '" + unused + "'");
+  }
 }
 
 }  // namespace mimic::core

@@ -7,6 +7,11 @@
 // ("configs/paper.yaml: key 'filter.sigma_jerk_mps3': expected a number, got a string").
 // After all modules have read their sections, ConfigFile::CheckAllKeysUsed() rejects keys
 // nobody read, so a misspelt key cannot silently fall back to its default.
+//
+// A file may start from another: a top-level `base: FILE` (relative to this file's folder)
+// loads FILE first, and this file's keys replace FILE's, key by key within sections (a list
+// is replaced whole). Bases may chain; a cycle is refused. Errors name the file the key came
+// from (for a missing key, the file that was opened).
 
 #include <Eigen/Core>
 #include <limits>
@@ -67,9 +72,16 @@ class ConfigNode {
 
  private:
   friend class ConfigFile;
-  ConfigNode(std::shared_ptr<ConfigState> state, cv::FileNode node, std::string path);
-  // The child node; marks it read when `mark_used`.
+  // One node per file of the chain, by index (the opened file first, then its bases); a file
+  // that does not have this section holds an empty node.
+  ConfigNode(std::shared_ptr<ConfigState> state, std::vector<cv::FileNode> nodes, std::string path);
+  // The child node from the first file that has it; marks it read when `mark_used`.
   cv::FileNode Child(const std::string& key, bool mark_used = true) const;
+  // The index of the first file that has `key`; when none has it, of the first file that holds
+  // this section (0, the opened file, at the top level).
+  int LayerOf(const std::string& key) const;
+  // A node list (one slot per file of the chain) holding `node` in slot `layer` only.
+  std::vector<cv::FileNode> OnlyIn(int layer, const cv::FileNode& node) const;
   cv::FileNode RequireChild(const std::string& key) const;
   std::string KeyPath(const std::string& key) const;
   double ReadNumber(const std::string& key, const cv::FileNode& node, Range range) const;
@@ -77,7 +89,7 @@ class ConfigNode {
                              Range range) const;
 
   std::shared_ptr<ConfigState> state_;
-  cv::FileNode node_;
+  std::vector<cv::FileNode> nodes_;
   std::string path_;
 };
 

@@ -157,6 +157,79 @@ TEST(Config, StringChoicesAreChecked) {
   EXPECT_THAT(message, HasSubstr("'sideways' is not one of 'se3', 'sim3'"));
 }
 
+// `base: FILE` (relative to the file's folder): the file's keys replace the base's, key by key
+// inside sections, lists whole; keys only in the base are read from it; CheckAllKeysUsed covers
+// both files.
+TEST(ConfigBase, KeysReplaceTheBasesKeyByKey) {
+  test::ScopedTempDir dir("config_base");
+  WriteYaml(dir, "paper.yaml",
+            "filter:\n  sigma: 2.5\n  count: 7\n  v: [1, 2, 3]\n  inner:\n    a: 1\n    b: 2\n"
+            "robot:\n  speed: 0.3\n"
+            "known:\n  - {x: 1.0}\n  - {x: 2.0}\n");
+  const std::string path = WriteYaml(dir, "spec.yaml",
+                                     "base: paper.yaml   # the paper's settings\n"
+                                     "filter:\n  sigma: 0.5\n  v: [4, 5, 6]\n  inner:\n    b: 20\n"
+                                     "known:\n  - {x: 9.0}\n");
+  const ConfigFile file = ConfigFile::Open(path);
+  const ConfigNode filter = file.Root().Section("filter");
+  EXPECT_DOUBLE_EQ(filter.GetDouble("sigma", 0.0), 0.5);  // replaced
+  EXPECT_EQ(filter.GetInt("count", 0), 7);                // from the base
+  EXPECT_EQ(filter.GetVector("v", Eigen::Vector3d::Zero()), Eigen::Vector3d(4, 5, 6));
+  const ConfigNode inner = filter.Section("inner");
+  EXPECT_EQ(inner.GetInt("a", 0), 1);
+  EXPECT_EQ(inner.GetInt("b", 0), 20);
+  EXPECT_DOUBLE_EQ(file.Root().Section("robot").GetDouble("speed", 0.0), 0.3);  // only in the base
+  const std::vector<ConfigNode> known = file.Root().Sequence("known");  // the list replaced whole
+  ASSERT_EQ(known.size(), 1u);
+  EXPECT_DOUBLE_EQ(known[0].RequireDouble("x"), 9.0);
+  EXPECT_NO_THROW(file.CheckAllKeysUsed());
+}
+
+TEST(ConfigBase, ErrorsNameTheFileTheKeyCameFrom) {
+  test::ScopedTempDir dir("config_base_errors");
+  const std::string base = WriteYaml(dir, "base.yaml", "filter:\n  sigma: abc\n  typo_in_base: 1\n");
+  const std::string top = WriteYaml(dir, "top.yaml", "base: base.yaml\nfilter:\n  count: x\n  typo: 2\n");
+  {
+    const ConfigFile file = ConfigFile::Open(top);
+    const ConfigNode filter = file.Root().Section("filter");
+    EXPECT_THAT(ErrorOf([&] { filter.GetDouble("sigma", 0.0); }),
+                HasSubstr(base + ": key 'filter.sigma': expected a number"));
+    EXPECT_THAT(ErrorOf([&] { filter.GetInt("count", 0); }),
+                HasSubstr(top + ": key 'filter.count'"));
+    EXPECT_THAT(ErrorOf([&] { filter.RequireDouble("absent"); }),
+                HasSubstr(top + ": key 'filter.absent': missing"));
+  }
+  // Unknown keys: the opened file's first, then the base's.
+  {
+    const ConfigFile file = ConfigFile::Open(top);
+    EXPECT_THAT(ErrorOf([&] { file.CheckAllKeysUsed(); }), HasSubstr(top + ": unknown key 'filter.count'"));
+  }
+  {
+    const ConfigFile file = ConfigFile::Open(top);
+    const ConfigNode filter = file.Root().Section("filter");
+    ErrorOf([&] { filter.GetInt("count", 0); });
+    ErrorOf([&] { filter.GetInt("typo", 0); });
+    ErrorOf([&] { filter.GetDouble("sigma", 0.0); });
+    EXPECT_THAT(ErrorOf([&] { file.CheckAllKeysUsed(); }),
+                HasSubstr(base + ": unknown key 'filter.typo_in_base'"));
+  }
+}
+
+TEST(ConfigBase, MissingBaseAndCyclesAreRefused) {
+  test::ScopedTempDir dir("config_base_bad");
+  const std::string top = WriteYaml(dir, "top.yaml", "base: nowhere.yaml\n");
+  EXPECT_THAT(ErrorOf([&] { ConfigFile::Open(top); }),
+              HasSubstr(dir.Join("nowhere.yaml") + ": cannot open file (the base of " + top + ")"));
+  const std::string a = WriteYaml(dir, "a.yaml", "base: b.yaml\nx: 1\n");
+  WriteYaml(dir, "b.yaml", "base: a.yaml\ny: 2\n");
+  EXPECT_THAT(ErrorOf([&] { ConfigFile::Open(a); }), HasSubstr("a cycle"));
+  const std::string self = WriteYaml(dir, "self.yaml", "base: self.yaml\n");
+  EXPECT_THAT(ErrorOf([&] { ConfigFile::Open(self); }), HasSubstr("a cycle"));
+  const std::string number = WriteYaml(dir, "number.yaml", "base: 3\n");
+  EXPECT_THAT(ErrorOf([&] { ConfigFile::Open(number); }),
+              HasSubstr(number + ": key 'base': expected a file name"));
+}
+
 TEST(CameraCalibration, ReadsEurocSensorYaml) {
   MIMIC_REQUIRE_DATA();
   const std::string path = test::DataPath("euroc_v1_01_micro/mav0/cam0/sensor.yaml");

@@ -1,0 +1,20 @@
+%YAML:1.0
+# configs/paper.yaml with noise models that describe the sensors rather than the paper's
+# tuning; every other key is paper.yaml's (`base:`, README "Configuration"). Measured with the
+# smoother's consistency monitor in docs/smoother.md ("Verdicts") and docs/filter.md ("a
+# drifting map"): the filter's NEES against the truth is consistent on the simulated runs, and
+# the clean runs of faults_clean, paper_markers and map_growth raise no inconsistent report.
+#   mimic_teleop --dataset DIR --config configs/sensor_spec.yaml --out RUN --smoother
+base: paper.yaml
+
+filter:
+  measurement_noise:
+    # The orientation sensor's error as its spec (the paper's Table I) gives it: 1 deg RMS
+    # about the vertical, 0.25 deg about the horizontal axes [rad]. The paper's isotropic R_q
+    # (0.34 deg per axis) gives an orientation NIS of 3.7 per dof on faults_clean.
+    sigma_orientation_heading_rad: 0.01745
+    sigma_orientation_tilt_rad: 0.004363
+  process_noise:
+    # The tracker's patch drift as a random walk of each mapped point [m/sqrt(s)]: the map's
+    # covariance then does not shrink below its real error (docs/filter.md).
+    sigma_point_drift_m_per_sqrt_s: 0.01
