@@ -11,6 +11,7 @@
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
+#include "tools/simulate/scenario.h"
 #include "tools/teleop/replay.h"
 
 namespace mimic::tools::teleop {
@@ -23,10 +24,11 @@ constexpr double kMinKeyframesPerSecond = 5.0;
 // The filter sets R^WO over filter.alignment_window_s (1 s) before the smoother can start.
 constexpr double kAlignmentWindow_s = 1.0;
 
-RunFolder RunOnce(const std::string& dataset_dir, bool smoother, TeleopOutcome* outcome) {
+RunFolder RunOnce(const std::string& dataset_dir, bool smoother, TeleopOutcome* outcome,
+                  const std::string& config_file = kConfig) {
   TeleopOptions o;
   o.dataset_dir = dataset_dir;
-  o.config_file = kConfig;
+  o.config_file = config_file;
   o.smoother = smoother;
   o.loop.progress_every_frames = 0;
   return RunTeleop(o, nullptr, {}, outcome);
@@ -70,6 +72,46 @@ TEST(TeleopSmoother, LeavesTheFilterUntouchedAndReportsEveryKeyframe) {
   // Whatever the verdicts, the commands obey the policy for the health they were sent under.
   EXPECT_TRUE(robot::CheckCommands(with.commands, config.robot).empty());
   EXPECT_EQ(with_outcome.frames, without_outcome.frames);
+}
+
+// The monitor against the injected faults (issue #7; docs/smoother.md, "Verdicts"), with
+// configs/sensor_spec.yaml: the first seconds of faults_clean and faults_mount_3deg (one ray
+// per pixel, so they render quickly). The clean run gets no inconsistent report; the 3°
+// mounting error is reported inconsistent within 5 s of the start.
+constexpr char kSensorSpecConfig[] = "configs/sensor_spec.yaml";
+constexpr double kFaultRun_s = 8.0;
+constexpr double kMaxDetection_s = 5.0;
+
+RunFolder RunFaultScenario(const std::string& scenario_file, const std::string& dir) {
+  simulate::Scenario scenario = simulate::LoadScenario(scenario_file);
+  scenario.duration_s = kFaultRun_s;
+  scenario.render.samples_per_pixel = 1;
+  const std::string data = test::SimulateInto(scenario, dir);
+  TeleopOutcome outcome;
+  return RunOnce(data, true, &outcome, kSensorSpecConfig);
+}
+
+TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesTheMountingError) {
+  test::ScopedTempDir dir("teleop_smoother_faults");
+  const RunFolder clean =
+      RunFaultScenario("configs/scenarios/faults_clean.yaml", dir.Join("clean"));
+  const RunFolder mount =
+      RunFaultScenario("configs/scenarios/faults_mount_3deg.yaml", dir.Join("mount"));
+  ASSERT_TRUE(clean.consistency.has_value() && mount.consistency.has_value());
+  ASSERT_FALSE(clean.consistency->empty());
+  for (const auto& r : *clean.consistency) {
+    EXPECT_NE(r.level, backend::smoother::ConsistencyLevel::kInconsistent)
+        << "clean run, keyframe at " << core::NanosecondsToSeconds(r.t_ns) << " s: " << r.reason;
+  }
+  std::optional<double> first_inconsistent_s;
+  for (const auto& r : *mount.consistency) {
+    if (r.level == backend::smoother::ConsistencyLevel::kInconsistent) {
+      first_inconsistent_s = core::NanosecondsToSeconds(r.t_ns);
+      break;
+    }
+  }
+  ASSERT_TRUE(first_inconsistent_s.has_value()) << "the mounting error was never reported";
+  EXPECT_LE(*first_inconsistent_s, kMaxDetection_s);
 }
 
 }  // namespace
