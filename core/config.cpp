@@ -20,8 +20,7 @@ struct ConfigLayer {
 };
 
 struct ConfigState {
-  std::string file;  // the opened file
-  std::vector<ConfigLayer> layers;
+  std::vector<ConfigLayer> layers;  // layers[0] is the opened file
   std::set<std::string> used;  // dotted key paths that a getter has read
 };
 
@@ -112,7 +111,7 @@ ConfigNode::ConfigNode(std::shared_ptr<ConfigState> state, std::vector<cv::FileN
                        std::string path)
     : state_(std::move(state)), nodes_(std::move(nodes)), path_(std::move(path)) {}
 
-const std::string& ConfigNode::file() const { return state_->file; }
+const std::string& ConfigNode::file() const { return state_->layers.front().file; }
 
 std::vector<cv::FileNode> ConfigNode::OnlyIn(int layer, const cv::FileNode& node) const {
   std::vector<cv::FileNode> nodes(nodes_.size());
@@ -158,7 +157,7 @@ cv::FileNode ConfigNode::Child(const std::string& key, bool mark_used) const {
     if (mark_used) state_->used.insert(KeyPath(key));
     return child;
   }
-  if (!any_map) ThrowFileError(state_->file, "'" + path_ + "' is not a map");
+  if (!any_map) ThrowFileError(file(), "'" + path_ + "' is not a map");
   return cv::FileNode();
 }
 
@@ -338,7 +337,6 @@ void OpenLayer(const std::string& path, const std::string& from, ConfigLayer* la
 
 ConfigFile ConfigFile::Open(const std::string& path) {
   auto state = std::make_shared<ConfigState>();
-  state->file = path;
   std::set<std::string> seen;
   std::string next = path, from;
   while (!next.empty()) {
@@ -369,7 +367,7 @@ ConfigNode ConfigFile::Root() const {
   return ConfigNode(state_, std::move(roots), "");
 }
 
-const std::string& ConfigFile::file() const { return state_->file; }
+const std::string& ConfigFile::file() const { return state_->layers.front().file; }
 
 void ConfigFile::CheckAllKeysUsed() const {
   const std::vector<ConfigLayer>& layers = state_->layers;

@@ -27,7 +27,9 @@ void BackgroundSmoother::OnSample(const core::SensorSample& sample) {
 void BackgroundSmoother::OnFrame(const FrameResult& result, const Estimator& estimator) {
   if (!result.bootstrapped || !result.health.ok()) return;
   if (!feed_.aligned()) {
-    if (const auto q_WO = estimator.settled_q_WO()) feed_.SetAlignment(AlignmentForSmoother(options_, *q_WO));
+    if (const auto q_WO = estimator.settled_q_WO()) {
+      feed_.SetAlignment(AlignmentForSmoother(options_, *q_WO));
+    }
   }
   FeedFrame f;
   f.frame = estimator.frames_processed() - 1;

@@ -6,6 +6,8 @@
 #include <glog/logging.h>
 #include <utility>
 
+#include "backend/smoother/rotation_manifold.h"
+
 namespace mimic::backend::smoother {
 
 Eigen::Vector3d RotationDifference(const double* q_wxyz, const Eigen::Vector4d& q_bar_wxyz,
@@ -18,10 +20,7 @@ Eigen::Vector3d RotationDifference(const double* q_wxyz, const Eigen::Vector4d& 
   q_bar_inv[0] = Jet(q_bar_wxyz[0]);
   for (int i = 1; i < 4; ++i) q_bar_inv[i] = Jet(-q_bar_wxyz[i]);
   ceres::QuaternionProduct(q, q_bar_inv, e);
-  if (e[0] < Jet(0.0)) {
-    for (Jet& c : e) c = -c;
-  }
-  ceres::QuaternionToAngleAxis(e, theta);
+  ShortRotationVector(e, theta);
   Eigen::Vector3d out;
   for (int r = 0; r < 3; ++r) {
     out[r] = theta[r].a;

@@ -7,6 +7,7 @@
 #include <glog/logging.h>
 
 #include "backend/accel_measurement.h"
+#include "backend/smoother/rotation_manifold.h"
 #include "core/rotation.h"
 
 namespace mimic::backend::smoother {
@@ -47,16 +48,6 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
 }
 
 namespace {
-
-// The rotation vector of a unit quaternion (w, x, y, z), the short way round.
-template <typename T>
-void ShortRotationVector(T q[4], T theta[3]) {
-  // q and −q are one rotation: take the hemisphere with w >= 0.
-  if (q[0] < T(0.0)) {
-    for (int i = 0; i < 4; ++i) q[i] = -q[i];
-  }
-  ceres::QuaternionToAngleAxis(q, theta);
-}
 
 // r = L⁻¹ θ for a 3-vector.
 template <typename T>

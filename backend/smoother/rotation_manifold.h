@@ -8,8 +8,20 @@
 // vector, which would make every covariance off by a factor of 4.)
 
 #include <ceres/manifold.h>
+#include <ceres/rotation.h>
 
 namespace mimic::backend::smoother {
+
+// θ of a unit quaternion (w, x, y, z), the short way round: q and −q are one rotation, so the
+// hemisphere with w >= 0 is taken (q is flipped in place). For doubles and Ceres Jets alike;
+// the residuals and the linear prior take their rotation errors through it.
+template <typename T>
+void ShortRotationVector(T q[4], T theta[3]) {
+  if (q[0] < T(0.0)) {
+    for (int i = 0; i < 4; ++i) q[i] = -q[i];
+  }
+  ceres::QuaternionToAngleAxis(q, theta);
+}
 
 class WorldRotationManifold final : public ceres::Manifold {
  public:

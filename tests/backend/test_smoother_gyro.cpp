@@ -32,31 +32,16 @@
 #include "backend/smoother/rotation_manifold.h"
 #include "backend/smoother/smoother_feed.h"
 #include "core/rotation.h"
-#include "tests/numeric_diff.h"
+#include "tests/backend/smoother_test_util.h"
 
 namespace mimic::backend::smoother {
 namespace {
 
-using test::CentralDifferences;
-using test::RelativeError;
+using namespace test_util;  // NOLINT: the shared helpers of smoother_test_util.h
 
-constexpr double kJacobianTolerance = 1e-6;  // relative (Frobenius) error
-constexpr double kStep = 1e-6;               // central-difference step [rad]
 constexpr int kTrials = 20;
-constexpr double kDegToRad = M_PI / 180.0;
 constexpr core::Timestamp_ns kSamplePeriod_ns = 5'000'000;  // 200 Hz, imu0's rate
 constexpr double kSigmaGyro_radps = 0.05;                    // configs/paper.yaml's R_w
-
-Eigen::Vector3d UniformVector(std::mt19937* rng, double half_range) {
-  std::uniform_real_distribution<double> u(-half_range, half_range);
-  return Eigen::Vector3d(u(*rng), u(*rng), u(*rng));
-}
-
-Eigen::Quaterniond RandomRotation(std::mt19937* rng) {
-  return core::QuatFromRotationVector(UniformVector(rng, 50.0 * kDegToRad));
-}
-
-Eigen::VectorXd Wxyz(const Eigen::Quaterniond& q) { return core::QuatToWxyz(q.normalized()); }
 
 // Rates w(t) = (a + b t) n in I at 200 Hz from t = 0 to t_end (inclusive), t in seconds.
 std::vector<RateSample> LinearRateAboutAxis(const Eigen::Vector3d& n, double a, double b,
@@ -114,7 +99,6 @@ TEST(PreintegrateGyro, CovarianceMatchesMonteCarlo) {
 
 TEST(GyroCost, TangentJacobiansMatchNumericalDerivatives) {
   std::mt19937 rng(72);
-  WorldRotationManifold manifold;
   for (int trial = 0; trial < kTrials; ++trial) {
     PreintegratedRotation p;
     p.dq_I = RandomRotation(&rng);
@@ -123,28 +107,7 @@ TEST(GyroCost, TangentJacobiansMatchNumericalDerivatives) {
     // Poses tens of degrees from agreeing with the gyro, so the error is not near identity.
     const Eigen::VectorXd q_i = Wxyz(RandomRotation(&rng));
     const Eigen::VectorXd q_j = Wxyz(core::QuatFromWxyz(q_i) * p.dq_I * RandomRotation(&rng));
-    std::vector<Eigen::VectorXd> x{q_i, q_j};
-    std::vector<const double*> parameters{x[0].data(), x[1].data()};
-    Eigen::Matrix<double, 3, 4, Eigen::RowMajor> J_i, J_j;
-    double* jacobians[] = {J_i.data(), J_j.data()};
-    Eigen::Vector3d r;
-    ASSERT_TRUE(cost->Evaluate(parameters.data(), r.data(), jacobians));
-    for (int b = 0; b < 2; ++b) {
-      Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus_jacobian;
-      manifold.PlusJacobian(x[b].data(), plus_jacobian.data());
-      const Eigen::MatrixXd analytic = (b == 0 ? J_i : J_j) * plus_jacobian;
-      const auto perturbed = [&](const Eigen::VectorXd& delta) {
-        std::vector<Eigen::VectorXd> y = x;
-        manifold.Plus(x[b].data(), delta.data(), y[b].data());
-        std::vector<const double*> py{y[0].data(), y[1].data()};
-        Eigen::VectorXd out(3);
-        cost->Evaluate(py.data(), out.data(), nullptr);
-        return out;
-      };
-      const Eigen::MatrixXd numeric = CentralDifferences(perturbed, Eigen::VectorXd::Zero(3), kStep);
-      EXPECT_LT(RelativeError(analytic, numeric), kJacobianTolerance)
-          << "trial " << trial << " block " << b << "\n" << analytic << "\n" << numeric;
-    }
+    ExpectTangentJacobiansMatch(*cost, {q_i, q_j}, {true, true}, "trial " + std::to_string(trial));
   }
 }
 

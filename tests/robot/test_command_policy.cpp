@@ -52,9 +52,12 @@ const CommandDecision* Find(const std::vector<CommandDecision>& decisions, Comma
 
 class PolicyTest : public ::testing::Test {
  protected:
-  // The move decision for a pose at time t_s (seconds from the start).
-  CommandDecision Move(double t_s, const Eigen::Vector3d& p_WI_m) {
-    return *Find(policy_.Decide(Pose(core::SecondsToNanoseconds(t_s), p_WI_m)), CommandKind::kMove);
+  // The move decision for a pose at time t_s (seconds from the start), looking straight ahead.
+  CommandDecision Move(double t_s, const Eigen::Vector3d& p_WI_m,
+                       EstimateHealth health = EstimateHealth::kTracking) {
+    return *Find(policy_.Decide(Pose(core::SecondsToNanoseconds(t_s), p_WI_m,
+                                     Eigen::Quaterniond::Identity(), health)),
+                 CommandKind::kMove);
   }
   CommandDecision Head(double t_s, const Eigen::Quaterniond& q_WI) {
     return *Find(policy_.Decide(Pose(core::SecondsToNanoseconds(t_s), At(0, 0), q_WI)),
@@ -266,16 +269,10 @@ TEST_F(PolicyTest, ADoubtfulEstimateKeepsTheRobotFollowingAtTheScaledSpeed) {
   EXPECT_EQ(move->health, EstimateHealth::kDoubtful);
   EXPECT_TRUE(Find(d, CommandKind::kHead)->sent);
   // Every move while the doubt lasts is slowed, the rate-limited ones' recorded speed too.
-  const CommandDecision early = *Find(
-      policy_.Decide(Pose(core::SecondsToNanoseconds(0.5), At(0, 1.0), Looking(0, 0),
-                          EstimateHealth::kDoubtful)),
-      CommandKind::kMove);
+  const CommandDecision early = Move(0.5, At(0, 1.0), EstimateHealth::kDoubtful);
   EXPECT_EQ(early.reason, DecisionReason::kRateLimit);
   EXPECT_DOUBLE_EQ(early.command.max_speed_mps, kDoubtfulSpeed_mps);
-  const CommandDecision next = *Find(
-      policy_.Decide(Pose(core::SecondsToNanoseconds(1.5), At(0, 1.0), Looking(0, 0),
-                          EstimateHealth::kDoubtful)),
-      CommandKind::kMove);
+  const CommandDecision next = Move(1.5, At(0, 1.0), EstimateHealth::kDoubtful);
   ASSERT_TRUE(next.sent);
   EXPECT_DOUBLE_EQ(next.command.max_speed_mps, kDoubtfulSpeed_mps);
   // Trusted again: full speed, and the thresholds count from the last target (no resume rule,
@@ -294,25 +291,16 @@ TEST_F(PolicyTest, ADoubtSlowsTheMoveInFlight) {
   ASSERT_TRUE(fast.sent);
   EXPECT_EQ(fast.command.max_speed_mps, 0.3);
   // Inside the move period: rate-limited, even though the speed fell.
-  const CommandDecision early = *Find(
-      policy_.Decide(Pose(core::SecondsToNanoseconds(0.5), At(0, 0.52), Looking(0, 0),
-                          EstimateHealth::kDoubtful)),
-      CommandKind::kMove);
+  const CommandDecision early = Move(0.5, At(0, 0.52), EstimateHealth::kDoubtful);
   EXPECT_EQ(early.reason, DecisionReason::kRateLimit);
   // 2 cm from the last target, far below the 0.2 m threshold: sent anyway, slower.
-  const CommandDecision slowed = *Find(
-      policy_.Decide(Pose(core::SecondsToNanoseconds(1.5), At(0, 0.52), Looking(0, 0),
-                          EstimateHealth::kDoubtful)),
-      CommandKind::kMove);
+  const CommandDecision slowed = Move(1.5, At(0, 0.52), EstimateHealth::kDoubtful);
   ASSERT_TRUE(slowed.sent);
   EXPECT_EQ(slowed.reason, DecisionReason::kSlowDown);
   EXPECT_DOUBLE_EQ(slowed.command.max_speed_mps, 0.15);
   EXPECT_DOUBLE_EQ(slowed.command.x_m, 0.52);
   // Still doubtful and not moved: nothing more to send.
-  const CommandDecision still = *Find(
-      policy_.Decide(Pose(core::SecondsToNanoseconds(3.0), At(0, 0.53), Looking(0, 0),
-                          EstimateHealth::kDoubtful)),
-      CommandKind::kMove);
+  const CommandDecision still = Move(3.0, At(0, 0.53), EstimateHealth::kDoubtful);
   EXPECT_FALSE(still.sent);
   EXPECT_EQ(still.reason, DecisionReason::kBelowThreshold);
 }
@@ -341,10 +329,7 @@ TEST_F(PolicyTest, ResumingFromInconsistentIntoDoubtGoesAtTheScaledSpeed) {
                 .reason,
             DecisionReason::kInconsistent);
   // The monitor still doubts, no longer condemns: the robot resumes, slowly (0.3 x 0.5).
-  const CommandDecision resumed = *Find(
-      policy_.Decide(Pose(core::SecondsToNanoseconds(2.0), At(0, 0.6), Looking(0, 0),
-                          EstimateHealth::kDoubtful)),
-      CommandKind::kMove);
+  const CommandDecision resumed = Move(2.0, At(0, 0.6), EstimateHealth::kDoubtful);
   ASSERT_TRUE(resumed.sent);
   EXPECT_EQ(resumed.reason, DecisionReason::kResumeAfterStop);
   EXPECT_DOUBLE_EQ(resumed.command.max_speed_mps, 0.15);
