@@ -47,6 +47,7 @@ MatchStatus StatusOf(MatchOutcome outcome) {
     case MatchOutcome::kOutsideImage:
     case MatchOutcome::kInvalidCovariance:
     case MatchOutcome::kFlatPatch:
+    case MatchOutcome::kAtImageBorder:
       return MatchStatus::kNotTried;
   }
   return MatchStatus::kNotTried;
@@ -80,6 +81,8 @@ const char* ToString(MatchOutcome outcome) {
       return "invalid-covariance";
     case MatchOutcome::kFlatPatch:
       return "flat-patch";
+    case MatchOutcome::kAtImageBorder:
+      return "at-image-border";
   }
   return "unknown";
 }
@@ -136,6 +139,13 @@ MatchResult SearchRegionForPatch(const cv::Mat& image, const PatchTemplate& patc
   result.uv_px = Eigen::Vector2d(best_u, best_v);
   if (result.normalized_ssd > options.max_normalized_ssd) {
     result.outcome = MatchOutcome::kAboveThreshold;
+    return result;
+  }
+  const cv::Size size = image.size();
+  const int side_px = patch.size_px();
+  if (!PatchFitsInImage(size, best_u - 1, best_v, side_px) || !PatchFitsInImage(size, best_u + 1, best_v, side_px) ||
+      !PatchFitsInImage(size, best_u, best_v - 1, side_px) || !PatchFitsInImage(size, best_u, best_v + 1, side_px)) {
+    result.outcome = MatchOutcome::kAtImageBorder;
     return result;
   }
   result.outcome = MatchOutcome::kMatched;

@@ -34,6 +34,10 @@ enum class MatchOutcome {
                           // = 1 px^2 always holds some)
   kInvalidCovariance,     // not tried: S is not finite and positive definite
   kFlatPatch,             // not tried: the feature's own patch is flatter than min_patch_stddev
+  kAtImageBorder,         // not tried: the best candidate lies on the image border (a
+                          // neighbour's patch would leave the image), where the NSSD minimum
+                          // may lie beyond it: the feature is leaving the view and its match
+                          // would be pulled inward
 };
 
 MatchStatus StatusOf(MatchOutcome outcome);

@@ -144,6 +144,25 @@ TEST_F(ActiveSearch, LargeEllipseIsNotTried) {
   EXPECT_STREQ(ToString(r.status()), "not-tried");
 }
 
+TEST_F(ActiveSearch, AMatchPushedAgainstTheImageBorderIsNotTaken) {
+  // The feature moves so that its patch centre is 0.6 px beyond the last centre whose patch
+  // fits (kPatch / 2 = 5 from the left edge): the ellipse is clipped there and its best
+  // candidate, a good match, sits on the border column, 0.6 px from the truth.
+  const double truth_u = kPatch / 2 - 0.6;
+  const cv::Mat image = Shifted(texture_, truth_u - kU, 0.0);
+  const MatchResult r = SearchEllipse(image, patch_, Prediction(truth_u + 2.0, kV, 2.0), options_);
+  EXPECT_EQ(r.outcome, MatchOutcome::kAtImageBorder);
+  EXPECT_EQ(r.status(), MatchStatus::kNotTried);
+  EXPECT_STREQ(ToString(r.outcome), "at-image-border");
+  EXPECT_EQ(r.uv_px.x(), kPatch / 2);  // the clipped winner, reported for display
+  // One column inside the border the minimum is a true one, and it is taken.
+  const double inside_u = kPatch / 2 + 1.0;
+  const cv::Mat inside = Shifted(texture_, inside_u - kU, 0.0);
+  const MatchResult ok = SearchEllipse(inside, patch_, Prediction(inside_u + 2.0, kV, 2.0), options_);
+  ASSERT_TRUE(ok.matched()) << ToString(ok.outcome);
+  EXPECT_NEAR(ok.uv_px.x(), inside_u, 0.1);
+}
+
 TEST_F(ActiveSearch, OutsideImageAndInvalidCovarianceAreNotTried) {
   EXPECT_EQ(SearchEllipse(image0_, patch_, Prediction(-40.0, kV, 3.0), options_).outcome,
             MatchOutcome::kOutsideImage);
@@ -155,11 +174,17 @@ TEST_F(ActiveSearch, OutsideImageAndInvalidCovarianceAreNotTried) {
 }
 
 TEST_F(ActiveSearch, NearTheBorderOnlyWholePatchesAreCandidates) {
-  const cv::Mat patch = CopyPatch(image0_, 5, 5, kPatch);  // the top-left-most patch
-  const MatchResult r = SearchEllipse(image0_, PatchTemplate(patch), Prediction(3.0, 3.0, 3.0), options_);
-  ASSERT_TRUE(r.matched());
-  EXPECT_NEAR(r.uv_px.x(), 5.0, 0.5);
-  EXPECT_NEAR(r.uv_px.y(), 5.0, 0.5);
+  // The top-left-most patch is found where it is, but on the border, where no minimum can be
+  // told from a clipped one: not taken. One pixel further in it is a match.
+  const cv::Mat corner_patch = CopyPatch(image0_, 5, 5, kPatch);
+  const MatchResult r = SearchEllipse(image0_, PatchTemplate(corner_patch), Prediction(3.0, 3.0, 3.0), options_);
+  EXPECT_EQ(r.outcome, MatchOutcome::kAtImageBorder);
+  EXPECT_EQ(r.uv_px, Eigen::Vector2d(5.0, 5.0));
+  const cv::Mat patch = CopyPatch(image0_, 6, 6, kPatch);
+  const MatchResult inside = SearchEllipse(image0_, PatchTemplate(patch), Prediction(4.0, 4.0, 3.0), options_);
+  ASSERT_TRUE(inside.matched()) << ToString(inside.outcome);
+  EXPECT_NEAR(inside.uv_px.x(), 6.0, 0.5);
+  EXPECT_NEAR(inside.uv_px.y(), 6.0, 0.5);
 }
 
 TEST_F(ActiveSearch, UnionOfParticleEllipses) {
