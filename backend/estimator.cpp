@@ -426,13 +426,16 @@ void Estimator::SelectFeatures(FrameWork* work) const {
 void Estimator::Measure(const cv::Mat& image, FrameWork* work) {
   for (const int i : work->selection.to_measure) {
     MapEntry& entry = *work->points[i];
+    const frontend::PredictedMeasurement& prediction = work->candidates[i].prediction;
+    const std::optional<frontend::PatchTemplate> warped = WarpedPatch(entry, prediction.h_px);
     const frontend::MatchResult match = frontend::SearchEllipse(
-        image, patches_.Get(entry.id), work->candidates[i].prediction, frontend_.matching);
+        image, warped ? *warped : patches_.Get(entry.id), prediction, frontend_.matching);
     entry.stats.Record(match.status());
     FeatureReport& report = work->point_report(i);
     if (match.matched()) {
       report.status = FeatureTrackStatus::kMeasured;
       report.matched_uv_px = match.uv_px;
+      ScoreWarpNormals(entry, image, match.uv_px);
       AppendImageMeasurement(*work->point_predictions[i], match.uv_px, &work->stack);
       ++work->result->features_measured;
     } else if (match.status() == frontend::MatchStatus::kFailed) {
@@ -532,8 +535,54 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   entry->particles.emplace(frontend_.depth_init);
   entry->first_frame = frame_index_;
   entry->first_uv_px = detection.corner.uv_px;
-  patches_.Add(entry->id, detection.corner.patch);
+  std::optional<frontend::PatchWarpRecord> warp;
+  if (frontend_.matching.warp_patches) {
+    const frontend::CameraPose T_WC0 = CameraPoseEstimate();
+    const Eigen::Vector3d n0_W = -(T_WC0.R_WC * camera_.Unproject(detection.corner.uv_px));
+    warp.emplace(frontend::PatchWarpRecord{
+        frontend::MakePatchReference(image, detection.corner.uv_px,
+                                     frontend_.matching.warp_region_size_px, T_WC0),
+        frontend::PatchNormal(n0_W, frontend_.matching)});
+  }
+  patches_.Add(entry->id, detection.corner.patch, std::move(warp));
   map_.push_back(std::move(entry));
+}
+
+frontend::CameraPose Estimator::CameraPoseEstimate() const {
+  frontend::CameraPose pose;
+  pose.R_WC = core::QuatFromWxyz(state_->Value(state_->q_WI())).normalized().toRotationMatrix();
+  pose.p_WC_m = state_->Value(state_->p_WI());
+  return pose;
+}
+
+std::optional<frontend::PatchTemplate> Estimator::WarpedPatch(const MapEntry& entry,
+                                                              const Eigen::Vector2d& uv_px) const {
+  if (!frontend_.matching.warp_patches || !entry.point) return std::nullopt;
+  const frontend::PatchWarpRecord* warp = patches_.Warp(entry.id);
+  if (!warp) return std::nullopt;
+  const int size_px = frontend_.detection.patch_size_px;
+  const frontend::WarpProbe probe =
+      frontend::MakeWarpProbe(camera_, CameraPoseEstimate(), uv_px, std::max(1, size_px / 2));
+  const std::optional<cv::Mat> warped = frontend::WarpPatch(
+      warp->reference, camera_, state_->Value(*entry.point), warp->normal.best_W(), probe, size_px);
+  if (!warped) {
+    VLOG(2) << "frame " << frame_index_ << ": feature " << entry.id << " matched unwarped";
+    return std::nullopt;
+  }
+  return frontend::PatchTemplate(*warped);
+}
+
+void Estimator::ScoreWarpNormals(const MapEntry& entry, const cv::Mat& image,
+                                 const Eigen::Vector2d& uv_px) {
+  if (!frontend_.matching.warp_patches || !entry.point) return;
+  frontend::PatchWarpRecord* warp = patches_.MutableWarp(entry.id);
+  if (!warp) return;
+  const std::vector<double> scores = frontend::ScoreNormals(
+      warp->normal, warp->reference, camera_, state_->Value(*entry.point), CameraPoseEstimate(),
+      image, uv_px, frontend_.detection.patch_size_px);
+  if (!scores.empty()) warp->normal.AddScores(scores);
+  VLOG(3) << "frame " << frame_index_ << ": feature " << entry.id << " normal hypothesis "
+          << warp->normal.best_index() << ", n_W = " << warp->normal.best_W().transpose();
 }
 
 void Estimator::FillPose(FrameResult* result) const {

@@ -32,6 +32,15 @@ frontend:
     min_patch_stddev: 10.0          # grey; flatter (textureless) candidates are skipped
     max_search_area_px2: 10000      # ellipses larger than this are not searched this frame
     refine_subpixel: true           # parabola fit of the NSSD around the best pixel
+    warp_patches: false             # not in the paper (which matches the patch as saved);
+                                    # warp each mapped feature's patch to the predicted view
+                                    # through its plane (MonoSLAM; docs/frontend.md "Patch
+                                    # warping"); configs/sensor_spec.yaml turns it on
+    warp_region_size_px: 33         # px; detection image square kept per feature for warping;
+                                    # views shrinking a feature beyond 33/11 match it unwarped
+    warp_normal_rings: 3            # the plane's normal hypotheses are the detection ray and this
+    warp_normal_azimuths: 8         # many cones around it, each with this many directions,
+    warp_normal_max_tilt_deg: 60.0  # the outermost tilted this far from the ray [deg] (< 85)
   selection:
     max_measured_per_frame: 10      # MonoSLAM measures about 10 features per frame, those
                                     # with the largest innovation covariance (trace S) first

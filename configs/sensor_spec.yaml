@@ -1,11 +1,19 @@
 %YAML:1.0
 # configs/paper.yaml with noise models that describe the sensors rather than the paper's
-# tuning; every other key is paper.yaml's (`base:`, README "Configuration"). Measured with the
-# smoother's consistency monitor in docs/smoother.md ("Verdicts") and docs/filter.md ("a
-# drifting map"): the filter's NEES against the truth is consistent on the simulated runs, and
-# the clean runs of faults_clean, paper_markers and map_growth raise no inconsistent report.
+# tuning, and a tracker that warps its patches; every other key is paper.yaml's (`base:`,
+# README "Configuration"). Measured with the smoother's consistency monitor in
+# docs/smoother.md ("Verdicts") and docs/filter.md ("a drifting map"): the filter's NEES
+# against the truth is consistent on the simulated runs, and the clean runs of faults_clean,
+# paper_markers, paper_robot and map_growth raise no inconsistent report.
 #   mimic_teleop --dataset DIR --config configs/sensor_spec.yaml --out RUN --smoother
 base: paper.yaml
+
+frontend:
+  matching:
+    # Match each mapped feature's patch in the shape the view gives it (docs/frontend.md
+    # "Patch warping"): the tracks then stay on their corner, and mimic_refine's map of
+    # paper_markers is 0.008 m instead of 0.038 m.
+    warp_patches: true
 
 filter:
   measurement_noise:

@@ -1,5 +1,7 @@
 #include "frontend/frontend_options.h"
 
+#include <string>
+
 #include "frontend/patch_template.h"
 
 namespace mimic::frontend {
@@ -12,6 +14,9 @@ namespace {
 constexpr double kMaxPossibleNormalizedSsd = 4.0;
 // A patch needs a centre pixel and a ring around it to be a patch at all.
 constexpr int kMinPatchSizePx = 3;
+// A normal tilted 90° from the viewing ray is a plane seen edge on; 85° is the most a
+// hypothesis may lean.
+constexpr double kMaxNormalTiltDeg = 85.0;
 
 DetectionOptions LoadDetection(const core::ConfigNode& node) {
   DetectionOptions o;
@@ -43,6 +48,14 @@ MatchingOptions LoadMatching(const core::ConfigNode& node) {
   o.min_patch_stddev = node.GetDouble("min_patch_stddev", o.min_patch_stddev, Range::AtLeast(0.0));
   o.max_search_area_px2 = node.GetInt("max_search_area_px2", o.max_search_area_px2, Range::AtLeast(1));
   o.refine_subpixel = node.GetBool("refine_subpixel", o.refine_subpixel);
+  o.warp_patches = node.GetBool("warp_patches", o.warp_patches);
+  o.warp_region_size_px = node.GetInt("warp_region_size_px", o.warp_region_size_px, Range::AtLeast(kMinPatchSizePx));
+  o.warp_normal_rings = node.GetInt("warp_normal_rings", o.warp_normal_rings, Range::AtLeast(0));
+  o.warp_normal_azimuths = node.GetInt("warp_normal_azimuths", o.warp_normal_azimuths, Range::AtLeast(1));
+  // Below 90°: every hypothesis must face the detecting camera.
+  o.warp_normal_max_tilt_rad =
+      core::kRadiansPerDegree * node.GetDouble("warp_normal_max_tilt_deg", o.warp_normal_max_tilt_rad / core::kRadiansPerDegree,
+                                               Range::Between(0.0, kMaxNormalTiltDeg));
   return o;
 }
 
@@ -75,6 +88,10 @@ FrontendOptions LoadFrontendOptions(const core::ConfigNode& node) {
   if (node.Has("matching")) o.matching = LoadMatching(node.Section("matching"));
   if (node.Has("selection")) o.selection = LoadSelection(node.Section("selection"));
   if (node.Has("depth_init")) o.depth_init = LoadDepthInit(node.Section("depth_init"));
+  if (o.matching.warp_patches && o.matching.warp_region_size_px < o.detection.patch_size_px) {
+    node.Section("matching").Fail("warp_region_size_px", "must be at least detection.patch_size_px (" +
+                                             std::to_string(o.detection.patch_size_px) + ")");
+  }
   return o;
 }
 

@@ -5,6 +5,7 @@
 // docs/frontend.md defines every quantity these thresholds apply to.
 
 #include "core/config.h"
+#include "core/rotation.h"
 
 namespace mimic::frontend {
 
@@ -34,6 +35,20 @@ struct MatchingOptions {
   double min_patch_stddev = 10.0;       // grey levels; flatter (textureless) candidates skipped
   int max_search_area_px2 = 10000;      // ellipses larger than this are not searched
   bool refine_subpixel = true;          // parabola fit of the NSSD around the best pixel
+  // Patch warping (frontend/patch_warp.h): match each mapped feature's patch in the shape the
+  // predicted change of view gives it. Off by default: the paper matches the patch as saved.
+  bool warp_patches = false;
+  // Side of the detection image square kept around each new corner for warping (px, at least
+  // patch_size_px). A view that shrinks the feature by more than region / patch (3x at 33 / 11)
+  // needs pixels beyond it; such a frame matches the unwarped patch.
+  int warp_region_size_px = 33;
+  // The normal hypotheses of each warped patch (frontend/patch_normal.h): MonoSLAM's "faces
+  // the detecting camera", plus warp_normal_rings cones around it up to warp_normal_max_tilt
+  // (rad here; degrees in the config), each with warp_normal_azimuths directions. Rings 0:
+  // MonoSLAM's assumption alone.
+  int warp_normal_rings = 3;
+  int warp_normal_azimuths = 8;
+  double warp_normal_max_tilt_rad = 60.0 * core::kRadiansPerDegree;
 };
 
 struct SelectionOptions {

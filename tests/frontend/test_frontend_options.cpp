@@ -51,6 +51,14 @@ TEST(FrontendOptions, PaperFileHoldsTheDefaults) {
   EXPECT_EQ(paper.matching.min_patch_stddev, d.matching.min_patch_stddev);
   EXPECT_EQ(paper.matching.max_search_area_px2, d.matching.max_search_area_px2);
   EXPECT_EQ(paper.matching.refine_subpixel, d.matching.refine_subpixel);
+  EXPECT_EQ(paper.matching.warp_patches, d.matching.warp_patches);
+  EXPECT_EQ(paper.matching.warp_region_size_px, d.matching.warp_region_size_px);
+  EXPECT_EQ(paper.matching.warp_normal_rings, d.matching.warp_normal_rings);
+  EXPECT_EQ(paper.matching.warp_normal_azimuths, d.matching.warp_normal_azimuths);
+  EXPECT_DOUBLE_EQ(paper.matching.warp_normal_max_tilt_rad, d.matching.warp_normal_max_tilt_rad);
+  // The paper matches the saved patch; configs/sensor_spec.yaml warps it.
+  EXPECT_FALSE(d.matching.warp_patches);
+  EXPECT_TRUE(LoadFile("configs/sensor_spec.yaml").matching.warp_patches);
   EXPECT_EQ(paper.selection.max_measured_per_frame, d.selection.max_measured_per_frame);
   EXPECT_EQ(paper.selection.min_visible_features, d.selection.min_visible_features);
   EXPECT_EQ(paper.depth_init.num_particles, d.depth_init.num_particles);
@@ -83,6 +91,14 @@ TEST(FrontendOptions, RejectsBadValuesByKey) {
   EXPECT_THAT(ErrorLoading("  depth_init:\n    min_depth_m: 6.0\n"), HasSubstr("frontend.depth_init.max_depth_m"));
   EXPECT_THAT(ErrorLoading("  selection:\n    max_measured_per_frame: 0\n"),
               HasSubstr("frontend.selection.max_measured_per_frame"));
+  // A warp region smaller than the patch cannot hold even the unwarped template.
+  EXPECT_THAT(ErrorLoading("  matching:\n    warp_patches: true\n    warp_region_size_px: 9\n"),
+              HasSubstr("frontend.matching.warp_region_size_px"));
+  EXPECT_EQ(ErrorLoading("  matching:\n    warp_region_size_px: 9\n"), "");  // unused without warping
+  EXPECT_THAT(ErrorLoading("  matching:\n    warp_normal_max_tilt_deg: 90\n"),
+              HasSubstr("frontend.matching.warp_normal_max_tilt_deg"));
+  EXPECT_THAT(ErrorLoading("  matching:\n    warp_normal_azimuths: 0\n"),
+              HasSubstr("frontend.matching.warp_normal_azimuths"));
 }
 
 }  // namespace
