@@ -22,6 +22,7 @@
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/run_folder.h"
 #include "tools/eval/evaluation.h"
+#include "core/rotation.h"
 #include "tools/eval/map_accuracy.h"
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/scene.h"
@@ -89,6 +90,41 @@ TEST_F(MapAccuracySynthetic, APixelRayLandsOnTheScreenPlane) {
   EXPECT_EQ(scene_.surface_name(hit->surface_id), "screen");
   EXPECT_NEAR(hit->p_W_m.z(), kScreenZ_m, kPointTolerance_m);
   EXPECT_LT((hit->p_W_m - on_screen_W_m).norm(), 1e-6);
+}
+
+// The known box (paper_markers: x 0..0.3, y -1.5..-1.45, z 0.75..1.0) seen from above: a
+// pixel 0.8 px beyond its top face's far right corner sees the floor behind it, 5 cm further.
+// Its corner is the box's, so that is the truth; a pixel inside the top face keeps its hit.
+TEST_F(MapAccuracySynthetic, ACornerOnAnOccludingContourIsTheOccludersPoint) {
+  core::StampedPose T_WI;
+  T_WI.t_ns = kFrame0_ns;
+  T_WI.p_RB = Eigen::Vector3d(0.15, 0.0, 0.1);
+  // Pitched down 55 degrees (a positive turn about x^W tilts the optical axis toward -y^W).
+  T_WI.q_RB = Eigen::Quaterniond(Eigen::AngleAxisd(55.0 * core::kRadiansPerDegree, Eigen::Vector3d::UnitX()));
+  const Eigen::Vector3d corner_W_m(0.0, -1.45, 1.0);
+  const Eigen::Vector2d corner_px = PixelOf(*camera_, T_WI, corner_W_m);
+  ASSERT_TRUE(camera_->IsInImage(corner_px, 20.0));
+  // Beyond the corner: right (x^W = 0 is the box's right side as the user faces +z) and up
+  // (farther along the floor).
+  const Eigen::Vector2d beyond_px = corner_px + Eigen::Vector2d(0.8, -0.8);
+  const std::optional<simulate::RayHit> centre = CastPixelRay(scene_, *camera_, T_WI, beyond_px);
+  ASSERT_TRUE(centre.has_value());
+  ASSERT_EQ(scene_.surface_name(centre->surface_id), "room.floor");
+  ASSERT_GT((centre->p_W_m - corner_W_m).norm(), 0.04);
+  bool boundary = false;
+  const std::optional<simulate::RayHit> truth = TrueFeaturePoint(scene_, *camera_, T_WI, beyond_px, &boundary);
+  ASSERT_TRUE(truth.has_value());
+  EXPECT_TRUE(boundary);
+  EXPECT_EQ(scene_.surface_name(truth->surface_id), "known_box.+y");
+  // The contour point nearest the pixel: the corner to within the pixel's distance from it
+  // (about 1.1 px there, 1 px ~ 9 mm at this range).
+  EXPECT_LT((truth->p_W_m - corner_W_m).norm(), 0.01) << truth->p_W_m.transpose();
+
+  const Eigen::Vector2d on_top_px = PixelOf(*camera_, T_WI, Eigen::Vector3d(0.15, -1.45, 0.87));
+  const std::optional<simulate::RayHit> top = TrueFeaturePoint(scene_, *camera_, T_WI, on_top_px, &boundary);
+  ASSERT_TRUE(top.has_value());
+  EXPECT_FALSE(boundary);
+  EXPECT_LT((top->p_W_m - CastPixelRay(scene_, *camera_, T_WI, on_top_px)->p_W_m).norm(), kPointTolerance_m);
 }
 
 TEST_F(MapAccuracySynthetic, InterpolatesThePoseBetweenSamples) {

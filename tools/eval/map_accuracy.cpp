@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 #include "core/error.h"
 
@@ -11,6 +13,63 @@ std::optional<simulate::RayHit> CastPixelRay(const simulate::Scene& scene, const
                                              const core::StampedPose& T_WI, const Eigen::Vector2d& uv_px) {
   const Eigen::Vector3d ray_I = camera.Unproject(uv_px);
   return scene.CastRay(T_WI.p_RB, T_WI.q_RB.normalized() * ray_I);
+}
+
+std::optional<simulate::RayHit> TrueFeaturePoint(const simulate::Scene& scene, const core::CameraModel& camera,
+                                                 const core::StampedPose& T_WI, const Eigen::Vector2d& uv_px,
+                                                 bool* at_surface_boundary) {
+  // Probes every half pixel across the footprint; the contour is then located to 1/1000 px.
+  constexpr double kProbeStepPx = 0.5;
+  constexpr int kBisections = 10;
+  const int steps = static_cast<int>(std::lround(kCornerFootprintPx / kProbeStepPx));
+  if (at_surface_boundary) *at_surface_boundary = false;
+  const std::optional<simulate::RayHit> centre = CastPixelRay(scene, camera, T_WI, uv_px);
+  if (!centre) return std::nullopt;
+  // The footprint's nearest hit names the foreground surface; of that surface's probes, the
+  // one closest to the centre (in pixels) is where the contour passes nearest the corner.
+  struct Probe {
+    Eigen::Vector2d uv_px;
+    simulate::RayHit hit;
+  };
+  std::vector<Probe> probes;
+  const simulate::RayHit* nearest = &*centre;
+  bool boundary = false;
+  for (int dv = -steps; dv <= steps; ++dv) {
+    for (int du = -steps; du <= steps; ++du) {
+      if (du == 0 && dv == 0) continue;
+      const Eigen::Vector2d probe_px = uv_px + kProbeStepPx * Eigen::Vector2d(du, dv);
+      const std::optional<simulate::RayHit> hit = CastPixelRay(scene, camera, T_WI, probe_px);
+      if (!hit) continue;  // a probe past the scene's edge says nothing about the corner
+      if (hit->surface_id != centre->surface_id) boundary = true;
+      probes.push_back({probe_px, *hit});
+    }
+  }
+  for (const Probe& probe : probes) {
+    // Unproject scales rays to z = 1, so t is the depth along the optical axis for all probes.
+    if (probe.hit.t < nearest->t) nearest = &probe.hit;
+  }
+  if (at_surface_boundary) *at_surface_boundary = boundary;
+  const int foreground_id = nearest->surface_id;
+  if (!boundary || centre->surface_id == foreground_id) return *centre;
+  const Probe* closest = nullptr;
+  for (const Probe& probe : probes) {
+    if (probe.hit.surface_id != foreground_id) continue;
+    if (!closest || (probe.uv_px - uv_px).norm() < (closest->uv_px - uv_px).norm()) closest = &probe;
+  }
+  // Bisection between the centre (background) and that probe (foreground) finds the contour;
+  // the truth is its foreground side.
+  Eigen::Vector2d background_px = uv_px;
+  Probe foreground = *closest;
+  for (int i = 0; i < kBisections; ++i) {
+    const Eigen::Vector2d middle_px = 0.5 * (background_px + foreground.uv_px);
+    const std::optional<simulate::RayHit> hit = CastPixelRay(scene, camera, T_WI, middle_px);
+    if (hit && hit->surface_id == foreground_id) {
+      foreground = {middle_px, *hit};
+    } else {
+      background_px = middle_px;
+    }
+  }
+  return foreground.hit;
 }
 
 MapAccuracy ComputeMapAccuracy(const simulate::Scene& scene, const core::CameraModel& camera,
@@ -40,7 +99,9 @@ MapAccuracy ComputeMapAccuracy(const simulate::Scene& scene, const core::CameraM
       ++result.no_ground_truth;
       continue;
     }
-    const std::optional<simulate::RayHit> hit = CastPixelRay(scene, camera, *T_WI, feature.first_uv_px);
+    bool at_surface_boundary = false;
+    const std::optional<simulate::RayHit> hit =
+        TrueFeaturePoint(scene, camera, *T_WI, feature.first_uv_px, &at_surface_boundary);
     if (!hit) {
       ++result.no_hit;
       continue;
@@ -51,6 +112,8 @@ MapAccuracy ComputeMapAccuracy(const simulate::Scene& scene, const core::CameraM
     point.first_t_ns = t_ns;
     point.first_uv_px = feature.first_uv_px;
     point.surface = scene.surface_name(hit->surface_id);
+    point.at_surface_boundary = at_surface_boundary;
+    if (at_surface_boundary) ++result.at_surface_boundary;
     point.p_true_W_m = hit->p_W_m;
     point.p_estimated_W_m = S_RE.Apply(feature.p_W_m);
     point.error_m = (point.p_estimated_W_m - point.p_true_W_m).norm();

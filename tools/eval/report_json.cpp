@@ -167,6 +167,7 @@ void WriteMapAccuracy(JsonWriter& json, const MapAccuracy& map) {
   json.Field("no_pixel", map.no_pixel);
   json.Field("no_ground_truth", map.no_ground_truth);
   json.Field("no_hit", map.no_hit);
+  json.Field("at_surface_boundary", map.at_surface_boundary);
   WriteStatistics(json, "error_m", map.error_m);
   json.Key("per_feature");
   json.BeginArray();
@@ -176,6 +177,7 @@ void WriteMapAccuracy(JsonWriter& json, const MapAccuracy& map) {
     json.Field("first_frame", point.first_frame);
     WriteVector(json, "first_uv_px", point.first_uv_px);
     json.Field("surface", point.surface);
+    json.Field("at_surface_boundary", point.at_surface_boundary);
     WriteVector(json, "true_W_m", point.p_true_W_m);
     WriteVector(json, "estimated_W_m", point.p_estimated_W_m);
     json.Field("error_m", point.error_m);

@@ -133,8 +133,9 @@ void WriteMapAccuracy(std::ostream& out, const MapAccuracy& map) {
   out << "## Map accuracy\n\n"
       << "Each feature's true point: the ray through the pixel it was detected at, from the "
          "true pose at that frame, cast in the scene of `"
-      << map.scenario_file << "`. " << map.features << " features in the map: " << e.count
-      << " measured, " << map.known_excluded << " known (left out), " << map.no_hit
+      << map.scenario_file << "` (where the pixel straddles surfaces, the nearest hit within "
+         "it). " << map.features << " features in the map: " << e.count << " measured ("
+      << map.at_surface_boundary << " on a surface boundary), " << map.known_excluded << " known (left out), " << map.no_hit
       << " whose ray meets nothing, " << map.no_pixel << " without a detection pixel, "
       << map.no_ground_truth << " outside the ground truth.\n\n"
       << "| | rmse | mean | median | std | min | max |\n|---|---|---|---|---|---|---|\n"
@@ -145,7 +146,8 @@ void WriteMapAccuracy(std::ostream& out, const MapAccuracy& map) {
   for (const MapPointError& point : map.points) {
     out << "| " << point.feature_id << " | " << point.first_frame << " | ("
         << Fixed(point.first_uv_px.x(), kPixelDecimals) << ", "
-        << Fixed(point.first_uv_px.y(), kPixelDecimals) << ") | " << point.surface << " | "
+        << Fixed(point.first_uv_px.y(), kPixelDecimals) << ") | " << point.surface
+        << (point.at_surface_boundary ? " (boundary)" : "") << " | "
         << Triple(point.p_true_W_m) << " | " << Triple(point.p_estimated_W_m) << " | "
         << Fixed(point.error_m, kPositionDecimals) << " |\n";
   }
