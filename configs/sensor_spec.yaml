@@ -12,7 +12,7 @@ frontend:
   matching:
     # Match each mapped feature's patch in the shape the view gives it (docs/frontend.md
     # "Patch warping"): the tracks then stay on their corner, and mimic_refine's map of
-    # paper_markers is 0.008 m instead of 0.039 m.
+    # paper_markers is 0.007 m instead of 0.039 m.
     warp_patches: true
 
 filter:

@@ -5,10 +5,7 @@
 
 #include <glog/logging.h>
 
-#include <opencv2/imgproc.hpp>
-
 #include "frontend/image_patch.h"
-#include "frontend/nssd.h"
 #include "frontend/patch_template.h"
 
 namespace mimic::frontend {
@@ -61,12 +58,11 @@ std::vector<double> ScoreNormals(const PatchNormal& normal, const PatchReference
                                  const Eigen::Vector2d& uv_px, int size_px) {
   const int u_px = static_cast<int>(std::lround(uv_px.x()));
   const int v_px = static_cast<int>(std::lround(uv_px.y()));
+  // The 3x3 neighbourhood's patches must all fit.
   if (!PatchFitsInImage(image.size(), u_px - 1, v_px - 1, size_px) ||
       !PatchFitsInImage(image.size(), u_px + 1, v_px + 1, size_px)) {
     return {};
   }
-  cv::Mat seen;
-  cv::getRectSubPix(image, cv::Size(size_px, size_px), cv::Point2f(uv_px.x(), uv_px.y()), seen);
   const WarpProbe probe = MakeWarpProbe(camera, T_WC, uv_px, std::max(1, size_px / 2));
   std::vector<double> scores(normal.hypotheses_W().size(), kWorstNormalizedSsd);
   bool any = false;
@@ -75,7 +71,12 @@ std::vector<double> ScoreNormals(const PatchNormal& normal, const PatchReference
         WarpPatch(reference, camera, p_W_m, normal.hypotheses_W()[k], probe, size_px);
     if (!warped) continue;
     any = true;
-    scores[k] = std::min(scores[k], NormalizedSsd(*warped, seen));
+    const PatchTemplate patch(*warped);
+    for (int dv = -1; dv <= 1; ++dv) {
+      for (int du = -1; du <= 1; ++du) {
+        scores[k] = std::min(scores[k], patch.ScoreAt(image, u_px + du, v_px + dv).normalized_ssd);
+      }
+    }
   }
   if (!any) return {};
   return scores;

@@ -8,9 +8,10 @@
 // wall seen at the edge of the view, where the wrong normal shears the template as the user
 // walks and biases the match by up to 2 px. The hypotheses are n0 and `rings` cones around it,
 // at tilts k · max_tilt / rings (k = 1 .. rings), each sampled at `azimuths` directions from
-// a horizontal axis. Each matched frame adds every hypothesis's NSSD at the match (the best
-// over the 3x3 integer pixels around it, so that the hypothesis that found the match has no
-// advantage from where it put it); the estimate is the hypothesis with the lowest sum. Views
+// a horizontal axis. Each matched frame adds every hypothesis's NSSD at the match, the best
+// over the 3x3 integer pixels around it: the match was found with the current estimate's
+// template, and scoring every hypothesis at that one position would favour it. The estimate
+// is the hypothesis with the lowest sum. Views
 // close to the detection warp every normal alike, add equal scores and leave the choice to
 // the views that tell them apart; exact ties go to n0.
 
