@@ -537,11 +537,11 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   entry->first_uv_px = detection.corner.uv_px;
   std::optional<frontend::PatchWarpRecord> warp;
   if (frontend_.matching.warp_patches) {
-    const frontend::CameraPose T_WC0 = CameraPoseEstimate();
-    const Eigen::Vector3d n0_W = -(T_WC0.R_WC * camera_.Unproject(detection.corner.uv_px));
+    const frontend::CameraPose T_WI0 = CameraPoseEstimate();
+    const Eigen::Vector3d n0_W = -(T_WI0.R_WI * camera_.Unproject(detection.corner.uv_px));
     warp.emplace(frontend::PatchWarpRecord{
         frontend::MakePatchReference(image, detection.corner.uv_px,
-                                     frontend_.matching.warp_region_size_px, T_WC0),
+                                     frontend_.matching.warp_region_size_px, T_WI0),
         frontend::PatchNormal(n0_W, frontend_.matching)});
   }
   patches_.Add(entry->id, detection.corner.patch, std::move(warp));
@@ -550,8 +550,8 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
 
 frontend::CameraPose Estimator::CameraPoseEstimate() const {
   frontend::CameraPose pose;
-  pose.R_WC = core::QuatFromWxyz(state_->Value(state_->q_WI())).normalized().toRotationMatrix();
-  pose.p_WC_m = state_->Value(state_->p_WI());
+  pose.R_WI = core::QuatFromWxyz(state_->Value(state_->q_WI())).normalized().toRotationMatrix();
+  pose.p_WI_m = state_->Value(state_->p_WI());
   return pose;
 }
 
@@ -562,14 +562,18 @@ std::optional<frontend::PatchTemplate> Estimator::WarpedPatch(const MapEntry& en
   if (!warp) return std::nullopt;
   const int size_px = frontend_.detection.patch_size_px;
   const frontend::WarpProbe probe =
-      frontend::MakeWarpProbe(camera_, CameraPoseEstimate(), uv_px, std::max(1, size_px / 2));
+      frontend::MakeWarpProbe(camera_, CameraPoseEstimate(), uv_px, frontend::WarpStepPx(size_px));
   const std::optional<cv::Mat> warped = frontend::WarpPatch(
       warp->reference, camera_, state_->Value(*entry.point), warp->normal.best_W(), probe, size_px);
   if (!warped) {
     VLOG(2) << "frame " << frame_index_ << ": feature " << entry.id << " matched unwarped";
     return std::nullopt;
   }
-  return frontend::PatchTemplate(*warped);
+  frontend::PatchTemplate warped_patch(*warped);
+  // A warp that stretches the patch over a flat part of the region would not be searched at
+  // all (flat-patch); the saved patch still can be.
+  if (warped_patch.stddev_grey() < frontend_.matching.min_patch_stddev) return std::nullopt;
+  return warped_patch;
 }
 
 void Estimator::ScoreWarpNormals(const MapEntry& entry, const cv::Mat& image,

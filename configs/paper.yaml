@@ -37,10 +37,10 @@ frontend:
                                     # through its plane (MonoSLAM; docs/frontend.md "Patch
                                     # warping"); configs/sensor_spec.yaml turns it on
     warp_region_size_px: 33         # px; detection image square kept per feature for warping;
-                                    # views shrinking a feature beyond 33/11 match it unwarped
+                                    # views shrinking a feature beyond 32/10 match it unwarped
     warp_normal_rings: 3            # the plane's normal hypotheses are the detection ray and this
     warp_normal_azimuths: 8         # many cones around it, each with this many directions,
-    warp_normal_max_tilt_deg: 60.0  # the outermost tilted this far from the ray [deg] (< 85)
+    warp_normal_max_tilt_deg: 60.0  # the outermost tilted this far from the ray [deg] (0-85)
   selection:
     max_measured_per_frame: 10      # MonoSLAM measures about 10 features per frame, those
                                     # with the largest innovation covariance (trace S) first

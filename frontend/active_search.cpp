@@ -137,15 +137,16 @@ MatchResult SearchRegionForPatch(const cv::Mat& image, const PatchTemplate& patc
   }
   result.normalized_ssd = patch.ScoreAt(image, best_u, best_v).normalized_ssd;
   result.uv_px = Eigen::Vector2d(best_u, best_v);
-  if (result.normalized_ssd > options.max_normalized_ssd) {
-    result.outcome = MatchOutcome::kAboveThreshold;
-    return result;
-  }
+  // Before the threshold: a feature leaving the view is not failing, whatever its score.
   const cv::Size size = image.size();
   const int side_px = patch.size_px();
   if (!PatchFitsInImage(size, best_u - 1, best_v, side_px) || !PatchFitsInImage(size, best_u + 1, best_v, side_px) ||
       !PatchFitsInImage(size, best_u, best_v - 1, side_px) || !PatchFitsInImage(size, best_u, best_v + 1, side_px)) {
     result.outcome = MatchOutcome::kAtImageBorder;
+    return result;
+  }
+  if (result.normalized_ssd > options.max_normalized_ssd) {
+    result.outcome = MatchOutcome::kAboveThreshold;
     return result;
   }
   result.outcome = MatchOutcome::kMatched;

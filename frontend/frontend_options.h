@@ -39,8 +39,8 @@ struct MatchingOptions {
   // predicted change of view gives it. Off by default: the paper matches the patch as saved.
   bool warp_patches = false;
   // Side of the detection image square kept around each new corner for warping (px, at least
-  // patch_size_px). A view that shrinks the feature by more than region / patch (3x at 33 / 11)
-  // needs pixels beyond it; such a frame matches the unwarped patch.
+  // patch_size_px). A view that shrinks the feature by more than (region − 1) / (patch − 1)
+  // (3.2 at 33 / 11) needs pixels beyond it; such a frame matches the unwarped patch.
   int warp_region_size_px = 33;
   // The normal hypotheses of each warped patch (frontend/patch_normal.h): MonoSLAM's "faces
   // the detecting camera", plus warp_normal_rings cones around it up to warp_normal_max_tilt

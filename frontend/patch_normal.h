@@ -4,7 +4,7 @@
 // where it was found.
 //
 // MonoSLAM assumes the patch faces the camera that detected it (n0, the reversed ray). That
-// holds for a wall seen head on and is 40-60° off for the floor seen from standing height or a
+// holds for a wall seen head on and is 35-60° off for the floor seen from standing height or a
 // wall seen at the edge of the view, where the wrong normal shears the template as the user
 // walks and biases the match by up to 2 px. The hypotheses are n0 and `rings` cones around it,
 // at tilts k · max_tilt / rings (k = 1 .. rings), each sampled at `azimuths` directions from
@@ -52,7 +52,7 @@ class PatchNormal {
 // nothing about the normal.
 std::vector<double> ScoreNormals(const PatchNormal& normal, const PatchReference& reference,
                                  const core::CameraModel& camera, const Eigen::Vector3d& p_W_m,
-                                 const CameraPose& T_WC, const cv::Mat& image,
+                                 const CameraPose& T_WI, const cv::Mat& image,
                                  const Eigen::Vector2d& uv_px, int size_px);
 
 }  // namespace mimic::frontend

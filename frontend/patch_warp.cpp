@@ -14,23 +14,23 @@ namespace {
 std::optional<Eigen::Vector2d> MapToDetection(const PatchReference& reference,
                                               const core::CameraModel& camera,
                                               const Eigen::Vector3d& p_W_m,
-                                              const Eigen::Vector3d& n_W, const CameraPose& T_WC,
+                                              const Eigen::Vector3d& n_W, const CameraPose& T_WI,
                                               const Eigen::Vector3d& d_W) {
-  const double lambda = n_W.dot(p_W_m - T_WC.p_WC_m) / n_W.dot(d_W);
+  const double lambda = n_W.dot(p_W_m - T_WI.p_WI_m) / n_W.dot(d_W);
   // A ray parallel to the plane gives an infinite λ, one that meets it behind the camera a
   // negative λ: either way the plane is not in front of this pixel.
   if (!std::isfinite(lambda) || lambda <= 0.0) return std::nullopt;
-  const Eigen::Vector3d X_W = T_WC.p_WC_m + lambda * d_W;
-  const Eigen::Vector3d y_C0 = reference.T_WC0.R_WC.transpose() * (X_W - reference.T_WC0.p_WC_m);
+  const Eigen::Vector3d X_W_m = T_WI.p_WI_m + lambda * d_W;
+  const Eigen::Vector3d y_I0_m = reference.T_WI0.R_WI.transpose() * (X_W_m - reference.T_WI0.p_WI_m);
   Eigen::Vector2d uv0_px;
-  if (!camera.Project(y_C0, &uv0_px)) return std::nullopt;
+  if (!camera.Project(y_I0_m, &uv0_px)) return std::nullopt;
   return uv0_px;
 }
 
 }  // namespace
 
 PatchReference MakePatchReference(const cv::Mat& image, const Eigen::Vector2d& uv_px,
-                                  int region_size_px, const CameraPose& T_WC0) {
+                                  int region_size_px, const CameraPose& T_WI0) {
   CHECK_EQ(image.type(), CV_8UC1) << "patch references are cut from 8-bit grey images";
   const cv::Rect image_rect(0, 0, image.cols, image.rows);
   const cv::Point centre(static_cast<int>(std::lround(uv_px.x())),
@@ -43,19 +43,19 @@ PatchReference MakePatchReference(const cv::Mat& image, const Eigen::Vector2d& u
   reference.region = image(kept).clone();
   reference.origin_px = kept.tl();
   reference.uv_px = uv_px;
-  reference.T_WC0 = T_WC0;
+  reference.T_WI0 = T_WI0;
   return reference;
 }
 
-WarpProbe MakeWarpProbe(const core::CameraModel& camera, const CameraPose& T_WC,
+WarpProbe MakeWarpProbe(const core::CameraModel& camera, const CameraPose& T_WI,
                         const Eigen::Vector2d& uv_px, double step_px) {
   WarpProbe probe;
-  probe.T_WC = T_WC;
+  probe.T_WI = T_WI;
   probe.step_px = step_px;
   for (int axis = 0; axis < 2; ++axis) {
     const Eigen::Vector2d step = step_px * Eigen::Vector2d::Unit(axis);
-    probe.d_W[2 * axis] = T_WC.R_WC * camera.Unproject(uv_px + step);
-    probe.d_W[2 * axis + 1] = T_WC.R_WC * camera.Unproject(uv_px - step);
+    probe.d_W[2 * axis] = T_WI.R_WI * camera.Unproject(uv_px + step);
+    probe.d_W[2 * axis + 1] = T_WI.R_WI * camera.Unproject(uv_px - step);
   }
   return probe;
 }
@@ -64,10 +64,13 @@ std::optional<Eigen::Matrix2d> WarpJacobian(const PatchReference& reference,
                                             const core::CameraModel& camera,
                                             const Eigen::Vector3d& p_W_m,
                                             const Eigen::Vector3d& n_W, const WarpProbe& probe) {
+  const double side_now = n_W.dot(probe.T_WI.p_WI_m - p_W_m);
+  const double side_at_detection = n_W.dot(reference.T_WI0.p_WI_m - p_W_m);
+  if (!(side_now * side_at_detection > 0.0)) return std::nullopt;
   Eigen::Matrix2d A;
   for (int axis = 0; axis < 2; ++axis) {
-    const auto plus = MapToDetection(reference, camera, p_W_m, n_W, probe.T_WC, probe.d_W[2 * axis]);
-    const auto minus = MapToDetection(reference, camera, p_W_m, n_W, probe.T_WC, probe.d_W[2 * axis + 1]);
+    const auto plus = MapToDetection(reference, camera, p_W_m, n_W, probe.T_WI, probe.d_W[2 * axis]);
+    const auto minus = MapToDetection(reference, camera, p_W_m, n_W, probe.T_WI, probe.d_W[2 * axis + 1]);
     if (!plus || !minus) return std::nullopt;
     A.col(axis) = (*plus - *minus) / (2.0 * probe.step_px);
   }
@@ -105,7 +108,8 @@ std::optional<cv::Mat> WarpTemplate(const PatchReference& reference, const Eigen
     Eigen::Vector2d s = row_start;
     std::uint8_t* out_row = out.ptr<std::uint8_t>(row);
     for (int col = 0; col < size_px; ++col, s += step_col) {
-      // The corners' check bounds every sample to the region; the clamps only absorb rounding.
+      // The corners' check bounds every sample to the region; the clamps absorb rounding, and
+      // x1 / y1 stay on the last column / row for a sample exactly on it (weight 0 beyond).
       const int x0 = std::clamp(static_cast<int>(s.x()), 0, last_col);
       const int y0 = std::clamp(static_cast<int>(s.y()), 0, last_row);
       const int x1 = std::min(x0 + 1, last_col);

@@ -10,8 +10,8 @@
 // n_W facing the camera that first saw it (frontend/patch_normal.h chooses n_W). A pixel u of
 // the current view is mapped to the detection image by casting its ray onto that plane and
 // projecting the hit into the detection-time camera:
-//   d_W = R_WC Unproject(u),   X = p_WC + λ d_W,  λ = n·(p_W − p_WC) / n·d_W,
-//   u_0 = Project(R_WC0ᵀ (X − p_WC0)).
+//   d_W = R_WI Unproject(u),   X = p_WI + λ d_W,  λ = n·(p_W − p_WI) / n·d_W,
+//   u_0 = Project(R_WI0ᵀ (X − p_WI0)).
 // Over one patch this mapping is affine to well below a pixel, so it is evaluated at four
 // neighbours of the patch's centre only (a WarpProbe, shared by all the normals tried), and
 // its 2x2 Jacobian A (central differences over half a patch) carries template offsets: the
@@ -29,10 +29,12 @@
 
 namespace mimic::frontend {
 
-// A camera's pose in W: R_WC rotates camera-frame vectors into W, p_WC_m is its centre.
+// A camera's pose in W. The camera models project from I (x left, y up, z along the optical
+// axis; core/camera.h), so the frame is I: R_WI rotates I-frame vectors into W, p_WI_m is the
+// camera's centre. T_WI0 is the pose at a feature's detection, T_WI the current one.
 struct CameraPose {
-  Eigen::Matrix3d R_WC = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d p_WC_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_WI = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_WI_m = Eigen::Vector3d::Zero();
 };
 
 // What a feature's detection leaves for warping: the detection image's pixels around the
@@ -41,28 +43,33 @@ struct PatchReference {
   cv::Mat region;                                   // CV_8UC1 copy
   cv::Point origin_px;                              // image pixel of region(0, 0)
   Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();  // the corner (patch centre) at detection
-  CameraPose T_WC0;                                 // the camera at detection
+  CameraPose T_WI0;                                 // the camera at detection
 };
 
 // Cuts the region_size_px square around uv_px (clipped to the image; uv_px must lie inside
 // it, CHECKed). `image` is CV_8UC1 (CHECKed).
 PatchReference MakePatchReference(const cv::Mat& image, const Eigen::Vector2d& uv_px,
-                                  int region_size_px, const CameraPose& T_WC0);
+                                  int region_size_px, const CameraPose& T_WI0);
 
 // The rays of the current view through uv ± step_px along u and along v, in W.
 struct WarpProbe {
-  CameraPose T_WC;
+  CameraPose T_WI;
   double step_px = 1.0;
   std::array<Eigen::Vector3d, 4> d_W;  // +u, −u, +v, −v
 };
-// step_px: half a patch (the Jacobian is then the mapping's mean slope across the template).
-WarpProbe MakeWarpProbe(const core::CameraModel& camera, const CameraPose& T_WC,
+// The probe's step for a size_px template: half a patch (at least 1 px), so that the Jacobian is
+// the mapping's mean slope across the template.
+inline double WarpStepPx(int size_px) { return size_px / 2 > 1 ? size_px / 2 : 1; }
+
+// step_px: normally WarpStepPx(size).
+WarpProbe MakeWarpProbe(const core::CameraModel& camera, const CameraPose& T_WI,
                         const Eigen::Vector2d& uv_px, double step_px);
 
 // The affine part A = ∂u_0/∂u of the current-view-to-detection mapping at the probe, for the
 // plane through p_W_m with unit normal n_W. std::nullopt when the mapping does not exist
-// there: a ray that meets the plane behind the camera or not at all (plane seen edge on), a
-// point the detection camera cannot project, a non-finite result.
+// there: the current camera on the other side of the plane from the detecting one (it would
+// see the patch's back, mirrored), a ray that meets the plane behind the camera or not at all
+// (plane seen edge on), a point the detection camera cannot project, a non-finite result.
 std::optional<Eigen::Matrix2d> WarpJacobian(const PatchReference& reference,
                                             const core::CameraModel& camera,
                                             const Eigen::Vector3d& p_W_m,

@@ -43,19 +43,19 @@ inline TexturedPlane MakeTexturedPlane(const Eigen::Vector3d& origin_W_m, const 
   return plane;
 }
 
-// The 8-bit image of the plane seen from T_WC (texture centred on origin_W_m; outside it and
+// The 8-bit image of the plane seen from T_WI (texture centred on origin_W_m; outside it and
 // behind the camera: grey 0).
 inline cv::Mat RenderPlane(const TexturedPlane& plane, const core::CameraModel& camera,
-                           const CameraPose& T_WC) {
+                           const CameraPose& T_WI) {
   cv::Mat map_x(camera.height_px(), camera.width_px(), CV_32FC1);
   cv::Mat map_y(camera.height_px(), camera.width_px(), CV_32FC1);
   const Eigen::Vector3d n_W = plane.normal_W();
   const double half_side = plane.texture.cols / 2.0;
   for (int v = 0; v < camera.height_px(); ++v) {
     for (int u = 0; u < camera.width_px(); ++u) {
-      const Eigen::Vector3d d_W = T_WC.R_WC * camera.Unproject(Eigen::Vector2d(u, v));
-      const double lambda = n_W.dot(plane.origin_W_m - T_WC.p_WC_m) / n_W.dot(d_W);
-      const Eigen::Vector3d X = T_WC.p_WC_m + lambda * d_W - plane.origin_W_m;
+      const Eigen::Vector3d d_W = T_WI.R_WI * camera.Unproject(Eigen::Vector2d(u, v));
+      const double lambda = n_W.dot(plane.origin_W_m - T_WI.p_WI_m) / n_W.dot(d_W);
+      const Eigen::Vector3d X = T_WI.p_WI_m + lambda * d_W - plane.origin_W_m;
       const bool hit = lambda > 0.0;
       map_x.at<float>(v, u) = hit ? static_cast<float>(X.dot(plane.axis_u_W) / plane.texel_m + half_side) : -1.0f;
       map_y.at<float>(v, u) = hit ? static_cast<float>(X.dot(plane.axis_v_W) / plane.texel_m + half_side) : -1.0f;
@@ -68,33 +68,33 @@ inline cv::Mat RenderPlane(const TexturedPlane& plane, const core::CameraModel& 
   return out;
 }
 
-// A camera at p_WC_m looking at target_W_m, its x axis horizontal (y^W up; the camera frame
+// A camera at p_WI_m looking at target_W_m, its x axis horizontal (y^W up; the camera frame
 // is x left, y up, z forward).
-inline CameraPose LookAt(const Eigen::Vector3d& p_WC_m, const Eigen::Vector3d& target_W_m) {
-  const Eigen::Vector3d z = (target_W_m - p_WC_m).normalized();
+inline CameraPose LookAt(const Eigen::Vector3d& p_WI_m, const Eigen::Vector3d& target_W_m) {
+  const Eigen::Vector3d z = (target_W_m - p_WI_m).normalized();
   const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
   const Eigen::Vector3d y = z.cross(x);
   CameraPose pose;
-  pose.R_WC.col(0) = x;
-  pose.R_WC.col(1) = y;
-  pose.R_WC.col(2) = z;
-  pose.p_WC_m = p_WC_m;
+  pose.R_WI.col(0) = x;
+  pose.R_WI.col(1) = y;
+  pose.R_WI.col(2) = z;
+  pose.p_WI_m = p_WI_m;
   return pose;
 }
 
-// The pixel where T_WC sees p_W_m (CHECK-free: the tests place points in view).
-inline Eigen::Vector2d PixelOf(const core::CameraModel& camera, const CameraPose& T_WC,
+// The pixel where T_WI sees p_W_m (CHECK-free: the tests place points in view).
+inline Eigen::Vector2d PixelOf(const core::CameraModel& camera, const CameraPose& T_WI,
                                const Eigen::Vector3d& p_W_m) {
   Eigen::Vector2d uv_px = Eigen::Vector2d::Constant(-1.0);
-  camera.Project(T_WC.R_WC.transpose() * (p_W_m - T_WC.p_WC_m), &uv_px);
+  camera.Project(T_WI.R_WI.transpose() * (p_W_m - T_WI.p_WI_m), &uv_px);
   return uv_px;
 }
 
-// The point of the plane (unit normal n_W, through p_W_m) that the pixel's ray from T_WC meets.
-inline Eigen::Vector3d SeenOnPlane(const core::CameraModel& camera, const CameraPose& T_WC,
+// The point of the plane (unit normal n_W, through p_W_m) that the pixel's ray from T_WI meets.
+inline Eigen::Vector3d SeenOnPlane(const core::CameraModel& camera, const CameraPose& T_WI,
                                    const Eigen::Vector2d& uv_px, const Eigen::Vector3d& n_W,
                                    const Eigen::Vector3d& p_W_m) {
-  return Eigen::ParametrizedLine<double, 3>(T_WC.p_WC_m, (T_WC.R_WC * camera.Unproject(uv_px)).normalized())
+  return Eigen::ParametrizedLine<double, 3>(T_WI.p_WI_m, (T_WI.R_WI * camera.Unproject(uv_px)).normalized())
       .intersectionPoint(Eigen::Hyperplane<double, 3>(n_W, p_W_m));
 }
 

@@ -155,6 +155,12 @@ TEST_F(ActiveSearch, AMatchPushedAgainstTheImageBorderIsNotTaken) {
   EXPECT_EQ(r.status(), MatchStatus::kNotTried);
   EXPECT_STREQ(ToString(r.outcome), "at-image-border");
   EXPECT_EQ(r.uv_px.x(), kPatch / 2);  // the clipped winner, reported for display
+  // Further beyond, the border column is also a poor match: still not taken (not an attempt
+  // against a feature that is only leaving the view).
+  const cv::Mat farther = Shifted(texture_, (kPatch / 2 - 3.0) - kU, 0.0);
+  const MatchResult poor = SearchEllipse(farther, patch_, Prediction(kPatch / 2 - 1.0, kV, 2.0), options_);
+  EXPECT_EQ(poor.outcome, MatchOutcome::kAtImageBorder);
+  EXPECT_GT(poor.normalized_ssd, options_.max_normalized_ssd);
   // One column inside the border the minimum is a true one, and it is taken.
   const double inside_u = kPatch / 2 + 1.0;
   const cv::Mat inside = Shifted(texture_, inside_u - kU, 0.0);

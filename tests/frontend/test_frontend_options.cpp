@@ -97,6 +97,10 @@ TEST(FrontendOptions, RejectsBadValuesByKey) {
   EXPECT_EQ(ErrorLoading("  matching:\n    warp_region_size_px: 9\n"), "");  // unused without warping
   EXPECT_THAT(ErrorLoading("  matching:\n    warp_normal_max_tilt_deg: 90\n"),
               HasSubstr("frontend.matching.warp_normal_max_tilt_deg"));
+  EXPECT_THAT(ErrorLoading("  matching:\n    warp_patches: true\n    warp_region_size_px: 32\n"),
+              HasSubstr("frontend.matching.warp_region_size_px"));
+  EXPECT_THAT(ErrorLoading("  matching:\n    warp_patches: true\n    warp_normal_max_tilt_deg: 0\n"),
+              HasSubstr("frontend.matching.warp_normal_max_tilt_deg"));
   EXPECT_THAT(ErrorLoading("  matching:\n    warp_normal_azimuths: 0\n"),
               HasSubstr("frontend.matching.warp_normal_azimuths"));
 }

@@ -55,6 +55,9 @@ TEST(PatchNormal, LowestScoreSumWinsAndTiesStayWithTheDetectionRay) {
   normal.AddScores({0.1, 0.4, 0.1, 0.1});
   EXPECT_EQ(normal.best_index(), 2);  // sums 0.6, 0.7, 0.55, 0.7
   EXPECT_NEAR(normal.score_sums()[2], 0.55, 1e-12);
+  // n0 catches up exactly: the tie goes back to it.
+  normal.AddScores({0.0, 0.1, 0.05, 0.1});  // sums 0.6, 0.8, 0.6, 0.8
+  EXPECT_EQ(normal.best_index(), 0);
 }
 
 // A floor point seen 40 degrees below the horizon; the user then walks 0.8 m toward it in
@@ -65,24 +68,24 @@ TEST(PatchNormal, TheFloorsNormalWinsOverFacingTheDetectingCamera) {
   const test::TexturedPlane floor = test::MakeTexturedPlane(
       Eigen::Vector3d(0.0, -1.5, 1.8), Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ(), 5);
   const Eigen::Vector3d p_W_m(0.0, -1.5, 1.8);
-  const CameraPose T_WC0 = LookAt(Eigen::Vector3d::Zero(), p_W_m);
-  const cv::Mat image0 = test::RenderPlane(floor, *camera, T_WC0);
-  const Eigen::Vector2d uv0_px = PixelOf(*camera, T_WC0, p_W_m).array().round();
-  const Eigen::Vector3d n0_W = -(T_WC0.R_WC * camera->Unproject(uv0_px)).normalized();
+  const CameraPose T_WI0 = LookAt(Eigen::Vector3d::Zero(), p_W_m);
+  const cv::Mat image0 = test::RenderPlane(floor, *camera, T_WI0);
+  const Eigen::Vector2d uv0_px = PixelOf(*camera, T_WI0, p_W_m).array().round();
+  const Eigen::Vector3d n0_W = -(T_WI0.R_WI * camera->Unproject(uv0_px)).normalized();
   const Eigen::Vector3d up_W = Eigen::Vector3d::UnitY();
   ASSERT_GT(AngleDeg(n0_W, up_W), 45.0);
 
   MatchingOptions options;  // the defaults: 3 rings to 60 degrees, 8 azimuths
   PatchNormal normal(n0_W, options);
-  const PatchReference reference = MakePatchReference(image0, uv0_px, kRegionPx, T_WC0);
-  const Eigen::Vector3d seen_W_m = test::SeenOnPlane(*camera, T_WC0, uv0_px, up_W, p_W_m);
+  const PatchReference reference = MakePatchReference(image0, uv0_px, kRegionPx, T_WI0);
+  const Eigen::Vector3d seen_W_m = test::SeenOnPlane(*camera, T_WI0, uv0_px, up_W, p_W_m);
   constexpr int kViews = 8;
   for (int i = 1; i <= kViews; ++i) {
     const double walked_m = 0.1 * i;
-    const CameraPose T_WC = LookAt(Eigen::Vector3d(0.02 * i, 0.0, walked_m), p_W_m + Eigen::Vector3d(0.1, 0.0, 0.0));
-    const cv::Mat image = test::RenderPlane(floor, *camera, T_WC);
-    const std::vector<double> scores = ScoreNormals(normal, reference, *camera, seen_W_m, T_WC, image,
-                                                    PixelOf(*camera, T_WC, seen_W_m), kPatchPx);
+    const CameraPose T_WI = LookAt(Eigen::Vector3d(0.02 * i, 0.0, walked_m), p_W_m + Eigen::Vector3d(0.1, 0.0, 0.0));
+    const cv::Mat image = test::RenderPlane(floor, *camera, T_WI);
+    const std::vector<double> scores = ScoreNormals(normal, reference, *camera, seen_W_m, T_WI, image,
+                                                    PixelOf(*camera, T_WI, seen_W_m), kPatchPx);
     ASSERT_EQ(scores.size(), normal.hypotheses_W().size()) << "view " << i;
     normal.AddScores(scores);
   }

@@ -120,6 +120,15 @@ TEST_F(MapAccuracySynthetic, ACornerOnAnOccludingContourIsTheOccludersPoint) {
   // (about 1.1 px there, 1 px ~ 9 mm at this range).
   EXPECT_LT((truth->p_W_m - corner_W_m).norm(), 0.01) << truth->p_W_m.transpose();
 
+  // The screen lies on the front wall: a pixel at its edge straddles two surfaces but no
+  // contour, and keeps its centre hit. The screen's left edge is at x = 0.61 + bezel 0.15.
+  const core::StampedPose facing = PoseFacingScreen(kFrame0_ns, Eigen::Vector3d(0.5, 0.0, 0.0), 0.0);
+  const Eigen::Vector2d edge_px = PixelOf(*camera_, facing, Eigen::Vector3d(0.76 + 0.004, 0.1, kScreenZ_m));
+  const std::optional<simulate::RayHit> edge = TrueFeaturePoint(scene_, *camera_, facing, edge_px, &boundary);
+  ASSERT_TRUE(edge.has_value());
+  EXPECT_TRUE(boundary);
+  EXPECT_LT((edge->p_W_m - CastPixelRay(scene_, *camera_, facing, edge_px)->p_W_m).norm(), kPointTolerance_m);
+
   const Eigen::Vector2d on_top_px = PixelOf(*camera_, T_WI, Eigen::Vector3d(0.15, -1.45, 0.87));
   const std::optional<simulate::RayHit> top = TrueFeaturePoint(scene_, *camera_, T_WI, on_top_px, &boundary);
   ASSERT_TRUE(top.has_value());

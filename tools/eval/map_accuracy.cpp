@@ -21,6 +21,8 @@ std::optional<simulate::RayHit> TrueFeaturePoint(const simulate::Scene& scene, c
   // Probes every half pixel across the footprint; the contour is then located to 1/1000 px.
   constexpr double kProbeStepPx = 0.5;
   constexpr int kBisections = 10;
+  // Surfaces closer than this along the centre ray are one surface (the screen on its wall).
+  constexpr double kOcclusionGap_m = 1e-3;
   const int steps = static_cast<int>(std::lround(kCornerFootprintPx / kProbeStepPx));
   if (at_surface_boundary) *at_surface_boundary = false;
   const std::optional<simulate::RayHit> centre = CastPixelRay(scene, camera, T_WI, uv_px);
@@ -51,6 +53,13 @@ std::optional<simulate::RayHit> TrueFeaturePoint(const simulate::Scene& scene, c
   if (at_surface_boundary) *at_surface_boundary = boundary;
   const int foreground_id = nearest->surface_id;
   if (!boundary || centre->surface_id == foreground_id) return *centre;
+  // The foreground occludes the centre ray's surface only if its plane lies clearly in front
+  // along that ray. The screen lies on the front wall (coplanar, different ids), and at a
+  // crease the other surface's plane is met behind the centre hit: no contour there.
+  const Eigen::Vector3d& n_W = scene.surface_normal_W(foreground_id);
+  const Eigen::Vector3d d_W = T_WI.q_RB.normalized() * camera.Unproject(uv_px);
+  const double t_plane = n_W.dot(nearest->p_W_m - T_WI.p_RB) / n_W.dot(d_W);
+  if (!(t_plane > 0.0 && (centre->t - t_plane) * d_W.norm() > kOcclusionGap_m)) return *centre;
   const Probe* closest = nullptr;
   for (const Probe& probe : probes) {
     if (probe.hit.surface_id != foreground_id) continue;

@@ -10,12 +10,13 @@
 // of ±kCornerFootprintPx around the pixel, is probed too, by rays every half pixel. When they
 // all meet the surface the centre ray meets, the centre hit is the truth. When they meet more
 // than one surface, the pixel lies on a surface boundary. The nearest hit names the
-// foreground surface; when the centre ray meets it, its hit is still the truth; otherwise the
-// corner is the foreground's outline (the known box's top corner seen against the floor),
+// foreground surface; when the centre ray meets it, or when its plane does not lie in front of
+// the centre hit along the centre ray (coplanar surfaces such as the screen on the front wall,
+// a crease), the centre hit is still the truth; otherwise the corner is the foreground's
+// outline (the known box's top corner seen against the floor),
 // which the centre ray missed by up to a pixel, finding the floor 5 cm behind it. The truth is
 // then the foreground's point on the contour nearest the centre: from the foreground probe
-// closest to the centre, bisected toward the centre to the contour. At a crease (wall meets
-// floor) that moves the truth by at most the footprint, about a centimetre at 2 m.
+// closest to the centre, bisected toward the centre to the contour.
 // Its error is |S_RE(p_est^W) − p_true^W| with the run's final estimate p_est^W. Known features
 // define W and are left out.
 

@@ -133,8 +133,8 @@ void WriteMapAccuracy(std::ostream& out, const MapAccuracy& map) {
   out << "## Map accuracy\n\n"
       << "Each feature's true point: the ray through the pixel it was detected at, from the "
          "true pose at that frame, cast in the scene of `"
-      << map.scenario_file << "` (where the pixel straddles surfaces, the nearest hit within "
-         "it). " << map.features << " features in the map: " << e.count << " measured ("
+      << map.scenario_file << "` (where the pixel lies on an occluding contour, the occluder's contour point "
+         "nearest it). " << map.features << " features in the map: " << e.count << " measured ("
       << map.at_surface_boundary << " on a surface boundary), " << map.known_excluded << " known (left out), " << map.no_hit
       << " whose ray meets nothing, " << map.no_pixel << " without a detection pixel, "
       << map.no_ground_truth << " outside the ground truth.\n\n"
