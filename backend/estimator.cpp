@@ -424,10 +424,12 @@ void Estimator::SelectFeatures(FrameWork* work) const {
 }
 
 void Estimator::Measure(const cv::Mat& image, FrameWork* work) {
+  // The predicted view every warp of this frame is made for.
+  const frontend::CameraPose T_WI = CameraPoseEstimate();
   for (const int i : work->selection.to_measure) {
     MapEntry& entry = *work->points[i];
     const frontend::PredictedMeasurement& prediction = work->candidates[i].prediction;
-    const std::optional<frontend::PatchTemplate> warped = WarpedPatch(entry, prediction.h_px);
+    const std::optional<frontend::PatchTemplate> warped = WarpedPatch(entry, T_WI, prediction.h_px);
     const frontend::MatchResult match = frontend::SearchEllipse(
         image, warped ? *warped : patches_.Get(entry.id), prediction, frontend_.matching);
     entry.stats.Record(match.status());
@@ -435,7 +437,7 @@ void Estimator::Measure(const cv::Mat& image, FrameWork* work) {
     if (match.matched()) {
       report.status = FeatureTrackStatus::kMeasured;
       report.matched_uv_px = match.uv_px;
-      ScoreWarpNormals(entry, image, match.uv_px);
+      ScoreWarpNormals(entry, T_WI, image, match.uv_px);
       AppendImageMeasurement(*work->point_predictions[i], match.uv_px, &work->stack);
       ++work->result->features_measured;
     } else if (match.status() == frontend::MatchStatus::kFailed) {
@@ -556,13 +558,14 @@ frontend::CameraPose Estimator::CameraPoseEstimate() const {
 }
 
 std::optional<frontend::PatchTemplate> Estimator::WarpedPatch(const MapEntry& entry,
+                                                              const frontend::CameraPose& T_WI,
                                                               const Eigen::Vector2d& uv_px) const {
-  if (!frontend_.matching.warp_patches || !entry.point) return std::nullopt;
+  // Only detected features get a warp record, and only with warp_patches on.
   const frontend::PatchWarpRecord* warp = patches_.Warp(entry.id);
-  if (!warp) return std::nullopt;
+  if (!warp || !entry.point) return std::nullopt;
   const int size_px = frontend_.detection.patch_size_px;
   const frontend::WarpProbe probe =
-      frontend::MakeWarpProbe(camera_, CameraPoseEstimate(), uv_px, frontend::WarpStepPx(size_px));
+      frontend::MakeWarpProbe(camera_, T_WI, uv_px, frontend::WarpStepPx(size_px));
   const std::optional<cv::Mat> warped = frontend::WarpPatch(
       warp->reference, camera_, state_->Value(*entry.point), warp->normal.best_W(), probe, size_px);
   if (!warped) {
@@ -576,14 +579,13 @@ std::optional<frontend::PatchTemplate> Estimator::WarpedPatch(const MapEntry& en
   return warped_patch;
 }
 
-void Estimator::ScoreWarpNormals(const MapEntry& entry, const cv::Mat& image,
-                                 const Eigen::Vector2d& uv_px) {
-  if (!frontend_.matching.warp_patches || !entry.point) return;
+void Estimator::ScoreWarpNormals(const MapEntry& entry, const frontend::CameraPose& T_WI,
+                                 const cv::Mat& image, const Eigen::Vector2d& uv_px) {
   frontend::PatchWarpRecord* warp = patches_.MutableWarp(entry.id);
-  if (!warp) return;
-  const std::vector<double> scores = frontend::ScoreNormals(
-      warp->normal, warp->reference, camera_, state_->Value(*entry.point), CameraPoseEstimate(),
-      image, uv_px, frontend_.detection.patch_size_px);
+  if (!warp || !entry.point) return;
+  const std::vector<double> scores =
+      frontend::ScoreNormals(warp->normal, warp->reference, camera_, state_->Value(*entry.point),
+                             T_WI, image, uv_px, frontend_.detection.patch_size_px);
   if (!scores.empty()) warp->normal.AddScores(scores);
   VLOG(3) << "frame " << frame_index_ << ": feature " << entry.id << " normal hypothesis "
           << warp->normal.best_index() << ", n_W = " << warp->normal.best_W().transpose();

@@ -116,13 +116,15 @@ class Estimator {
   void DetectNewFeature(const cv::Mat& image, const FrameWork& work);
   // The camera's pose in the current state estimate (the camera frame is I).
   frontend::CameraPose CameraPoseEstimate() const;
-  // The point feature's patch warped to the view where it is predicted at uv_px
+  // The point feature's patch warped to the view T_WI where it is predicted at uv_px
   // (frontend/patch_warp.h); nullopt when warping is off, the feature has no reference, or the
   // warp does not exist for this view (the saved patch is matched then).
-  std::optional<frontend::PatchTemplate> WarpedPatch(const MapEntry& entry,
+  std::optional<frontend::PatchTemplate> WarpedPatch(const MapEntry& entry, const frontend::CameraPose& T_WI,
                                                      const Eigen::Vector2d& uv_px) const;
-  // Scores the point feature's normal hypotheses at its match (frontend/patch_normal.h).
-  void ScoreWarpNormals(const MapEntry& entry, const cv::Mat& image, const Eigen::Vector2d& uv_px);
+  // Scores the point feature's normal hypotheses at its match in the view T_WI
+  // (frontend/patch_normal.h).
+  void ScoreWarpNormals(const MapEntry& entry, const frontend::CameraPose& T_WI, const cv::Mat& image,
+                        const Eigen::Vector2d& uv_px);
   void FillPose(FrameResult* result) const;
   void Align(const core::OrientationSample& sample);
   // Once the window's mean R^WO is fixed: its correction δθ enters the state

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "frontend/nssd.h"
 #include "frontend/patch_template.h"
 
 namespace mimic::frontend {
@@ -10,8 +11,6 @@ using core::Range;
 
 namespace {
 
-// The normalized SSD of two zero-mean, unit-variance patches lies in [0, 4].
-constexpr double kMaxPossibleNormalizedSsd = 4.0;
 // A patch needs a centre pixel and a ring around it to be a patch at all.
 constexpr int kMinPatchSizePx = 3;
 // A normal tilted 90° from the viewing ray is a plane seen edge on; 85° is the most a
@@ -44,7 +43,7 @@ MatchingOptions LoadMatching(const core::ConfigNode& node) {
   MatchingOptions o;
   o.search_sigma = node.GetDouble("search_sigma", o.search_sigma, Range::Positive());
   o.max_normalized_ssd = node.GetDouble("max_normalized_ssd", o.max_normalized_ssd,
-                                        Range::Between(0.0, kMaxPossibleNormalizedSsd));
+                                        Range::Between(0.0, kMaxNormalizedSsd));
   o.min_patch_stddev = node.GetDouble("min_patch_stddev", o.min_patch_stddev, Range::AtLeast(0.0));
   o.max_search_area_px2 = node.GetInt("max_search_area_px2", o.max_search_area_px2, Range::AtLeast(1));
   o.refine_subpixel = node.GetBool("refine_subpixel", o.refine_subpixel);

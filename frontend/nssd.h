@@ -16,6 +16,9 @@
 
 namespace mimic::frontend {
 
+// The largest NSSD two patches can have (an inverted copy, ncc = −1).
+inline constexpr double kMaxNormalizedSsd = 4.0;
+
 struct PatchStatistics {
   double mean_grey = 0.0;
   double stddev_grey = 0.0;  // population standard deviation, grey levels

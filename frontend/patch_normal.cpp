@@ -6,15 +6,13 @@
 #include <glog/logging.h>
 
 #include "frontend/image_patch.h"
+#include "frontend/nssd.h"
 #include "frontend/patch_template.h"
 
 namespace mimic::frontend {
 
 namespace {
 
-// The NSSD of uncorrelated patches is 2, of inverted ones 4: a missing warp scores as badly as
-// a patch can.
-constexpr double kWorstNormalizedSsd = 4.0;
 // Below this length n is taken as vertical (the cross product with y^W vanishes).
 constexpr double kMinAxisNorm = 1e-6;
 // The neighbourhood around the match each hypothesis may take its best score in.
@@ -70,7 +68,8 @@ std::vector<double> ScoreNormals(const PatchNormal& normal, const PatchReference
     return {};
   }
   const WarpProbe probe = MakeWarpProbe(camera, T_WI, uv_px, WarpStepPx(size_px));
-  std::vector<double> scores(normal.hypotheses_W().size(), kWorstNormalizedSsd);
+  // A missing warp scores as badly as a patch can.
+  std::vector<double> scores(normal.hypotheses_W().size(), kMaxNormalizedSsd);
   bool any = false;
   for (size_t k = 0; k < scores.size(); ++k) {
     const std::optional<cv::Mat> warped =

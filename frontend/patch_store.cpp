@@ -23,9 +23,7 @@ const PatchStore::Entry& PatchStore::Find(int feature_id) const {
 }
 
 PatchStore::Entry& PatchStore::Find(int feature_id) {
-  const auto it = patches_.find(feature_id);
-  CHECK(it != patches_.end()) << "no patch for feature " << feature_id;
-  return it->second;
+  return const_cast<Entry&>(static_cast<const PatchStore&>(*this).Find(feature_id));
 }
 
 const PatchTemplate& PatchStore::Get(int feature_id) const { return Find(feature_id).patch; }

@@ -9,18 +9,47 @@
 
 namespace mimic::tools::eval {
 
+namespace {
+
+// The pixel's ray in W, scaled as camera.Unproject scales it (z = 1 in I): a hit's t along it
+// is the depth along the optical axis.
+Eigen::Vector3d PixelRay_W(const core::CameraModel& camera, const core::StampedPose& T_WI,
+                           const Eigen::Vector2d& uv_px) {
+  return T_WI.q_RB.normalized() * camera.Unproject(uv_px);
+}
+
+// The foreground's point on the contour between the background pixel background_px and the
+// foreground probe (its hit on foreground_id), by bisection of the segment between them.
+simulate::RayHit ContourPoint(const simulate::Scene& scene, const core::CameraModel& camera,
+                              const core::StampedPose& T_WI, Eigen::Vector2d background_px,
+                              Eigen::Vector2d foreground_px, simulate::RayHit foreground_hit) {
+  // 10 halvings of a segment of at most 2 px: the contour to 1/500 px.
+  constexpr int kBisections = 10;
+  for (int i = 0; i < kBisections; ++i) {
+    const Eigen::Vector2d middle_px = 0.5 * (background_px + foreground_px);
+    const std::optional<simulate::RayHit> hit = CastPixelRay(scene, camera, T_WI, middle_px);
+    if (hit && hit->surface_id == foreground_hit.surface_id) {
+      foreground_px = middle_px;
+      foreground_hit = *hit;
+    } else {
+      background_px = middle_px;
+    }
+  }
+  return foreground_hit;
+}
+
+}  // namespace
+
 std::optional<simulate::RayHit> CastPixelRay(const simulate::Scene& scene, const core::CameraModel& camera,
                                              const core::StampedPose& T_WI, const Eigen::Vector2d& uv_px) {
-  const Eigen::Vector3d ray_I = camera.Unproject(uv_px);
-  return scene.CastRay(T_WI.p_RB, T_WI.q_RB.normalized() * ray_I);
+  return scene.CastRay(T_WI.p_RB, PixelRay_W(camera, T_WI, uv_px));
 }
 
 std::optional<simulate::RayHit> TrueFeaturePoint(const simulate::Scene& scene, const core::CameraModel& camera,
                                                  const core::StampedPose& T_WI, const Eigen::Vector2d& uv_px,
                                                  bool* at_surface_boundary) {
-  // Probes every half pixel across the footprint; the contour is then located to 1/1000 px.
+  // Probes every half pixel across the footprint.
   constexpr double kProbeStepPx = 0.5;
-  constexpr int kBisections = 10;
   // Surfaces closer than this along the centre ray are one surface (the screen on its wall).
   constexpr double kOcclusionGap_m = 1e-3;
   const int steps = static_cast<int>(std::lround(kCornerFootprintPx / kProbeStepPx));
@@ -57,7 +86,7 @@ std::optional<simulate::RayHit> TrueFeaturePoint(const simulate::Scene& scene, c
   // along that ray. The screen lies on the front wall (coplanar, different ids), and at a
   // crease the other surface's plane is met behind the centre hit: no contour there.
   const Eigen::Vector3d& n_W = scene.surface_normal_W(foreground_id);
-  const Eigen::Vector3d d_W = T_WI.q_RB.normalized() * camera.Unproject(uv_px);
+  const Eigen::Vector3d d_W = PixelRay_W(camera, T_WI, uv_px);
   const double t_plane = n_W.dot(nearest->p_W_m - T_WI.p_RB) / n_W.dot(d_W);
   if (!(t_plane > 0.0 && (centre->t - t_plane) * d_W.norm() > kOcclusionGap_m)) return *centre;
   const Probe* closest = nullptr;
@@ -65,20 +94,9 @@ std::optional<simulate::RayHit> TrueFeaturePoint(const simulate::Scene& scene, c
     if (probe.hit.surface_id != foreground_id) continue;
     if (!closest || (probe.uv_px - uv_px).norm() < (closest->uv_px - uv_px).norm()) closest = &probe;
   }
-  // Bisection between the centre (background) and that probe (foreground) finds the contour;
-  // the truth is its foreground side.
-  Eigen::Vector2d background_px = uv_px;
-  Probe foreground = *closest;
-  for (int i = 0; i < kBisections; ++i) {
-    const Eigen::Vector2d middle_px = 0.5 * (background_px + foreground.uv_px);
-    const std::optional<simulate::RayHit> hit = CastPixelRay(scene, camera, T_WI, middle_px);
-    if (hit && hit->surface_id == foreground_id) {
-      foreground = {middle_px, *hit};
-    } else {
-      background_px = middle_px;
-    }
-  }
-  return foreground.hit;
+  // The contour between the centre (background) and that probe (foreground); the truth is its
+  // foreground side.
+  return ContourPoint(scene, camera, T_WI, uv_px, closest->uv_px, closest->hit);
 }
 
 MapAccuracy ComputeMapAccuracy(const simulate::Scene& scene, const core::CameraModel& camera,
