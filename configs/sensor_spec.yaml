@@ -23,6 +23,14 @@ filter:
     sigma_orientation_heading_rad: 0.01745
     sigma_orientation_tilt_rad: 0.004363
   process_noise:
+    # The motion model's noise as the user's motion needs it. The paper's rapid shake
+    # (configs/scenarios/paper_rapid.yaml) changes the acceleration by 7.7 m/s^2 and the
+    # angular rate by 0.65 rad/s RMS per 5 ms accelerometer step, about 345 m/s^3 and
+    # 29 rad/s^2 as continuous noise. With 100 and the paper's 9 the accelerometer and gyro
+    # innovations are 6-13 sigma there and the monitor calls the clean run inconsistent
+    # (docs/smoother.md). [m/s^3, rad/s^2]
+    sigma_jerk_with_accelerometer_mps3: 300.0
+    sigma_angular_accel_radps2: 30.0
     # The tracker's patch drift as a random walk of each mapped point [m/sqrt(s)]: the map's
     # covariance then does not shrink below its real error (docs/filter.md).
     sigma_point_drift_m_per_sqrt_s: 0.01

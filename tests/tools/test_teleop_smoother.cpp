@@ -114,5 +114,30 @@ TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesTheMountingError
   EXPECT_LE(*first_inconsistent_s, kMaxDetection_s);
 }
 
+// paper_rapid's shake (9 rad/s, ±56 m/s² within 50 ms) is a clean run too: with the motion
+// model's noise of configs/sensor_spec.yaml (300 m/s³, 30 rad/s²) the filter follows it and no
+// report is inconsistent. With configs/paper.yaml's 100 m/s³ and 9 rad/s² the inertial NIS
+// of the same run is far above its bound from the first swing (docs/smoother.md).
+TEST(TeleopSmoother, SensorSpecMonitorKeepsTheRapidShakeConsistent) {
+  test::ScopedTempDir dir("teleop_smoother_rapid");
+  simulate::Scenario scenario = simulate::LoadScenario("configs/scenarios/paper_rapid.yaml");
+  scenario.render.samples_per_pixel = 1;
+  const std::string data = test::SimulateInto(scenario, dir.Join("data"));
+  TeleopOutcome outcome;
+  const RunFolder run = RunOnce(data, true, &outcome, kSensorSpecConfig);
+  ASSERT_TRUE(run.consistency.has_value());
+  ASSERT_FALSE(run.consistency->empty());
+  constexpr double kShakeStart_s = 1.33, kShakeEnd_s = 2.0;
+  bool judged_the_shake = false;
+  for (const auto& r : *run.consistency) {
+    const double t_s = core::NanosecondsToSeconds(r.t_ns);
+    EXPECT_NE(r.level, backend::smoother::ConsistencyLevel::kInconsistent)
+        << "keyframe at " << t_s << " s: " << r.reason << ", inertial NIS "
+        << r.nis_inertial.statistic << " / " << r.nis_inertial.dof;
+    judged_the_shake |= t_s >= kShakeStart_s && t_s <= kShakeEnd_s;
+  }
+  EXPECT_TRUE(judged_the_shake) << "no settled keyframe inside the shake";
+}
+
 }  // namespace
 }  // namespace mimic::tools::teleop
