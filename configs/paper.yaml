@@ -263,6 +263,12 @@ smoother:
   alignment_yaw_only: true          # R^WO about the vertical only (W's y is vertical, g^W, and the
                                     # orientation sensor's reference is gravity-aligned), so the
                                     # smoother corrects R^WO's yaw and takes no tilt from it
+  sigma_focal_scale: 0.002          # not in the paper: the camera calibration's relative 1-sigma
+                                    # error of fu and fv (0.2 %, 0.4 px of the paper's 195 px).
+                                    # The smoother estimates f = s * f_calib with the prior
+                                    # s = 1 +- this, and the monitor's calibration test flags a
+                                    # focal length the images disagree with (docs/smoother.md).
+                                    # 0 holds s at 1 (no test)
   queue_capacity: 32                # keyframes waiting for the smoother thread (when full, no
                                     # new keyframe until it catches up; no measurement is lost)
   min_start_sigma_position_m: 1.0e-3       # floor of the first keyframe's prior on p_WI [m] ...
@@ -276,6 +282,10 @@ smoother:
     check_features: true            # pool shared features' NEES with the pose's ...
     min_feature_observations: 4     # ... for features matched in at least this many of the
                                     # window's keyframes (fewer leave the smoother's depth loose)
+    min_calibration_information: 0.05  # the focal-length test waits until the measurements have
+                                    # removed this fraction of the calibration's variance
+                                    # (1 - Var(s) / sigma_focal_scale^2); below it the test's
+                                    # ratio is noise over noise
 
 # mimic_refine (docs/refine.md): the smoother's residuals (and the `smoother:` section's
 # huber_sigma, min_observations and start-prior floors) over every keyframe of a recorded run,

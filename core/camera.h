@@ -37,6 +37,10 @@ class CameraModel {
   // (to well below 1e-6 px) for pixels inside the image; MakeCamera verifies that.
   virtual Eigen::Vector3d Unproject(const Eigen::Vector2d& uv_px) const = 0;
 
+  // The principal point (u0, v0) [px]: the pixel of the optical axis, the centre about which
+  // the focal lengths scale the image.
+  virtual Eigen::Vector2d principal_point_px() const = 0;
+
   // True when uv lies at least margin_px inside the image, i.e. margin <= u <= width−1−margin
   // and the same for v (pixel centres run from 0 to width−1). False for non-finite uv.
   bool IsInImage(const Eigen::Vector2d& uv_px, double margin_px = 0.0) const;
@@ -77,6 +81,7 @@ class PinholeRadTanCamera final : public CameraModel {
 
   // Undistorts by Gauss-Newton on the distortion map, starting at the distorted point.
   Eigen::Vector3d Unproject(const Eigen::Vector2d& uv_px) const override;
+  Eigen::Vector2d principal_point_px() const override { return {cu_, cv_}; }
 
   // The normalized radius² (r² above) beyond which Project rejects points; +inf when the
   // radial polynomial never turns back.
@@ -108,6 +113,7 @@ class DavisonRadialCamera final : public CameraModel {
                       double v0_px, double kd1_per_px2);
 
   Eigen::Vector3d Unproject(const Eigen::Vector2d& uv_px) const override;
+  Eigen::Vector2d principal_point_px() const override { return {u0_, v0_}; }
 
   // The distorted radius (px from (u0, v0)) that no point reaches; +inf when kd1 = 0.
   double max_distorted_radius_px() const;

@@ -14,7 +14,7 @@ BackgroundSmoother::BackgroundSmoother(const SmootherOptions& options,
       feed_(options.keyframes, q_IS, options.noise.use_orientation, options.noise.use_accelerometer,
             options.noise.use_gyroscope),
       smoother_(options, camera),
-      monitor_(options.consistency),
+      monitor_(options.consistency, options.start_prior.sigma_focal_scale),
       worker_([this] { Work(); }) {}
 
 BackgroundSmoother::~BackgroundSmoother() { Finish(); }

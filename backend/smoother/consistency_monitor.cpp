@@ -2,6 +2,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 
 #include <glog/logging.h>
 
@@ -14,6 +16,7 @@ namespace {
 
 constexpr int kPoseDof = 6;
 constexpr int kPointDof = 3;
+constexpr int kFocalScaleDof = 1;
 
 // xᵀ P⁻¹ x, or nullopt when P is not positive definite (a fixed or broken covariance).
 template <int N>
@@ -37,7 +40,8 @@ const char* ToString(ConsistencyLevel level) {
   return "?";
 }
 
-ConsistencyMonitor::ConsistencyMonitor(const ConsistencyOptions& options) : options_(options) {}
+ConsistencyMonitor::ConsistencyMonitor(const ConsistencyOptions& options, double sigma_focal_scale)
+    : options_(options), sigma_focal_scale_(sigma_focal_scale) {}
 
 PooledTest ConsistencyMonitor::Test(double statistic, int dof, bool enough) const {
   PooledTest t;
@@ -120,6 +124,18 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
   r.nis_orientation = Test(pooled.orientation.nis, pooled.orientation.dof, true);
   r.nis_inertial = Test(pooled.inertial.nis, pooled.inertial.dof, true);
 
+  r.focal_scale = settled.focal_scale;
+  if (sigma_focal_scale_ > 0.0 && settled.focal_scale_variance) {
+    const double prior_variance = sigma_focal_scale_ * sigma_focal_scale_;
+    const double posterior_variance = std::max(*settled.focal_scale_variance, 0.0);
+    r.focal_scale_sigma = std::sqrt(posterior_variance);
+    const double information_fraction = 1.0 - posterior_variance / prior_variance;
+    const bool enough = information_fraction >= options_.min_calibration_information;
+    const double residual = settled.focal_scale - 1.0;
+    const double statistic = enough ? residual * residual / (prior_variance - posterior_variance) : 0.0;
+    r.calibration = Test(statistic, kFocalScaleDof, enough);
+  }
+
   const ResidualStatistics& s = settled.statistics;
   if (s.reprojection_residuals > 0) {
     r.reprojection_chi2_per_residual = s.reprojection_chi2 / s.reprojection_residuals;
@@ -133,7 +149,8 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
   const std::pair<const char*, const PooledTest*> tests[] = {{"nees", &r.nees},
                                                              {"nis_image", &r.nis_image},
                                                              {"nis_orientation", &r.nis_orientation},
-                                                             {"nis_inertial", &r.nis_inertial}};
+                                                             {"nis_inertial", &r.nis_inertial},
+                                                             {"calibration", &r.calibration}};
   for (const auto& [name, test] : tests) {
     if (Rank(test->level) > Rank(r.level)) r.level = test->level;
   }

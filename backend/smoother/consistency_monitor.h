@@ -11,6 +11,22 @@
 // difference from the filter is at most the filter's error. Any sum above the
 // doubtful_probability quantile gives "doubtful", above inconsistent_probability
 // "inconsistent"; the verdict is the worst of the tests.
+//
+// The calibration test treats the camera's focal length the same way. The filter takes the
+// calibration's f̂ as exact; the smoother estimates f = s f̂ with the calibration's prior
+// s = 1 ± σ_s and everything the window (and, through marginalization, the run so far) holds.
+// A wrong f̂ is invisible to the pose test, since without s the smoother fits the same camera,
+// and to the image NIS, since the map absorbs it; it does show as rotations the images see
+// f/f̂ times larger than the gyro and the orientation sensor do. The test is that of the
+// calibration's prior against the measurements: with P = Var(s) the posterior variance, the
+// prior's residual ŝ − 1 has variance σ_s² − P when f̂ is right (linear-Gaussian least squares:
+// the measurements alone say s_m ± σ_m, ŝ − 1 = w (s_m − 1) with w = 1 − P/σ_s², and
+// Var(s_m − 1) = σ_m² + σ_s²), so
+//   d²_f = (ŝ − 1)² / (σ_s² − P),  1 dof,
+// which is (s_m − 1)² / (σ_m² + σ_s²): the measurements' focal length against the calibration's,
+// each with its own uncertainty. A shrunken ŝ (a strong prior, weak data) does not hide a
+// fault: the denominator shrinks with it. No verdict until the measurements have removed
+// min_calibration_information of σ_s² (w below it: the ratio is noise over noise).
 
 #include <cstdint>
 #include <deque>
@@ -43,6 +59,9 @@ struct ConsistencyReport {
   PooledTest nis_image;
   PooledTest nis_orientation;
   PooledTest nis_inertial;
+  double focal_scale = 1.0;    // the smoother's s (f = s f̂)
+  double focal_scale_sigma = 0.0;  // √Var(s), 0 when unknown
+  PooledTest calibration;      // d²_f, 1 dof (dof 0 when s is held at 1 or has no variance)
   // The window's own fit (reprojection χ² per residual), logged for diagnosis.
   double reprojection_chi2_per_residual = 0.0;
   double orientation_chi2_per_residual = 0.0;
@@ -54,7 +73,8 @@ struct ConsistencyReport {
 
 class ConsistencyMonitor {
  public:
-  explicit ConsistencyMonitor(const ConsistencyOptions& options);
+  // sigma_focal_scale: the smoother's prior σ_s on the focal scale (0: s is held, no test).
+  ConsistencyMonitor(const ConsistencyOptions& options, double sigma_focal_scale);
   ConsistencyReport Add(const SettledKeyframe& settled);
 
  private:
@@ -67,6 +87,7 @@ class ConsistencyMonitor {
   PooledTest Test(double statistic, int dof, bool enough) const;
 
   ConsistencyOptions options_;
+  double sigma_focal_scale_;
   std::deque<Entry> entries_;
 };
 

@@ -14,7 +14,10 @@ namespace mimic::backend::smoother {
 
 ReprojectionCost::ReprojectionCost(const core::CameraModel& camera, const Eigen::Vector2d& z_px,
                                    double sigma_px)
-    : camera_(camera), z_px_(z_px), inv_sigma_px_(1.0 / sigma_px) {
+    : camera_(camera),
+      z_px_(z_px),
+      c_px_(camera.principal_point_px()),
+      inv_sigma_px_(1.0 / sigma_px) {
   CHECK_GT(sigma_px, 0.0);
 }
 
@@ -23,17 +26,19 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
   const Eigen::Map<const Eigen::Vector3d> p_WI(parameters[0]);
   const Eigen::Map<const Eigen::Vector4d> q_WI_wxyz(parameters[1]);
   const Eigen::Map<const Eigen::Vector3d> p_W(parameters[2]);
+  const double focal_scale = parameters[3][0];
   // The quadratic-form R(q) and its exact derivative (core/rotation.h); at a unit q (the
   // manifold keeps it unit) it is the rotation.
   const Eigen::Matrix3d R_WI = core::RotationMatrixFromWxyz(q_WI_wxyz);
   const Eigen::Vector3d d_W = p_W - p_WI;
   const Eigen::Vector3d y_I = R_WI.transpose() * d_W;
-  Eigen::Vector2d uv_px;
+  Eigen::Vector2d uv_calibrated_px;
   Eigen::Matrix<double, 2, 3> J_uv_y;
-  if (!camera_.Project(y_I, &uv_px, &J_uv_y)) return false;
-  Eigen::Map<Eigen::Vector2d>{residuals} = inv_sigma_px_ * (uv_px - z_px_);
+  if (!camera_.Project(y_I, &uv_calibrated_px, &J_uv_y)) return false;
+  const Eigen::Vector2d offset_px = uv_calibrated_px - c_px_;
+  Eigen::Map<Eigen::Vector2d>{residuals} = inv_sigma_px_ * (c_px_ + focal_scale * offset_px - z_px_);
   if (jacobians == nullptr) return true;
-  const Eigen::Matrix<double, 2, 3> J_r_y = inv_sigma_px_ * J_uv_y;
+  const Eigen::Matrix<double, 2, 3> J_r_y = (inv_sigma_px_ * focal_scale) * J_uv_y;
   if (jacobians[0] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>{jacobians[0]} = -J_r_y * R_WI.transpose();
   }
@@ -43,6 +48,9 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
   }
   if (jacobians[2] != nullptr) {
     Eigen::Map<Eigen::Matrix<double, 2, 3, Eigen::RowMajor>>{jacobians[2]} = J_r_y * R_WI.transpose();
+  }
+  if (jacobians[3] != nullptr) {
+    Eigen::Map<Eigen::Vector2d>{jacobians[3]} = inv_sigma_px_ * offset_px;
   }
   return true;
 }

@@ -8,8 +8,11 @@
 //   dtheta_WO (3)  the correction of the orientation sensor's alignment, R^WO = R(δθ) R̂^WO,
 //              one block for the whole run (the filter's SensorAlignment)
 //   p_W   (3)  a point feature in W, m
+//   s     (1)  the scale of the camera's focal lengths against the calibration's, f = s f̂ (one
+//              block for the whole run; held at 1 unless smoother.sigma_focal_scale > 0)
 //
-//   reprojection   r = (π(R_WIᵀ (p_W − p_WI)) − z_px) / σ_px          2   (analytic Jacobian)
+//   reprojection   r = (c + s (π(R_WIᵀ (p_W − p_WI)) − c) − z_px) / σ_px, c the principal
+//                  point                                               2   (analytic Jacobian)
 //   orientation    r = θ(q_WI ⊗ (q(δθ) ⊗ ẑ_WI)⁻¹) / σ_θ              3   (automatic)
 //   accelerometer  the (Δp, Δv) of accel_preintegration.h against p, v, b of the two keyframes,
 //                  whitened by its covariance, and the bias walk (b_j − b_i)/(σ_b' √T)   9
@@ -30,8 +33,13 @@
 
 namespace mimic::backend::smoother {
 
-// Blocks p_WI, q_WI, p_W. `camera` must outlive the cost function.
-class ReprojectionCost final : public ceres::SizedCostFunction<2, 3, 4, 3> {
+// Blocks p_WI, q_WI, p_W, s. `camera` must outlive the cost function.
+//
+// Why s scales the image about the principal point: for the pinhole with radial-tangential
+// distortion u = cu + fu xd, v = cv + fv yd, with the distortion applied to normalized
+// coordinates, so f = s f̂ gives exactly c + s (π̂ − c). (For Davison's radial model, whose
+// distortion acts on pixel radii, it is a uniform magnification error instead.)
+class ReprojectionCost final : public ceres::SizedCostFunction<2, 3, 4, 3, 1> {
  public:
   ReprojectionCost(const core::CameraModel& camera, const Eigen::Vector2d& z_px, double sigma_px);
   // False (the step is rejected) when the point is not in front of the camera.
@@ -41,6 +49,7 @@ class ReprojectionCost final : public ceres::SizedCostFunction<2, 3, 4, 3> {
  private:
   const core::CameraModel& camera_;
   Eigen::Vector2d z_px_;
+  Eigen::Vector2d c_px_;  // the principal point
   double inv_sigma_px_;
 };
 

@@ -1,5 +1,6 @@
 #include "backend/smoother/sliding_window_smoother.h"
 
+#include <chrono>
 #include <utility>
 
 namespace mimic::backend::smoother {
@@ -19,6 +20,7 @@ std::optional<SettledKeyframe> SlidingWindowSmoother::Add(const KeyframeInput& i
   last_solve_.iterations = static_cast<int>(summary.iterations.size());
   last_solve_.final_cost = summary.final_cost;
   last_solve_.converged = summary.termination_type == ceres::CONVERGENCE;
+  last_solve_.covariance_ms = 0.0;
   if (graph_.num_keyframes() <= options_.window_keyframes) return std::nullopt;
 
   SettledKeyframe settled;
@@ -26,6 +28,12 @@ std::optional<SettledKeyframe> SlidingWindowSmoother::Add(const KeyframeInput& i
   inputs_.pop_front();
   settled.estimate = graph_.Keyframe(0);
   settled.statistics = graph_.Statistics();
+  settled.focal_scale = graph_.focal_scale();
+  const auto covariance_start = std::chrono::steady_clock::now();
+  settled.focal_scale_variance = graph_.FocalScaleVariance();
+  last_solve_.covariance_ms = std::chrono::duration<double, std::milli>(
+                                  std::chrono::steady_clock::now() - covariance_start)
+                                  .count();
   const std::map<int, Eigen::Vector3d> points = graph_.Points();
   for (const PointEstimate& p : settled.input.points) {
     if (p.known) continue;

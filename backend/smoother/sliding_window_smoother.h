@@ -23,6 +23,8 @@ struct SettledKeyframe {
   // least consistency.min_feature_observations times.
   std::map<int, Eigen::Vector3d> shared_points;
   ResidualStatistics statistics;  // of the window just before settling
+  double focal_scale = 1.0;       // the window's estimate of s (f = s f̂) just before settling
+  std::optional<double> focal_scale_variance;  // ... and its variance (nullopt: s held, or none)
 };
 
 struct SolveStats {
@@ -30,6 +32,7 @@ struct SolveStats {
   int iterations = 0;
   double final_cost = 0.0;
   bool converged = false;
+  double covariance_ms = 0.0;  // the focal scale's variance, computed when a keyframe settles
 };
 
 class SlidingWindowSmoother {

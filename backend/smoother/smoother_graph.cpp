@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <Eigen/Cholesky>
+#include <ceres/covariance.h>
 #include <ceres/loss_function.h>
 #include <ceres/manifold.h>
 #include <glog/logging.h>
@@ -104,6 +105,10 @@ void SmootherGraph::AddStartPrior(const KeyframeInput& input, KeyframeNode* node
   if (alignment_in_problem_ && s.sigma_alignment_rad > 0.0) {
     add(alignment_rad_, false, 3, s.sigma_alignment_rad * s.sigma_alignment_rad * I);
   }
+  // The calibration's focal length as a prior: s = 1 ± σ_s (a zero σ_s holds s at 1).
+  if (s.sigma_focal_scale > 0.0) {
+    add(&focal_scale_, false, 1, Eigen::MatrixXd::Constant(1, 1, s.sigma_focal_scale * s.sigma_focal_scale));
+  }
   int dim = 0;
   for (const auto& c : covariances) dim += static_cast<int>(c.rows());
   Eigen::MatrixXd covariance = Eigen::MatrixXd::Zero(dim, dim);
@@ -149,7 +154,11 @@ void SmootherGraph::AddKeyframe(const KeyframeInput& input) {
       problem_.SetParameterBlockConstant(alignment_rad_);
     }
   }
-  if (previous == nullptr) AddStartPrior(input, node);
+  if (previous == nullptr) {
+    problem_.AddParameterBlock(&focal_scale_, 1);
+    if (!(options_.start_prior.sigma_focal_scale > 0.0)) problem_.SetParameterBlockConstant(&focal_scale_);
+    AddStartPrior(input, node);
+  }
 
   if (options_.noise.use_orientation && input.z_q_WI) {
     AddResidual(ResidualKind::kOrientation,
@@ -197,7 +206,7 @@ void SmootherGraph::AddPoints(const KeyframeInput& input) {
 bool SmootherGraph::AddReprojection(KeyframeNode* node, PointNode* point,
                                     const Eigen::Vector2d& uv_px) {
   auto cost = std::make_unique<ReprojectionCost>(camera_, uv_px, options_.noise.sigma_pixel_px);
-  const double* parameters[] = {node->p, node->q, point->p};
+  const double* parameters[] = {node->p, node->q, point->p, &focal_scale_};
   double residual[2];
   if (!cost->Evaluate(parameters, residual, nullptr)) {
     VLOG(1) << "smoother: feature " << point->id << " behind keyframe " << node->frame
@@ -205,7 +214,8 @@ bool SmootherGraph::AddReprojection(KeyframeNode* node, PointNode* point,
     return false;
   }
   AddResidual(ResidualKind::kReprojection, cost.release(),
-              new ceres::HuberLoss(options_.noise.huber_sigma), {node->p, node->q, point->p});
+              new ceres::HuberLoss(options_.noise.huber_sigma),
+              {node->p, node->q, point->p, &focal_scale_});
   return true;
 }
 
@@ -384,6 +394,23 @@ std::vector<int> SmootherGraph::HoldPointsBelowParallax(double min_angle_rad) {
 
 Eigen::Vector3d SmootherGraph::alignment_rad() const {
   return Eigen::Map<const Eigen::Vector3d>(alignment_rad_);
+}
+
+std::optional<double> SmootherGraph::FocalScaleVariance() {
+  if (problem_.IsParameterBlockConstant(&focal_scale_)) return std::nullopt;
+  ceres::Covariance::Options o;
+  // The window's Jacobian is sparse (each reprojection touches one keyframe and one point).
+  o.algorithm_type = ceres::SPARSE_QR;
+  o.apply_loss_function = true;  // as the solver weighs the residuals
+  ceres::Covariance covariance(o);
+  const std::vector<std::pair<const double*, const double*>> blocks{{&focal_scale_, &focal_scale_}};
+  if (!covariance.Compute(blocks, &problem_)) {
+    VLOG(1) << "smoother: no covariance of the focal scale (rank-deficient window)";
+    return std::nullopt;
+  }
+  double variance = 0.0;
+  if (!covariance.GetCovarianceBlock(&focal_scale_, &focal_scale_, &variance)) return std::nullopt;
+  return variance;
 }
 
 ResidualStatistics SmootherGraph::Statistics() {

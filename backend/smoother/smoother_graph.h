@@ -1,6 +1,8 @@
 #pragma once
 // The smoother's factor graph on a ceres::Problem: keyframes (p_WI, q_WI, and with the
-// accelerometer v_W, b_W), point features, the alignment correction δθ of R^WO, and the
+// accelerometer v_W, b_W), point features, the alignment correction δθ of R^WO, the camera's
+// focal scale s (with the calibration's prior in the start prior, so that a wrong focal
+// length shows as s away from 1: ConsistencyMonitor's calibration test), and the
 // residuals of residuals.h between them, plus one LinearPriorCost (the first keyframe's start
 // prior, later what marginalized keyframes left). The sliding window adds keyframes and
 // marginalizes the oldest; mimic_refine adds every keyframe of a run and solves once.
@@ -77,6 +79,13 @@ class SmootherGraph {
   // The keyframes that see each point in the problem (its reprojection residuals).
   int ObservationCount(int point_id) const;
   Eigen::Vector3d alignment_rad() const;
+  // The estimated scale s of the camera's focal lengths against the calibration's, f = s f̂
+  // (1 while no image constrains it, and always 1 with smoother.sigma_focal_scale = 0).
+  double focal_scale() const { return focal_scale_; }
+  // The variance of s given everything the graph holds (the window, the prior of what left it,
+  // the calibration's prior), linearized at the current values; nullopt when s is held or the
+  // covariance cannot be computed (a rank-deficient problem, logged at VLOG 1).
+  std::optional<double> FocalScaleVariance();
   // Holds constant (at their current values) the points whose observing rays span less than
   // min_angle_rad: the largest angle between two keyframes' rays to the point. Their depth is
   // not observed, so the solve would move them along the ray by the noise alone. Returns the
@@ -106,6 +115,7 @@ class SmootherGraph {
   std::deque<std::unique_ptr<KeyframeNode>> keyframes_;
   std::map<int, std::unique_ptr<PointNode>> points_;
   double alignment_rad_[3] = {0.0, 0.0, 0.0};
+  double focal_scale_ = 1.0;
   bool alignment_in_problem_ = false;
   std::unordered_map<ceres::ResidualBlockId, ResidualKind> kinds_;
   ceres::ResidualBlockId prior_id_ = nullptr;

@@ -55,6 +55,8 @@ SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOp
       "min_start_sigma_position_m", o.start_prior.min_sigma_position_m, Range::Positive());
   o.start_prior.min_sigma_orientation_rad = node.GetDouble(
       "min_start_sigma_orientation_rad", o.start_prior.min_sigma_orientation_rad, Range::Positive());
+  o.start_prior.sigma_focal_scale = node.GetDouble(
+      "sigma_focal_scale", o.start_prior.sigma_focal_scale, Range::Between(0.0, 1.0));
   if (node.Has("consistency")) {
     const core::ConfigNode c = node.Section("consistency");
     ConsistencyOptions& m = o.consistency;
@@ -72,6 +74,8 @@ SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOp
     m.check_features = c.GetBool("check_features", m.check_features);
     m.min_feature_observations =
         c.GetInt("min_feature_observations", m.min_feature_observations, Range::AtLeast(2));
+    m.min_calibration_information = c.GetDouble(
+        "min_calibration_information", m.min_calibration_information, Range::Between(0.0, 1.0));
   }
 
   return WithFilterNoise(o, filter);

@@ -48,6 +48,9 @@ struct StartPriorOptions {
   double sigma_velocity_mps = 0.1;    // filter.initial_sigma_velocity_mps
   double sigma_bias_mps2 = 0.1;       // filter.initial_sigma_bias_mps2
   double sigma_alignment_rad = 0.01;  // filter.initial_sigma_alignment_rad (0: R^WO held fixed)
+  // The camera calibration's relative 1σ error of the focal lengths: the smoother estimates
+  // f = s f̂ with the prior s = 1 ± this (smoother.sigma_focal_scale; 0: s held at 1).
+  double sigma_focal_scale = 0.002;
 };
 
 struct SolverOptions {
@@ -66,6 +69,9 @@ struct ConsistencyOptions {
   int min_window_keyframes = 3;          // no verdict on NEES before this many settled
   bool check_features = true;            // pool shared features' NEES with the pose's
   int min_feature_observations = 4;      // ... of the features the window matched this often
+  // The calibration test's verdict waits until the measurements have removed this fraction of
+  // the calibration's variance σ_s² (1 − Var(s)/σ_s²; consistency_monitor.h).
+  double min_calibration_information = 0.05;
 };
 
 struct SmootherOptions {

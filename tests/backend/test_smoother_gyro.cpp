@@ -291,7 +291,7 @@ TEST(ConsistencyMonitor, PoseNeesUsesTheCrossCovariance) {
   Eigen::Matrix<double, 6, 6> P = 1e-4 * (A * A.transpose() + 0.05 * Eigen::Matrix<double, 6, 6>::Identity());
   const Eigen::Matrix<double, 6, 6> L = P.llt().matrixL();
   ConsistencyOptions options;
-  ConsistencyMonitor monitor(options);
+  ConsistencyMonitor monitor(options, StartPriorOptions{}.sigma_focal_scale);
   constexpr int kDraws = 4000;
   double mean = 0.0;
   for (int d = 0; d < kDraws; ++d) {

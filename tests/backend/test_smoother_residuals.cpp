@@ -124,11 +124,14 @@ constexpr double kSigmaPixel_px = 0.7;
 constexpr double kImageMargin_px = 20.0;
 constexpr double kMinDepth_m = 1.0, kMaxDepth_m = 5.0;
 constexpr double kPixelOffset_px = 8.0;  // z away from the projection so r is not zero
+constexpr double kMaxFocalError = 0.08;  // focal scales s drawn from [1 − this, 1 + this]
 
 struct Scene {
   Eigen::Vector3d p_WI, p_W;
   Eigen::Quaterniond q_WI;
   Eigen::Vector2d z_px;
+  double focal_scale = 1.0;
+  Eigen::VectorXd FocalScale() const { return Eigen::VectorXd::Constant(1, focal_scale); }
 };
 
 // A pose and a point in front of it, inside the image (so the distortion matters), and a
@@ -146,6 +149,7 @@ Scene RandomScene(const core::CameraModel& camera, std::mt19937* rng) {
   Eigen::Vector2d uv;
   camera.Project(y_I, &uv);
   s.z_px = uv + UniformVector(rng, kPixelOffset_px).head<2>();
+  s.focal_scale = 1.0 + UniformVector(rng, kMaxFocalError).x();
   return s;
 }
 
@@ -167,7 +171,8 @@ TEST(ReprojectionCost, TangentJacobiansMatchNumericalDerivatives) {
     for (int trial = 0; trial < kTrials; ++trial) {
       const Scene s = RandomScene(*c.camera, &rng);
       const ReprojectionCost cost(*c.camera, s.z_px, kSigmaPixel_px);
-      ExpectTangentJacobiansMatch(cost, {s.p_WI, Wxyz(s.q_WI), s.p_W}, {false, true, false},
+      ExpectTangentJacobiansMatch(cost, {s.p_WI, Wxyz(s.q_WI), s.p_W, s.FocalScale()},
+                                  {false, true, false, false},
                                   c.name + " trial " + std::to_string(trial));
     }
   }
@@ -180,7 +185,8 @@ TEST(ReprojectionCost, ResidualIsWhitenedProjectionError) {
     for (int trial = 0; trial < kTrials; ++trial) {
       const Scene s = RandomScene(*c.camera, &rng);
       const ReprojectionCost cost(*c.camera, s.z_px, kSigmaPixel_px);
-      const Eigen::VectorXd r = EvaluateResidual(cost, {s.p_WI, Wxyz(s.q_WI), s.p_W});
+      const Eigen::VectorXd r =
+          EvaluateResidual(cost, {s.p_WI, Wxyz(s.q_WI), s.p_W, Eigen::VectorXd::Ones(1)});
       ASSERT_EQ(r.size(), 2);
       Eigen::Vector2d uv;
       ASSERT_TRUE(c.camera->Project(s.q_WI.toRotationMatrix().transpose() * (s.p_W - s.p_WI), &uv));
@@ -189,12 +195,37 @@ TEST(ReprojectionCost, ResidualIsWhitenedProjectionError) {
   }
 }
 
+// With s ≠ 1 the residual is the projection error of the camera whose fu, fv are s times the
+// calibration's (a second camera built from the scaled calibration, so core/camera.cpp's own
+// projection is the reference, not the cost's scaling about the principal point).
+TEST(ReprojectionCost, FocalScaleIsTheCameraWithScaledFocalLengths) {
+  const core::CameraCalibration calibration = test::EurocCalibration();
+  const auto camera = core::MakeCamera(calibration);
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Scene s = RandomScene(*camera, &rng);
+    core::CameraCalibration scaled = calibration;
+    scaled.fu_px *= s.focal_scale;
+    scaled.fv_px *= s.focal_scale;
+    const auto scaled_camera = core::MakeCamera(scaled);
+    const ReprojectionCost cost(*camera, s.z_px, kSigmaPixel_px);
+    const Eigen::VectorXd r = EvaluateResidual(cost, {s.p_WI, Wxyz(s.q_WI), s.p_W, s.FocalScale()});
+    ASSERT_EQ(r.size(), 2);
+    Eigen::Vector2d uv;
+    ASSERT_TRUE(scaled_camera->Project(s.q_WI.toRotationMatrix().transpose() * (s.p_W - s.p_WI), &uv));
+    EXPECT_LT((r - (uv - s.z_px) / kSigmaPixel_px).norm(), 1e-9) << "trial " << trial;
+  }
+}
+
 TEST(ReprojectionCost, RejectsPointBehindCamera) {
   const auto camera = test::EurocCamera();
   const ReprojectionCost cost(*camera, Eigen::Vector2d(300.0, 200.0), kSigmaPixel_px);
   const Eigen::VectorXd p_WI = Eigen::Vector3d::Zero();
   const Eigen::VectorXd behind = Eigen::Vector3d(0.0, 0.0, -2.0);  // z_I < 0 at q = identity
-  EXPECT_EQ(EvaluateResidual(cost, {p_WI, Wxyz(Eigen::Quaterniond::Identity()), behind}).size(), 0);
+  EXPECT_EQ(EvaluateResidual(cost, {p_WI, Wxyz(Eigen::Quaterniond::Identity()), behind,
+                                     Eigen::VectorXd::Ones(1)})
+                .size(),
+            0);
 }
 
 // ---- Orientation cost -----------------------------------------------------------------------

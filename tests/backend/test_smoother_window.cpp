@@ -112,8 +112,12 @@ struct Simulation {
 
 // Everything random is drawn from `seed`; `covariance_scale` scales the covariances the filter
 // states (1: matching its errors; 0.01: overconfident) without changing the errors themselves.
+// The images are formed by `imaging_camera` when given (a calibration fault: the smoother is
+// told `camera`), else by `camera`.
 Simulation Simulate(const core::CameraModel& camera, const SmootherOptions& options,
-                    double covariance_scale, unsigned seed) {
+                    double covariance_scale, unsigned seed,
+                    const core::CameraModel* imaging_camera = nullptr) {
+  const core::CameraModel& imaging = imaging_camera != nullptr ? *imaging_camera : camera;
   std::mt19937 rng(seed);
   Simulation sim;
   // Points: random pixels of the first view, random depths.
@@ -176,7 +180,7 @@ Simulation Simulate(const core::CameraModel& camera, const SmootherOptions& opti
     for (const TruePoint& p : sim.points) {
       const Eigen::Vector3d y_I = q_true.conjugate() * (p.p_W - p_true);
       Eigen::Vector2d uv;
-      if (!camera.Project(y_I, &uv) || !camera.IsInImage(uv, kImageMargin_px)) continue;
+      if (!imaging.Project(y_I, &uv) || !imaging.IsInImage(uv, kImageMargin_px)) continue;
       PointEstimate e;
       e.id = p.id;
       e.known = p.known;
@@ -225,7 +229,7 @@ SmootherRun RunSmoother(const Simulation& sim, const core::CameraModel& camera,
                 const SmootherOptions& options) {
   SmootherRun run;
   SlidingWindowSmoother smoother(options, camera);
-  ConsistencyMonitor monitor(options.consistency);
+  ConsistencyMonitor monitor(options.consistency, options.start_prior.sigma_focal_scale);
   for (const KeyframeInput& in : sim.keyframes) {
     std::optional<SettledKeyframe> settled = smoother.Add(in);
     if (!settled) continue;
@@ -357,7 +361,100 @@ TEST_F(SmootherWindowTest, MonitorCallsOverconfidentFilterInconsistent) {
   }
 }
 
+// The calibration the smoother is told has fu, fv 5 % above the camera that formed the images
+// (configs/scenarios/faults_focal_5pct.yaml's fault).
+constexpr double kCalibrationFocalScale = 1.05;  // told f / true f
+
+Simulation SimulateFocalFault(const core::CameraModel& told, const SmootherOptions& options) {
+  core::CameraCalibration truth = test::EurocCalibration();
+  truth.fu_px /= kCalibrationFocalScale;
+  truth.fv_px /= kCalibrationFocalScale;
+  const auto imaging_camera = core::MakeCamera(truth);
+  return Simulate(told, options, 1.0, kSeed, imaging_camera.get());
+}
+
+// Under a weak prior (σ_s = 5 %) the data alone decide: s must come out at the true ratio 1/1.05.
+TEST_F(SmootherWindowTest, FocalScaleUnderAWeakPriorIsTheTrueRatio) {
+  constexpr double kWeakPrior = 0.05;
+  constexpr double kTolerance = 0.005;  // on s, a tenth of the fault
+  SmootherOptions options = *options_;
+  options.start_prior.sigma_focal_scale = kWeakPrior;
+  const SmootherRun run = RunSmoother(SimulateFocalFault(*camera_, options), *camera_, options);
+  ASSERT_FALSE(run.reports.empty());
+  EXPECT_NEAR(run.reports.back().focal_scale, 1.0 / kCalibrationFocalScale, kTolerance);
+}
+
+// Under the calibration's prior the estimate is pulled toward 1, but the monitor, which weighs
+// ŝ − 1 by what the measurements added to the prior, calls the calibration inconsistent. With the right calibration s stays within 3 σ_s of
+// 1 (the consistent run's reports, all "consistent" or "doubtful" above, include this test).
+TEST_F(SmootherWindowTest, MonitorCallsAWrongFocalLengthInconsistent) {
+  const SmootherRun run = RunSmoother(SimulateFocalFault(*camera_, *options_), *camera_, *options_);
+  ASSERT_FALSE(run.reports.empty());
+  const ConsistencyReport& last = run.reports.back();
+  EXPECT_LT(last.focal_scale, 1.0) << "s must move toward the truth 1/1.05";
+  EXPECT_GT(last.focal_scale_sigma, 0.0);
+  EXPECT_EQ(last.calibration.dof, 1);
+  EXPECT_EQ(last.calibration.level, ConsistencyLevel::kInconsistent)
+      << "s " << last.focal_scale << ", d² " << last.calibration.statistic << " (bound "
+      << last.calibration.inconsistent_bound << ")";
+  EXPECT_NE(last.reason.find("calibration"), std::string::npos) << last.reason;
+
+  const double sigma = options_->start_prior.sigma_focal_scale;
+  ASSERT_GT(sigma, 0.0);
+  constexpr double kMaxSigmas = 3.0;  // the posterior mean's spread is at most the prior's σ
+  for (const ConsistencyReport& r : consistent_run_->reports) {
+    EXPECT_LT(std::abs(r.focal_scale - 1.0), kMaxSigmas * sigma) << "frame " << r.frame;
+  }
+}
+
 // ---- ConsistencyMonitor on hand-built keyframes ------------------------------------------
+
+// The calibration test: d² = (ŝ − 1)² / (σ_s² − P) on 1 dof, P = Var(s), against the χ²
+// quantiles (0.99: 6.63, 0.9999: 15.1); no verdict while the measurements have removed less
+// than min_calibration_information of σ_s², and no test when the smoother holds s (σ_s = 0)
+// or has no variance of it.
+TEST(ConsistencyMonitor, CalibrationTestOfFocalScale) {
+  ConsistencyOptions options;
+  ASSERT_DOUBLE_EQ(options.min_calibration_information, 0.05);
+  constexpr double kSigma = 0.005;
+  constexpr double kPrior = kSigma * kSigma;
+  const auto report = [&](double focal_scale, std::optional<double> variance, double sigma) {
+    ConsistencyMonitor monitor(options, sigma);
+    SettledKeyframe s;
+    s.input.filter.P_p_W_m2 = Eigen::Matrix3d::Identity();
+    s.input.filter.P_theta_W_rad2 = Eigen::Matrix3d::Identity();
+    s.focal_scale = focal_scale;
+    s.focal_scale_variance = variance;
+    return monitor.Add(s);
+  };
+  // Half of σ_s² explained: σ_s² − P = 1.25e-5.
+  const ConsistencyReport small = report(1.002, 0.5 * kPrior, kSigma);  // 4e-6 / 1.25e-5
+  EXPECT_NEAR(small.calibration.statistic, 0.32, 1e-9);
+  EXPECT_EQ(small.calibration.dof, 1);
+  EXPECT_NEAR(small.focal_scale_sigma, std::sqrt(0.5) * kSigma, 1e-12);
+  EXPECT_EQ(small.level, ConsistencyLevel::kConsistent);
+  const ConsistencyReport moderate = report(0.99, 0.5 * kPrior, kSigma);  // 1e-4 / 1.25e-5 = 8
+  EXPECT_NEAR(moderate.calibration.statistic, 8.0, 1e-9);
+  EXPECT_EQ(moderate.level, ConsistencyLevel::kDoubtful);
+  EXPECT_EQ(moderate.reason, "calibration");
+  // A strong prior and weak data shrink ŝ toward 1, and σ_s² − P with it: 0.7 % off with 10 %
+  // of σ_s² explained is 4.9e-5 / 2.5e-6 = 19.6.
+  const ConsistencyReport shrunk = report(0.993, 0.9 * kPrior, kSigma);
+  EXPECT_NEAR(shrunk.calibration.statistic, 19.6, 1e-9);
+  EXPECT_EQ(shrunk.level, ConsistencyLevel::kInconsistent);
+  EXPECT_EQ(shrunk.reason, "calibration");
+  EXPECT_NEAR(shrunk.focal_scale, 0.993, 1e-12);
+  // 3 % of σ_s² explained: below min_calibration_information, no verdict.
+  const ConsistencyReport uninformed = report(0.99, 0.97 * kPrior, kSigma);
+  EXPECT_EQ(uninformed.calibration.level, ConsistencyLevel::kConsistent);
+  EXPECT_EQ(uninformed.level, ConsistencyLevel::kConsistent);
+  const ConsistencyReport no_variance = report(0.95, std::nullopt, kSigma);
+  EXPECT_EQ(no_variance.calibration.dof, 0);
+  EXPECT_EQ(no_variance.level, ConsistencyLevel::kConsistent);
+  const ConsistencyReport held = report(0.95, 0.5 * kPrior, 0.0);
+  EXPECT_EQ(held.calibration.dof, 0);
+  EXPECT_EQ(held.level, ConsistencyLevel::kConsistent);
+}
 
 // d² = Δpᵀ P_p⁻¹ Δp + Δθᵀ P_θ⁻¹ Δθ for the pose and Δp_fᵀ P_f⁻¹ Δp_f per shared point, with
 // values chosen so that each term is a whole number.
@@ -379,7 +476,7 @@ TEST(ConsistencyMonitor, NeesOfHandExample) {
   s.input.points.push_back(point);
   s.shared_points[11] = Eigen::Vector3d(1.1, 2.0, 3.0);  // 0.1² / 0.01 = 1
   ConsistencyOptions options;
-  ConsistencyMonitor monitor(options);
+  ConsistencyMonitor monitor(options, StartPriorOptions{}.sigma_focal_scale);
   const ConsistencyReport r = monitor.Add(s);
   EXPECT_EQ(r.frame, 3);
   EXPECT_NEAR(r.pose_nees, 6.0, 1e-9);
@@ -403,7 +500,7 @@ TEST(ConsistencyMonitor, InnovationsPooledOverNisWindow) {
   const int expected_pooled = static_cast<int>(std::floor(options.nis_window_s /
                                                           core::NanosecondsToSeconds(kKeyframePeriod_ns) +
                                                           1e-9)) + 1;  // 14 keyframes
-  ConsistencyMonitor monitor(options);
+  ConsistencyMonitor monitor(options, StartPriorOptions{}.sigma_focal_scale);
   ConsistencyReport last;
   for (int k = 0; k < kKeyframes; ++k) {
     SettledKeyframe s;

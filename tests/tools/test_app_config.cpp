@@ -84,6 +84,9 @@ TEST(PaperConfig, DefaultsInCodeEqualThePaperFile) {
   EXPECT_EQ(defaults.ahrs.kp_per_s, paper.ahrs.kp_per_s);
   EXPECT_EQ(defaults.ahrs.ki_per_s2, paper.ahrs.ki_per_s2);
   EXPECT_EQ(defaults.ahrs.accel_trust_fraction, paper.ahrs.accel_trust_fraction);
+  EXPECT_EQ(defaults.smoother.start_prior.sigma_focal_scale, paper.smoother.start_prior.sigma_focal_scale);
+  EXPECT_EQ(defaults.smoother.consistency.min_calibration_information,
+            paper.smoother.consistency.min_calibration_information);
 }
 
 TEST(PaperConfig, MisspeltKeyIsRejectedByName) {
@@ -106,6 +109,18 @@ TEST(PaperConfig, InconsistentValuesAreRejectedByName) {
   const std::string path = dir.Join("range.yaml");
   std::ofstream(path) << text;
   EXPECT_THAT(ErrorLoading(path), HasSubstr("frontend.depth_init.max_depth_m"));
+}
+
+// The calibration's focal-length σ is a relative error in [0, 1]; a negative one is refused.
+TEST(PaperConfig, FocalScaleSigmaOutOfRangeIsRejectedByName) {
+  test::ScopedTempDir dir("app_config_focal");
+  std::string text = ReadAll(kPaperConfig);
+  const std::string key = "sigma_focal_scale: 0.002";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "sigma_focal_scale: -0.01");
+  const std::string path = dir.Join("focal.yaml");
+  std::ofstream(path) << text;
+  EXPECT_THAT(ErrorLoading(path), HasSubstr("smoother.sigma_focal_scale"));
 }
 
 }  // namespace

@@ -130,6 +130,11 @@ void WriteReportJson(const RefineReport& report, const std::string& path) {
   const Eigen::Vector3d& d = r.solve.alignment_correction_rad;
   json.NumberArray("correction_rad", {d.x(), d.y(), d.z()});
   json.EndObject();
+  json.Key("focal_scale");  // f = s f̂, the calibration's f̂ (smoother.sigma_focal_scale)
+  json.BeginObject();
+  json.Field("estimate", r.solve.focal_scale);
+  if (r.solve.focal_scale_sigma) json.Field("sigma", *r.solve.focal_scale_sigma);
+  json.EndObject();
   json.Key("solver");
   json.BeginObject();
   json.Field("iterations", r.solve.iterations);
@@ -179,6 +184,9 @@ void WriteReportMarkdown(const RefineReport& report, const std::string& path) {
       << "- orientation: " << r.orientation_source << "; R^WO from " << r.alignment_readings
       << " readings, corrected by " << Significant(r.solve.alignment_correction_rad.norm() * kDegreesPerRadian)
       << " deg\n"
+      << "- focal length: " << Significant(r.solve.focal_scale) << " times the calibration's"
+      << (r.solve.focal_scale_sigma ? " (sigma " + Significant(*r.solve.focal_scale_sigma) + ")" : "")
+      << "\n"
       << "- solver: " << r.solve.iterations << " iterations, cost " << Significant(r.solve.initial_cost)
       << " -> " << Significant(r.solve.final_cost) << ", " << r.solve.termination
       << (r.solve.usable ? "" : " (NOT usable)") << ", " << Significant(r.solve.solve_time_s)
