@@ -267,8 +267,9 @@ smoother:
                                     # error of fu and fv (0.2 %, 0.4 px of the paper's 195 px).
                                     # The smoother estimates f = s * f_calib with the prior
                                     # s = 1 +- this, and the monitor's calibration test flags a
-                                    # focal length the images disagree with (docs/smoother.md).
-                                    # 0 holds s at 1 (no test)
+                                    # focal length the images disagree with (docs/smoother.md;
+                                    # with Davison's radial model s is a magnification about the
+                                    # principal point). 0 holds s at 1 (no test)
   queue_capacity: 32                # keyframes waiting for the smoother thread (when full, no
                                     # new keyframe until it catches up; no measurement is lost)
   min_start_sigma_position_m: 1.0e-3       # floor of the first keyframe's prior on p_WI [m] ...

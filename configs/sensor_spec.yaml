@@ -4,7 +4,7 @@
 # README "Configuration"). Measured with the smoother's consistency monitor in
 # docs/smoother.md ("Verdicts") and docs/filter.md ("a drifting map"): the filter's NEES
 # against the truth is consistent on the simulated runs, and the clean runs of faults_clean,
-# paper_markers, paper_robot and map_growth raise no inconsistent report.
+# paper_markers, paper_robot, map_growth and paper_rapid raise no inconsistent report.
 #   mimic_teleop --dataset DIR --config configs/sensor_spec.yaml --out RUN --smoother
 base: paper.yaml
 
@@ -23,12 +23,13 @@ filter:
     sigma_orientation_heading_rad: 0.01745
     sigma_orientation_tilt_rad: 0.004363
   process_noise:
-    # The motion model's noise as the user's motion needs it. The paper's rapid shake
-    # (configs/scenarios/paper_rapid.yaml) changes the acceleration by 7.7 m/s^2 and the
-    # angular rate by 0.65 rad/s RMS per 5 ms accelerometer step, about 345 m/s^3 and
-    # 29 rad/s^2 as continuous noise. With 100 and the paper's 9 the accelerometer and gyro
-    # innovations are 6-13 sigma there and the monitor calls the clean run inconsistent
-    # (docs/smoother.md). [m/s^3, rad/s^2]
+    # The motion model's noise for the paper's rapid shake (configs/scenarios/paper_rapid.yaml).
+    # It changes the acceleration by 7.7 m/s^2 and the angular rate by 0.65 rad/s RMS per 5 ms
+    # accelerometer step. The model allows sigma * sqrt(nominal_period_s * dt) per step, so
+    # these allow about half of that (3.9 m/s^2, 0.39 rad/s). With 100 and the paper's 9
+    # (1.3 m/s^2, 0.12 rad/s) the accelerometer and gyro innovations reach 10-18 sigma there
+    # and the monitor calls the clean run inconsistent. Larger values leave single map points
+    # metres off (docs/filter.md). [m/s^3, rad/s^2]
     sigma_jerk_with_accelerometer_mps3: 300.0
     sigma_angular_accel_radps2: 30.0
     # The tracker's patch drift as a random walk of each mapped point [m/sqrt(s)]: the map's

@@ -129,10 +129,13 @@ ConsistencyReport ConsistencyMonitor::Add(const SettledKeyframe& settled) {
     const double prior_variance = sigma_focal_scale_ * sigma_focal_scale_;
     const double posterior_variance = std::max(*settled.focal_scale_variance, 0.0);
     r.focal_scale_sigma = std::sqrt(posterior_variance);
-    const double information_fraction = 1.0 - posterior_variance / prior_variance;
-    const bool enough = information_fraction >= options_.min_calibration_information;
+    const double explained_variance = prior_variance - posterior_variance;
+    // explained_variance > 0 also when min_calibration_information is 0: a window that learnt
+    // nothing of s (P = σ_s²) gives no verdict rather than 0/0.
+    const bool enough = explained_variance > 0.0 &&
+                        explained_variance / prior_variance >= options_.min_calibration_information;
     const double residual = settled.focal_scale - 1.0;
-    const double statistic = enough ? residual * residual / (prior_variance - posterior_variance) : 0.0;
+    const double statistic = enough ? residual * residual / explained_variance : 0.0;
     r.calibration = Test(statistic, kFocalScaleDof, enough);
   }
 

@@ -18,15 +18,16 @@
 // A wrong f̂ is invisible to the pose test, since without s the smoother fits the same camera,
 // and to the image NIS, since the map absorbs it; it does show as rotations the images see
 // f/f̂ times larger than the gyro and the orientation sensor do. The test is that of the
-// calibration's prior against the measurements: with P = Var(s) the posterior variance, the
-// prior's residual ŝ − 1 has variance σ_s² − P when f̂ is right (linear-Gaussian least squares:
-// the measurements alone say s_m ± σ_m, ŝ − 1 = w (s_m − 1) with w = 1 − P/σ_s², and
-// Var(s_m − 1) = σ_m² + σ_s²), so
+// calibration's prior against the measurements. With P = Var(s) the posterior variance, the
+// prior's residual ŝ − 1 has variance σ_s² − P when f̂ is right. (In linear-Gaussian least
+// squares the measurements alone say s_m ± σ_m, ŝ − 1 = w (s_m − 1) with w = 1 − P/σ_s², and
+// Var(s_m − 1) = σ_m² + σ_s².) So
 //   d²_f = (ŝ − 1)² / (σ_s² − P),  1 dof,
-// which is (s_m − 1)² / (σ_m² + σ_s²): the measurements' focal length against the calibration's,
-// each with its own uncertainty. A shrunken ŝ (a strong prior, weak data) does not hide a
-// fault: the denominator shrinks with it. No verdict until the measurements have removed
-// min_calibration_information of σ_s² (w below it: the ratio is noise over noise).
+// which is (s_m − 1)² / (σ_m² + σ_s²): the measurements' focal length against the
+// calibration's, each with its own uncertainty. A shrunken ŝ (a strong prior, weak data) does
+// not hide a fault: the denominator shrinks with it. No verdict until the measurements have
+// removed min_calibration_information of σ_s² (below it the ratio is noise over noise).
+// Against a truth of exactly 1 the test is conservative by the factor 1 − w.
 
 #include <cstdint>
 #include <deque>

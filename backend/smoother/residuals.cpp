@@ -36,7 +36,8 @@ bool ReprojectionCost::Evaluate(double const* const* parameters, double* residua
   Eigen::Matrix<double, 2, 3> J_uv_y;
   if (!camera_.Project(y_I, &uv_calibrated_px, &J_uv_y)) return false;
   const Eigen::Vector2d offset_px = uv_calibrated_px - c_px_;
-  Eigen::Map<Eigen::Vector2d>{residuals} = inv_sigma_px_ * (c_px_ + focal_scale * offset_px - z_px_);
+  const Eigen::Vector2d uv_px = c_px_ + focal_scale * offset_px;
+  Eigen::Map<Eigen::Vector2d>{residuals} = inv_sigma_px_ * (uv_px - z_px_);
   if (jacobians == nullptr) return true;
   const Eigen::Matrix<double, 2, 3> J_r_y = (inv_sigma_px_ * focal_scale) * J_uv_y;
   if (jacobians[0] != nullptr) {

@@ -5,6 +5,7 @@
 #include <ceres/covariance.h>
 #include <ceres/loss_function.h>
 #include <ceres/manifold.h>
+#include <cmath>
 #include <glog/logging.h>
 #include <set>
 #include <utility>
@@ -107,7 +108,8 @@ void SmootherGraph::AddStartPrior(const KeyframeInput& input, KeyframeNode* node
   }
   // The calibration's focal length as a prior: s = 1 ± σ_s (a zero σ_s holds s at 1).
   if (s.sigma_focal_scale > 0.0) {
-    add(&focal_scale_, false, 1, Eigen::MatrixXd::Constant(1, 1, s.sigma_focal_scale * s.sigma_focal_scale));
+    const double variance = s.sigma_focal_scale * s.sigma_focal_scale;
+    add(&focal_scale_, false, 1, Eigen::MatrixXd::Constant(1, 1, variance));
   }
   int dim = 0;
   for (const auto& c : covariances) dim += static_cast<int>(c.rows());
@@ -156,7 +158,8 @@ void SmootherGraph::AddKeyframe(const KeyframeInput& input) {
   }
   if (previous == nullptr) {
     problem_.AddParameterBlock(&focal_scale_, 1);
-    if (!(options_.start_prior.sigma_focal_scale > 0.0)) problem_.SetParameterBlockConstant(&focal_scale_);
+    const bool hold_focal_scale = !(options_.start_prior.sigma_focal_scale > 0.0);
+    if (hold_focal_scale) problem_.SetParameterBlockConstant(&focal_scale_);
     AddStartPrior(input, node);
   }
 
@@ -397,7 +400,9 @@ Eigen::Vector3d SmootherGraph::alignment_rad() const {
 }
 
 std::optional<double> SmootherGraph::FocalScaleVariance() {
-  if (problem_.IsParameterBlockConstant(&focal_scale_)) return std::nullopt;
+  const bool estimated =
+      problem_.HasParameterBlock(&focal_scale_) && !problem_.IsParameterBlockConstant(&focal_scale_);
+  if (!estimated) return std::nullopt;
   ceres::Covariance::Options o;
   // The window's Jacobian is sparse (each reprojection touches one keyframe and one point).
   o.algorithm_type = ceres::SPARSE_QR;
@@ -410,6 +415,9 @@ std::optional<double> SmootherGraph::FocalScaleVariance() {
   }
   double variance = 0.0;
   if (!covariance.GetCovarianceBlock(&focal_scale_, &focal_scale_, &variance)) return std::nullopt;
+  // With the calibration's prior in the problem the variance is positive; a zero one means
+  // Ceres could not evaluate the Jacobian (it leaves the block empty), not certainty.
+  if (!(variance > 0.0) || !std::isfinite(variance)) return std::nullopt;
   return variance;
 }
 

@@ -83,8 +83,9 @@ class SmootherGraph {
   // (1 while no image constrains it, and always 1 with smoother.sigma_focal_scale = 0).
   double focal_scale() const { return focal_scale_; }
   // The variance of s given everything the graph holds (the window, the prior of what left it,
-  // the calibration's prior), linearized at the current values; nullopt when s is held or the
-  // covariance cannot be computed (a rank-deficient problem, logged at VLOG 1).
+  // the calibration's prior), linearized at the current values; nullopt when s is held, before
+  // the first keyframe, or when the covariance cannot be computed (a rank-deficient problem:
+  // Ceres logs it itself).
   std::optional<double> FocalScaleVariance();
   // Holds constant (at their current values) the points whose observing rays span less than
   // min_angle_rad: the largest angle between two keyframes' rays to the point. Their depth is

@@ -212,7 +212,8 @@ TEST(ReprojectionCost, FocalScaleIsTheCameraWithScaledFocalLengths) {
     const Eigen::VectorXd r = EvaluateResidual(cost, {s.p_WI, Wxyz(s.q_WI), s.p_W, s.FocalScale()});
     ASSERT_EQ(r.size(), 2);
     Eigen::Vector2d uv;
-    ASSERT_TRUE(scaled_camera->Project(s.q_WI.toRotationMatrix().transpose() * (s.p_W - s.p_WI), &uv));
+    const Eigen::Vector3d y_I = s.q_WI.toRotationMatrix().transpose() * (s.p_W - s.p_WI);
+    ASSERT_TRUE(scaled_camera->Project(y_I, &uv));
     EXPECT_LT((r - (uv - s.z_px) / kSigmaPixel_px).norm(), 1e-9) << "trial " << trial;
   }
 }

@@ -385,8 +385,9 @@ TEST_F(SmootherWindowTest, FocalScaleUnderAWeakPriorIsTheTrueRatio) {
 }
 
 // Under the calibration's prior the estimate is pulled toward 1, but the monitor, which weighs
-// ŝ − 1 by what the measurements added to the prior, calls the calibration inconsistent. With the right calibration s stays within 3 σ_s of
-// 1 (the consistent run's reports, all "consistent" or "doubtful" above, include this test).
+// ŝ − 1 by what the measurements added to the prior, calls the calibration inconsistent. With
+// the right calibration s stays within 3 σ_s of 1 (the consistent run's reports, all
+// "consistent" or "doubtful" above, include this test).
 TEST_F(SmootherWindowTest, MonitorCallsAWrongFocalLengthInconsistent) {
   const SmootherRun run = RunSmoother(SimulateFocalFault(*camera_, *options_), *camera_, *options_);
   ASSERT_FALSE(run.reports.empty());
@@ -454,6 +455,12 @@ TEST(ConsistencyMonitor, CalibrationTestOfFocalScale) {
   const ConsistencyReport held = report(0.95, 0.5 * kPrior, 0.0);
   EXPECT_EQ(held.calibration.dof, 0);
   EXPECT_EQ(held.level, ConsistencyLevel::kConsistent);
+  // Without a minimum, a window that learnt nothing of s (P = σ_s²) still gives no verdict
+  // (not 0/0).
+  options.min_calibration_information = 0.0;
+  const ConsistencyReport nothing_learnt = report(1.0, kPrior, kSigma);
+  EXPECT_TRUE(std::isfinite(nothing_learnt.calibration.statistic));
+  EXPECT_EQ(nothing_learnt.level, ConsistencyLevel::kConsistent);
 }
 
 // d² = Δpᵀ P_p⁻¹ Δp + Δθᵀ P_θ⁻¹ Δθ for the pose and Δp_fᵀ P_f⁻¹ Δp_f per shared point, with

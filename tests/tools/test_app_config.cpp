@@ -84,7 +84,8 @@ TEST(PaperConfig, DefaultsInCodeEqualThePaperFile) {
   EXPECT_EQ(defaults.ahrs.kp_per_s, paper.ahrs.kp_per_s);
   EXPECT_EQ(defaults.ahrs.ki_per_s2, paper.ahrs.ki_per_s2);
   EXPECT_EQ(defaults.ahrs.accel_trust_fraction, paper.ahrs.accel_trust_fraction);
-  EXPECT_EQ(defaults.smoother.start_prior.sigma_focal_scale, paper.smoother.start_prior.sigma_focal_scale);
+  EXPECT_EQ(defaults.smoother.start_prior.sigma_focal_scale,
+            paper.smoother.start_prior.sigma_focal_scale);
   EXPECT_EQ(defaults.smoother.consistency.min_calibration_information,
             paper.smoother.consistency.min_calibration_information);
 }

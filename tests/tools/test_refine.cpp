@@ -153,6 +153,9 @@ struct ShortRunFigures {
   double refined_map_m = 0.0;
   double filter_ate_m = 0.0;
   double refined_ate_m = 0.0;
+  double focal_scale = 0.0;  // refined f over the calibration's; the simulation's truth is 1
+  double focal_scale_sigma = 0.0;
+  double focal_scale_prior_sigma = 0.0;
 };
 
 ShortRunFigures RefineShortPaperMarkersRun() {
@@ -176,6 +179,10 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   EXPECT_TRUE(report.result.every_frame);
   EXPECT_LT(report.result.solve.final_cost, report.result.solve.initial_cost);
   WriteRefineOutput(&report);
+  ShortRunFigures figures;
+  figures.focal_scale = report.result.solve.focal_scale;
+  figures.focal_scale_sigma = report.result.solve.focal_scale_sigma.value_or(0.0);
+  figures.focal_scale_prior_sigma = config.smoother.start_prior.sigma_focal_scale;
 
   // The refined folder is a run folder with one pose per frame, and the report is there.
   const RunFolder input = ReadRunFolder(run_dir);
@@ -196,7 +203,6 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   options.run_dir = report.flags.out_dir;
   const eval::EvalReport smoothed = eval::Evaluate(options);
   EXPECT_TRUE(filter.map_accuracy && smoothed.map_accuracy && filter.trajectory && smoothed.trajectory);
-  ShortRunFigures figures;
   if (!(filter.map_accuracy && smoothed.map_accuracy && filter.trajectory && smoothed.trajectory)) {
     return figures;
   }
@@ -218,6 +224,13 @@ TEST(RefineRun, ShortPaperMarkersRunRefinesTrajectoryAndMap) {
   const ShortRunFigures figures = RefineShortPaperMarkersRun();
   EXPECT_LE(figures.refined_ate_m, figures.filter_ate_m);
   EXPECT_LT(figures.refined_map_m, figures.filter_map_m);
+  // The simulated camera is the calibration's: the refined focal scale stays within 3 σ of the
+  // calibration's prior around the truth 1, and the measurements narrowed that prior.
+  constexpr double kMaxSigmas = 3.0;
+  ASSERT_GT(figures.focal_scale_prior_sigma, 0.0);
+  EXPECT_NEAR(figures.focal_scale, 1.0, kMaxSigmas * figures.focal_scale_prior_sigma);
+  EXPECT_GT(figures.focal_scale_sigma, 0.0);
+  EXPECT_LT(figures.focal_scale_sigma, figures.focal_scale_prior_sigma);
 }
 
 }  // namespace

@@ -117,7 +117,8 @@ TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesTheMountingError
 // paper_rapid's shake (9 rad/s, ±56 m/s² within 50 ms) is a clean run too: with the motion
 // model's noise of configs/sensor_spec.yaml (300 m/s³, 30 rad/s²) the filter follows it and no
 // report is inconsistent. With configs/paper.yaml's 100 m/s³ and 9 rad/s² the inertial NIS
-// of the same run is far above its bound from the first swing (docs/smoother.md).
+// of the same run is far above its bound from the first swing (docs/filter.md,
+// "configs/sensor_spec.yaml's motion-model noise").
 TEST(TeleopSmoother, SensorSpecMonitorKeepsTheRapidShakeConsistent) {
   test::ScopedTempDir dir("teleop_smoother_rapid");
   simulate::Scenario scenario = simulate::LoadScenario("configs/scenarios/paper_rapid.yaml");

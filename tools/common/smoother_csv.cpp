@@ -24,8 +24,8 @@ void WriteConsistencyCsv(const std::string& path,
     out << ',' << test << ',' << test << "_dof," << test << "_doubtful_bound," << test
         << "_inconsistent_bound";
   }
-  out << ",focal_scale,focal_scale_sigma,reprojection_chi2_per_residual,orientation_chi2_per_residual"
-         ",accel_chi2_per_residual,gyro_chi2_per_residual\n";
+  out << ",focal_scale,focal_scale_sigma,reprojection_chi2_per_residual"
+         ",orientation_chi2_per_residual,accel_chi2_per_residual,gyro_chi2_per_residual\n";
   for (const auto& r : reports) {
     out << r.frame << ',' << r.t_ns << ',' << backend::smoother::ToString(r.level) << ','
         << (r.reason.empty() ? "-" : r.reason) << ',' << core::FormatExact(r.pose_nees) << ','
@@ -35,8 +35,8 @@ void WriteConsistencyCsv(const std::string& path,
     WriteTest(out, r.nis_orientation);
     WriteTest(out, r.nis_inertial);
     WriteTest(out, r.calibration);
-    out << ',' << core::FormatExact(r.focal_scale) << ',' << core::FormatExact(r.focal_scale_sigma) << ','
-        << core::FormatExact(r.reprojection_chi2_per_residual) << ','
+    out << ',' << core::FormatExact(r.focal_scale) << ',' << core::FormatExact(r.focal_scale_sigma)
+        << ',' << core::FormatExact(r.reprojection_chi2_per_residual) << ','
         << core::FormatExact(r.orientation_chi2_per_residual) << ','
         << core::FormatExact(r.accel_chi2_per_residual) << ','
         << core::FormatExact(r.gyro_chi2_per_residual) << '\n';

@@ -185,7 +185,8 @@ void WriteReportMarkdown(const RefineReport& report, const std::string& path) {
       << " readings, corrected by " << Significant(r.solve.alignment_correction_rad.norm() * kDegreesPerRadian)
       << " deg\n"
       << "- focal length: " << Significant(r.solve.focal_scale) << " times the calibration's"
-      << (r.solve.focal_scale_sigma ? " (sigma " + Significant(*r.solve.focal_scale_sigma) + ")" : "")
+      << (r.solve.focal_scale_sigma ? " (sigma " + Significant(*r.solve.focal_scale_sigma) + ")"
+                                    : "")
       << "\n"
       << "- solver: " << r.solve.iterations << " iterations, cost " << Significant(r.solve.initial_cost)
       << " -> " << Significant(r.solve.final_cost) << ", " << r.solve.termination

@@ -40,7 +40,8 @@ struct SolveOutcome {
   backend::smoother::ResidualStatistics before;  // χ² per residual kind at the start ...
   backend::smoother::ResidualStatistics after;   // ... and at the end
   Eigen::Vector3d alignment_correction_rad = Eigen::Vector3d::Zero();  // δθ of R^WO
-  double focal_scale = 1.0;  // the refined f / the calibration's (1 when smoother.sigma_focal_scale = 0)
+  // The refined f over the calibration's (1 when smoother.sigma_focal_scale = 0).
+  double focal_scale = 1.0;
   std::optional<double> focal_scale_sigma;  // its standard deviation, when computable
 };
 
