@@ -87,16 +87,21 @@ FrontendOptions LoadFrontendOptions(const core::ConfigNode& node) {
   if (node.Has("matching")) o.matching = LoadMatching(node.Section("matching"));
   if (node.Has("selection")) o.selection = LoadSelection(node.Section("selection"));
   if (node.Has("depth_init")) o.depth_init = LoadDepthInit(node.Section("depth_init"));
-  if (o.matching.warp_patches && o.matching.warp_region_size_px % 2 == 0) {
-    node.Section("matching").Fail("warp_region_size_px", "must be odd (the region is centred on the corner's pixel)");
-  }
-  if (o.matching.warp_patches && o.matching.warp_normal_rings > 0 && !(o.matching.warp_normal_max_tilt_rad > 0.0)) {
-    node.Section("matching").Fail("warp_normal_max_tilt_deg",
-                                  "must be positive when warp_normal_rings > 0 (the rings would repeat the detection ray)");
-  }
-  if (o.matching.warp_patches && o.matching.warp_region_size_px < o.detection.patch_size_px) {
-    node.Section("matching").Fail("warp_region_size_px", "must be at least detection.patch_size_px (" +
-                                             std::to_string(o.detection.patch_size_px) + ")");
+  // Warping is off by default, so with it on the config has a matching section.
+  if (o.matching.warp_patches) {
+    const MatchingOptions& m = o.matching;
+    const core::ConfigNode matching = node.Section("matching");
+    if (m.warp_region_size_px % 2 == 0) {
+      matching.Fail("warp_region_size_px", "must be odd (the region is centred on the corner's pixel)");
+    }
+    if (m.warp_normal_rings > 0 && !(m.warp_normal_max_tilt_rad > 0.0)) {
+      matching.Fail("warp_normal_max_tilt_deg",
+                    "must be positive when warp_normal_rings > 0 (the rings would repeat the detection ray)");
+    }
+    if (m.warp_region_size_px < o.detection.patch_size_px) {
+      matching.Fail("warp_region_size_px", "must be at least detection.patch_size_px (" +
+                                               std::to_string(o.detection.patch_size_px) + ")");
+    }
   }
   return o;
 }

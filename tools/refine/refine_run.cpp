@@ -255,7 +255,7 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
   result.solve.alignment_correction_rad = alignment_correction_rad;
   result.solve.focal_scale = graph.focal_scale();
   if (const std::optional<double> variance = graph.FocalScaleVariance()) {
-    result.solve.focal_scale_sigma = std::sqrt(std::max(*variance, 0.0));
+    result.solve.focal_scale_sigma = std::sqrt(*variance);  // FocalScaleVariance: positive
   }
 
   // The refined folder: the run's own files, with the refined poses and points.
