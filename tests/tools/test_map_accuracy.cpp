@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "core/camera.h"
@@ -244,6 +245,22 @@ TEST(MapCsv, KeepsTheDetectionPixelAndReadsFilesWithoutIt) {
   EXPECT_THAT(ErrorOf([&] { ReadMapCsv(path); }), HasSubstr("expected 22"));
 }
 
+// Writes `from_path`'s text to `to_path` (which may be the same file) with its first `text`
+// replaced by `replacement`; false (nothing written) when `text` is not in it.
+bool WriteWithReplaced(const std::string& from_path, const std::string& text,
+                       const std::string& replacement, const std::string& to_path) {
+  std::string content;
+  {
+    std::ifstream in(from_path);
+    content.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t at = content.find(text);
+  if (at == std::string::npos) return false;
+  content.replace(at, text.size(), replacement);
+  std::ofstream(to_path, std::ios::trunc) << content;
+  return true;
+}
+
 // paper_markers cut short: the user looks left and right after the bootstrap, so features are
 // detected and promoted; the run goes through mimic_teleop's pipeline and its run folder.
 constexpr double kShortRun_s = 12.0;
@@ -285,9 +302,9 @@ TEST(MapAccuracyRun, ShortPaperMarkersRunAgreesWithTheTruthRecomputedHere) {
             << accuracy.error_m.count << " features, max " << accuracy.error_m.max << " m";
 
   // Recomputed independently: the frame's time from the dataset's camera stream, the truth
-  // interpolated as the estimator tests do, the pixel ray through the dataset's camera.
+  // interpolated as the estimator tests do, the pixel ray through the scenario's camera.
   const core::Dataset dataset = core::LoadDataset(dataset_dir);
-  const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(dataset.camera);
+  const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(scenario.camera);
   const simulate::Scene scene(scenario.scene, scenario.seed);
   for (int i = 0; i < kCheckedFeatures; ++i) {
     const MapPointError& point = accuracy.points[static_cast<std::size_t>(i)];
@@ -310,9 +327,31 @@ TEST(MapAccuracyRun, ShortPaperMarkersRunAgreesWithTheTruthRecomputedHere) {
     EXPECT_LT((uv_px - feature->first_uv_px).norm(), kPixelTolerance_px);
   }
 
+  // A recorded calibration that is not the rendering's (a fault scenario's camera_focal_scale)
+  // leaves the truth where the pixels show it: the rays go through the scenario's camera.
+  const std::string sensor_yaml = dataset_dir + "/mav0/cam0/sensor.yaml";
+  ASSERT_TRUE(WriteWithReplaced(sensor_yaml, "intrinsics: [195.0, 195.0,",
+                                "intrinsics: [204.75, 204.75,", sensor_yaml));  // x 1.05
+  ASSERT_DOUBLE_EQ(core::LoadDataset(dataset_dir).camera.fu_px, 204.75);
+  const EvalReport miscalibrated = Evaluate(options);
+  ASSERT_TRUE(miscalibrated.map_accuracy.has_value());
+  ASSERT_EQ(miscalibrated.map_accuracy->points.size(), accuracy.points.size());
+  for (std::size_t i = 0; i < accuracy.points.size(); ++i) {
+    EXPECT_LT((miscalibrated.map_accuracy->points[i].p_true_W_m - accuracy.points[i].p_true_W_m).norm(),
+              kPointTolerance_m)
+        << "feature " << accuracy.points[i].feature_id;
+  }
+
   options.scenario_file = dir.Join("missing.yaml");
   EXPECT_THAT(ErrorOf([&] { Evaluate(options); }),
               AllOf(HasSubstr("--scenario"), HasSubstr("missing.yaml")));
+  // A scenario whose camera is not the dataset's is refused, naming the flag and the sizes.
+  options.scenario_file = dir.Join("other_camera.yaml");
+  ASSERT_TRUE(WriteWithReplaced(kScenario, "resolution: [320, 240]", "resolution: [640, 480]",
+                                options.scenario_file));
+  EXPECT_THAT(ErrorOf([&] { Evaluate(options); }),
+              AllOf(HasSubstr("--scenario"), HasSubstr("other_camera.yaml"), HasSubstr("640x480"),
+                    HasSubstr("320x240")));
 }
 
 }  // namespace

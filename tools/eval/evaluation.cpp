@@ -157,7 +157,17 @@ MapAccuracy EvaluateMap(const EvalOptions& options, const core::Dataset& dataset
   // The seed only paints the textures; the geometry, all that ray casting needs, is the
   // scenario's.
   const simulate::Scene scene(scenario.scene, scenario.seed);
-  const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(dataset.camera);
+  // The rays go through the scenario's camera, the one the frames were rendered with: a
+  // fault scenario records a different calibration in cam0/sensor.yaml (faults:
+  // camera_focal_scale), and rays through that one would miss the points the pixels show.
+  if (scenario.camera.width_px != dataset.camera.width_px ||
+      scenario.camera.height_px != dataset.camera.height_px) {
+    throw core::Error(flag + "its camera is " + std::to_string(scenario.camera.width_px) + "x" +
+                      std::to_string(scenario.camera.height_px) + " px, the dataset's " +
+                      std::to_string(dataset.camera.width_px) + "x" +
+                      std::to_string(dataset.camera.height_px) + " px: not this dataset's scenario");
+  }
+  const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(scenario.camera);
   MapAccuracy accuracy = ComputeMapAccuracy(scene, *camera, ground_truth, run.trajectory, run.map,
                                             S_RE, map_source);
   accuracy.scenario_file = options.scenario_file;
