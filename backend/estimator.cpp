@@ -297,10 +297,20 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
                      << " does not project into the first frame from the initial pose; left out";
         continue;
       }
-      // Sub-pixel cut, so that the patch centre is the projection itself.
+      // Sub-pixel cut, centred on the corner the feature is when the image puts it clearly
+      // elsewhere than its projection, on the projection otherwise.
+      const KnownFeatureCut cut = CutKnownFeature(frame.image, projection->uv_px, filter_.bootstrap,
+                                                  patch_size_px, frontend_.detection.min_eigenvalue_grey2);
+      if (cut.at_corner) {
+        LOG(WARNING) << "known feature " << known.name << ": the image's corner is "
+                     << cut.corner_offset_px << " px from its projection (the calibration or the "
+                     << "start pose is off); patch cut at the corner (" << cut.uv_px.transpose() << ") px";
+      } else {
+        VLOG(1) << "known feature " << known.name << ": patch cut at its projection, corner offset "
+                << cut.corner_offset_px << " px";
+      }
       cv::getRectSubPix(frame.image, cv::Size(patch_size_px, patch_size_px),
-                        cv::Point2f(static_cast<float>(projection->uv_px.x()),
-                                    static_cast<float>(projection->uv_px.y())),
+                        cv::Point2f(static_cast<float>(cut.uv_px.x()), static_cast<float>(cut.uv_px.y())),
                         patch);
     } else {
       continue;

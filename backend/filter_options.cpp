@@ -64,6 +64,14 @@ KnownFeatureBootstrapOptions LoadBootstrap(const core::ConfigNode& node) {
   o.sigma_pixel_px = node.GetDouble("sigma_pixel_px", o.sigma_pixel_px, Range::Positive());
   o.wait_for_pnp = node.GetBool("wait_for_pnp", o.wait_for_pnp);
   o.max_wait_frames = node.GetInt("max_wait_frames", o.max_wait_frames, Range::AtLeast(1));
+  o.corner_search_radius_px =
+      node.GetDouble("corner_search_radius_px", o.corner_search_radius_px, Range::AtLeast(0.0));
+  o.corner_tolerance_px = node.GetDouble("corner_tolerance_px", o.corner_tolerance_px, Range::AtLeast(0.0));
+  if (o.corner_search_radius_px > 0.0 && !(o.corner_tolerance_px < o.corner_search_radius_px)) {
+    node.Fail("corner_tolerance_px", "must be below corner_search_radius_px (" +
+                                         std::to_string(o.corner_search_radius_px) +
+                                         "), or no corner is ever cut at");
+  }
   return o;
 }
 

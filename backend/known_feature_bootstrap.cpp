@@ -12,6 +12,7 @@
 
 #include "backend/image_measurement.h"
 #include "core/rotation.h"
+#include "frontend/corner_detector.h"
 #include "frontend/image_patch.h"
 #include "frontend/search_region.h"
 
@@ -282,6 +283,36 @@ KnownFeatureBootstrap BootstrapFromKnownFeatures(const cv::Mat& image,
   if (best) out.pose = std::move(*best);
   for (size_t j = 0; j < found.size(); ++j) out.searches[found[j]].match = candidates[j][best_choice[j]];
   return out;
+}
+
+KnownFeatureCut CutKnownFeature(const cv::Mat& image, const Eigen::Vector2d& projection_uv_px,
+                                const KnownFeatureBootstrapOptions& options, int window_px,
+                                double min_eigenvalue_grey2) {
+  KnownFeatureCut cut;
+  cut.uv_px = projection_uv_px;
+  if (options.corner_search_radius_px <= 0.0 || !projection_uv_px.allFinite()) return cut;
+  const int u = static_cast<int>(std::lround(projection_uv_px.x()));
+  const int v = static_cast<int>(std::lround(projection_uv_px.y()));
+  const std::optional<Eigen::Vector2d> corner = frontend::RefineCorner(image, u, v, window_px);
+  if (!corner) return cut;
+  const double offset_px = (*corner - projection_uv_px).norm();
+  if (offset_px > options.corner_search_radius_px) return cut;
+  // RefineCorner also converges where the gradients merely point across (a curved edge, a
+  // blob): only a window that scores as a corner has one.
+  const int corner_u = static_cast<int>(std::lround(corner->x()));
+  const int corner_v = static_cast<int>(std::lround(corner->y()));
+  const int margin = window_px / 2 + 1;
+  if (corner_u < margin || corner_v < margin || corner_u >= image.cols - margin ||
+      corner_v >= image.rows - margin ||
+      frontend::MinEigenvalueAt(image, corner_u, corner_v, window_px) < min_eigenvalue_grey2) {
+    return cut;
+  }
+  cut.corner_offset_px = offset_px;
+  if (offset_px > options.corner_tolerance_px) {
+    cut.uv_px = *corner;
+    cut.at_corner = true;
+  }
+  return cut;
 }
 
 }  // namespace mimic::backend

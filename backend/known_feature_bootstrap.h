@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,7 +57,36 @@ struct KnownFeatureBootstrapOptions {
   // warning); true = try again on each later frame, up to max_wait_frames frames, then assume.
   bool wait_for_pnp = false;
   int max_wait_frames = 30;
+  // Known features without a patch file get theirs from the first frame (KnownFeatureCut):
+  // at the image corner nearest their projection from the assumed pose when it lies farther
+  // than corner_tolerance_px and at most corner_search_radius_px from it, else at the
+  // projection. The patch then shows the feature itself when the calibration or the assumed
+  // pose is off, and the filter measures that error instead of tracking a spot beside the
+  // feature as if it were the feature (a focal length 5 % off puts the screen's corners 3.8 px
+  // from their projection). Within the tolerance the offset is the corner finder's own error
+  // (0.1-0.15 px on the simulator's screen corners), and the projection, exact when the
+  // calibration and the pose are, is kept. 0: always at the projection. [px]
+  double corner_search_radius_px = 6.0;
+  double corner_tolerance_px = 1.0;
 };
+
+// Where the patch of a known feature without a patch file is cut in the first frame.
+struct KnownFeatureCut {
+  Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();  // the patch centre (sub-pixel)
+  bool at_corner = false;                           // moved from the projection to the corner
+  // The corner's distance from the projection; NaN when no corner was found within the
+  // search radius (or the radius is 0).
+  double corner_offset_px = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The corner is the sub-pixel corner of frontend::RefineCorner over window_px, started at the
+// rounded projection, where the window centred on its rounded position scores at least
+// min_eigenvalue_grey2 (a corner, not an edge). The cut is at it when its offset from
+// `projection_uv_px` exceeds options.corner_tolerance_px and is at most
+// options.corner_search_radius_px; at the projection otherwise.
+KnownFeatureCut CutKnownFeature(const cv::Mat& image, const Eigen::Vector2d& projection_uv_px,
+                                const KnownFeatureBootstrapOptions& options, int window_px,
+                                double min_eigenvalue_grey2);
 
 // One known feature as the bootstrap sees it.
 struct KnownFeatureTemplate {

@@ -139,6 +139,14 @@ filter:
     wait_for_pnp: false             # on a failed PnP, false = start from the assumed pose (with a
                                     # warning); true = retry on the next frames ...
     max_wait_frames: 30             # ... up to this many frames, then start from the assumed pose
+    corner_search_radius_px: 6.0    # not in the paper: known features without a patch file are
+    corner_tolerance_px: 1.0        # cut from the first frame at the image corner nearest their
+                                    # projection when it lies beyond the tolerance and within the
+                                    # radius [px], else at the projection: their patch then shows
+                                    # the feature when the calibration or the start pose is off
+                                    # (a 5 % focal error: 3.8 px). Within the tolerance the offset
+                                    # is the corner finder's own error (0.1-0.15 px on rendered
+                                    # corners). Radius 0: always at the projection
   # The four corners of the screen (paper Sec. IV.A): 1.22 m wide, 0.91 m high, 2.0 m ahead
   # of the origin, its centre at the interface's start height. x^W is to the user's left.
   known_features:

@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -392,6 +393,8 @@ TEST(BootstrapOptions, PaperFileHoldsTheDefaults) {
   EXPECT_EQ(paper.bootstrap.sigma_pixel_px, d.sigma_pixel_px);
   EXPECT_EQ(paper.bootstrap.wait_for_pnp, d.wait_for_pnp);
   EXPECT_EQ(paper.bootstrap.max_wait_frames, d.max_wait_frames);
+  EXPECT_EQ(paper.bootstrap.corner_search_radius_px, d.corner_search_radius_px);
+  EXPECT_EQ(paper.bootstrap.corner_tolerance_px, d.corner_tolerance_px);
   // The paper's screen corners have no patch files: the assumed start pose is used.
   for (const KnownFeature& f : paper.known_features) EXPECT_TRUE(f.patch_file.empty()) << f.name;
 }
@@ -412,6 +415,81 @@ TEST(BootstrapOptions, RejectsBadValuesByKey) {
   EXPECT_THAT(error("    candidates_per_feature: 0\n"), HasSubstr("filter.bootstrap.candidates_per_feature"));
   EXPECT_THAT(error("    wait_for_pnp: 2\n"), HasSubstr("filter.bootstrap.wait_for_pnp"));
   EXPECT_EQ(error("    search_radius_px: 40\n    wait_for_pnp: true\n"), "");
+  EXPECT_THAT(error("    corner_search_radius_px: -1\n"),
+              HasSubstr("filter.bootstrap.corner_search_radius_px"));
+  EXPECT_THAT(error("    corner_tolerance_px: -0.5\n"), HasSubstr("filter.bootstrap.corner_tolerance_px"));
+  // A tolerance at or above the radius would never cut at a corner.
+  EXPECT_THAT(error("    corner_search_radius_px: 3\n    corner_tolerance_px: 3\n"),
+              HasSubstr("filter.bootstrap.corner_tolerance_px"));
+  EXPECT_EQ(error("    corner_search_radius_px: 0\n    corner_tolerance_px: 3\n"), "");
+}
+
+// A dark quadrant {x >= c_u, y >= c_v} on a bright ground, each pixel the area average over
+// its square (pixel centres at integers), so the corner lies exactly at (c_u, c_v).
+cv::Mat QuadrantCorner(const Eigen::Vector2d& corner_px, int size_px) {
+  constexpr double kBright = 200.0, kDark = 40.0;
+  cv::Mat image(size_px, size_px, CV_8UC1);
+  for (int v = 0; v < size_px; ++v) {
+    for (int u = 0; u < size_px; ++u) {
+      const double cover_u = std::clamp(u + 0.5 - corner_px.x(), 0.0, 1.0);
+      const double cover_v = std::clamp(v + 0.5 - corner_px.y(), 0.0, 1.0);
+      image.at<uchar>(v, u) = cv::saturate_cast<uchar>(kBright + cover_u * cover_v * (kDark - kBright));
+    }
+  }
+  return image;
+}
+
+TEST(CutKnownFeature, AtTheCornerWhenClearlyOffItsProjectionElseAtTheProjection) {
+  const Eigen::Vector2d corner(30.3, 28.6);
+  const cv::Mat image = QuadrantCorner(corner, 64);
+  KnownFeatureBootstrapOptions options;  // radius 6 px, tolerance 1 px
+  constexpr int kWindow_px = 11;
+  constexpr double kMinEigenvalue = 165.0;  // frontend detection's default
+  constexpr double kCornerTolerance_px = 0.3;  // Foerstner on an area-sampled corner
+
+  // 3.2 px off (a focal length about 4 % off at the screen's corners): cut at the corner.
+  const Eigen::Vector2d far = corner + Eigen::Vector2d(2.5, -2.0);
+  KnownFeatureCut cut = CutKnownFeature(image, far, options, kWindow_px, kMinEigenvalue);
+  EXPECT_TRUE(cut.at_corner);
+  EXPECT_LT((cut.uv_px - corner).norm(), kCornerTolerance_px) << cut.uv_px.transpose();
+  EXPECT_NEAR(cut.corner_offset_px, (far - corner).norm(), kCornerTolerance_px);
+
+  // Within the tolerance: the corner finder's own error, the projection is kept.
+  const Eigen::Vector2d near = corner + Eigen::Vector2d(0.4, 0.3);
+  cut = CutKnownFeature(image, near, options, kWindow_px, kMinEigenvalue);
+  EXPECT_FALSE(cut.at_corner);
+  EXPECT_EQ(cut.uv_px, near);
+  EXPECT_LT(cut.corner_offset_px, options.corner_tolerance_px);
+
+  // A tolerance above the offset keeps the projection too; a radius below it finds no corner.
+  KnownFeatureBootstrapOptions tolerant = options;
+  tolerant.corner_tolerance_px = 4.0;
+  cut = CutKnownFeature(image, far, tolerant, kWindow_px, kMinEigenvalue);
+  EXPECT_FALSE(cut.at_corner);
+  EXPECT_EQ(cut.uv_px, far);
+  KnownFeatureBootstrapOptions narrow = options;
+  narrow.corner_search_radius_px = 2.0;
+  cut = CutKnownFeature(image, far, narrow, kWindow_px, kMinEigenvalue);
+  EXPECT_FALSE(cut.at_corner);
+  EXPECT_TRUE(std::isnan(cut.corner_offset_px));
+  // Radius 0: always the projection, no search.
+  KnownFeatureBootstrapOptions off = options;
+  off.corner_search_radius_px = 0.0;
+  cut = CutKnownFeature(image, far, off, kWindow_px, kMinEigenvalue);
+  EXPECT_FALSE(cut.at_corner);
+  EXPECT_EQ(cut.uv_px, far);
+  EXPECT_TRUE(std::isnan(cut.corner_offset_px));
+
+  // No corner to find: a flat image, and a straight edge (its gradients all parallel).
+  const cv::Mat flat(64, 64, CV_8UC1, cv::Scalar(120));
+  cut = CutKnownFeature(flat, far, options, kWindow_px, kMinEigenvalue);
+  EXPECT_FALSE(cut.at_corner);
+  EXPECT_TRUE(std::isnan(cut.corner_offset_px));
+  cv::Mat edge(64, 64, CV_8UC1, cv::Scalar(200));
+  edge(cv::Rect(31, 0, 33, 64)).setTo(cv::Scalar(40));
+  cut = CutKnownFeature(edge, Eigen::Vector2d(29.0, 30.0), options, kWindow_px, kMinEigenvalue);
+  EXPECT_FALSE(cut.at_corner);
+  EXPECT_EQ(cut.uv_px, Eigen::Vector2d(29.0, 30.0));
 }
 
 TEST(BootstrapOptions, PatchFilesResolveFromTheConfigFolderOrTheDataDir) {
