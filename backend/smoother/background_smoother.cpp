@@ -50,7 +50,8 @@ void BackgroundSmoother::OnFrame(const FrameResult& result, const Estimator& est
   bool room = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    room = static_cast<int>(queue_.size()) < options_.queue_capacity && !finishing_;
+    room = static_cast<int>(queue_.size()) + feed_.pending_keyframes() < options_.queue_capacity &&
+           !finishing_;
     if (!room) ++stats_.deferred_frames;
   }
   // The map is copied for keyframes only (one frame in several), not on every frame.
@@ -59,12 +60,12 @@ void BackgroundSmoother::OnFrame(const FrameResult& result, const Estimator& est
       f.points.push_back({p.id, p.p_W_m, p.P_p_W_m2, p.known});
     }
   }
-  std::optional<KeyframeInput> keyframe = feed_.AddFrame(f, room);
-  if (!keyframe) return;
+  std::vector<KeyframeInput> keyframes = feed_.AddFrame(f, room);
+  if (keyframes.empty()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    queue_.push_back(std::move(*keyframe));
-    ++stats_.keyframes;
+    for (KeyframeInput& k : keyframes) queue_.push_back(std::move(k));
+    stats_.keyframes += static_cast<int>(keyframes.size());
   }
   wake_.notify_one();
 }

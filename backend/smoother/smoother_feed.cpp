@@ -24,7 +24,8 @@ std::vector<Sample> TakeUpTo(std::vector<Sample>* buffer, core::Timestamp_ns t_n
   return out;
 }
 
-// Before the alignment nothing is integrated: only the latest sample is kept.
+// When the keyframes before the alignment are dropped, only the latest sample is kept (the
+// next keyframe's integral starts from it).
 template <typename Sample>
 void KeepLatest(std::vector<Sample>* buffer) {
   if (buffer->size() > 1) buffer->erase(buffer->begin(), buffer->end() - 1);
@@ -75,36 +76,51 @@ bool SmootherFeed::IsKeyframe(const FeedFrame& frame) const {
          selection_.min_parallax_px;
 }
 
-std::optional<KeyframeInput> SmootherFeed::AddFrame(const FeedFrame& frame, bool allow_keyframe) {
-  innovations_.Add(frame.innovations);
-  if (!q_WO_) {
-    // Before the alignment the forces cannot be turned into W.
-    KeepLatest(&forces_);
-    KeepLatest(&rates_);
-    innovations_ = InnovationTally{};
-    return std::nullopt;
-  }
-  if (!allow_keyframe || !IsKeyframe(frame)) return std::nullopt;
-  KeyframeInput k;
+SmootherFeed::PendingKeyframe SmootherFeed::TakeKeyframe(const FeedFrame& frame) {
+  PendingKeyframe p;
+  KeyframeInput& k = p.input;
   k.frame = frame.frame;
   k.t_ns = frame.t_ns;
   k.filter = frame.filter;
   k.points = frame.points;
   k.observations = frame.observations;
-  if (use_orientation_ && q_OS_.has_reading()) {
-    k.z_q_WI = OrientationFromSensor(*q_WO_, q_OS_.At(frame.t_ns), q_IS_);
-  }
-  if (use_accelerometer_) {
-    for (const ForceSample& f : TakeUpTo(&forces_, frame.t_ns)) {
-      k.accel.push_back({f.t_ns, *q_WO_ * f.f_O_mps2});
-    }
-  }
+  if (use_orientation_ && q_OS_.has_reading()) p.q_OS = q_OS_.At(frame.t_ns);
+  if (use_accelerometer_) p.forces_O = TakeUpTo(&forces_, frame.t_ns);
   if (use_gyroscope_) k.gyro = TakeUpTo(&rates_, frame.t_ns);
   k.innovations = innovations_;
   innovations_ = InnovationTally{};
   last_keyframe_t_ns_ = frame.t_ns;
   last_keyframe_observations_ = frame.observations;
+  return p;
+}
+
+KeyframeInput SmootherFeed::InWorld(PendingKeyframe pending) const {
+  KeyframeInput k = std::move(pending.input);
+  if (pending.q_OS) k.z_q_WI = OrientationFromSensor(*q_WO_, *pending.q_OS, q_IS_);
+  for (const ForceSample& f : pending.forces_O) k.accel.push_back({f.t_ns, *q_WO_ * f.f_O_mps2});
   return k;
+}
+
+std::vector<KeyframeInput> SmootherFeed::AddFrame(const FeedFrame& frame, bool allow_keyframe) {
+  innovations_.Add(frame.innovations);
+  std::vector<KeyframeInput> ready;
+  if (!q_WO_) {
+    if (!allow_keyframe) {
+      // The queue cannot hold the keyframes the alignment waits for: start afresh after it.
+      pending_.clear();
+      last_keyframe_t_ns_.reset();
+      KeepLatest(&forces_);
+      KeepLatest(&rates_);
+      innovations_ = InnovationTally{};
+    } else if (IsKeyframe(frame)) {
+      pending_.push_back(TakeKeyframe(frame));
+    }
+    return ready;
+  }
+  for (PendingKeyframe& p : pending_) ready.push_back(InWorld(std::move(p)));
+  pending_.clear();
+  if (allow_keyframe && IsKeyframe(frame)) ready.push_back(InWorld(TakeKeyframe(frame)));
+  return ready;
 }
 
 }  // namespace mimic::backend::smoother

@@ -3,8 +3,11 @@
 // filter estimated and matched) into the smoother's keyframes: it keeps R^OS between readings
 // (OrientationTracker, as the filter does), the specific forces turned into the sensor
 // reference O, and picks keyframes by parallax and time (KeyframeSelectionOptions).
-// No keyframe is taken before R^WO is settled (SetAlignment): until then the filter itself
-// does not apply the orientation sensor.
+// Keyframes are taken from the bootstrap on. Those before R^WO is settled (SetAlignment; until
+// then the filter itself does not apply the orientation sensor) wait with their sensor samples
+// in the sensor reference O and are handed out, turned into W, once it is: the smoother's
+// first keyframe is the bootstrap frame, where the start pose, the known features and the
+// calibration meet, and the frames after it are where the filter moves to fit the images.
 // Used by the teleoperation loop (beside the estimator) and by mimic_refine (replaying a run).
 
 #include <Eigen/Core>
@@ -41,17 +44,31 @@ class SmootherFeed {
   bool aligned() const { return q_WO_.has_value(); }
   // True when AddFrame(frame) would make it a keyframe (it reads only the time and the
   // observations): the caller fills the frame's points, a copy of the map, only then.
-  bool WouldTakeKeyframe(const FeedFrame& frame) const { return aligned() && IsKeyframe(frame); }
-  // The keyframe, when this frame is one. With allow_keyframe false (the smoother is behind)
-  // the frame only adds its innovations and the sensors keep accumulating for the next one.
-  std::optional<KeyframeInput> AddFrame(const FeedFrame& frame, bool allow_keyframe = true);
+  bool WouldTakeKeyframe(const FeedFrame& frame) const { return IsKeyframe(frame); }
+  // Keyframes taken before the alignment and not yet handed out.
+  int pending_keyframes() const { return static_cast<int>(pending_.size()); }
+  // The keyframes ready for the smoother, oldest first: once aligned, the pending ones and
+  // this frame when it is a keyframe. With allow_keyframe false (the smoother is behind) the
+  // frame only adds its innovations and the sensors keep accumulating for the next one;
+  // before the alignment that drops the pending keyframes instead (the alignment takes longer
+  // than the queue holds), and the smoother starts at the first keyframe after it.
+  std::vector<KeyframeInput> AddFrame(const FeedFrame& frame, bool allow_keyframe = true);
 
  private:
   struct ForceSample {
     core::Timestamp_ns t_ns = 0;
     Eigen::Vector3d f_O_mps2 = Eigen::Vector3d::Zero();  // R^OS f^S
   };
+  // A keyframe before the alignment: its orientation reading and forces stay in O.
+  struct PendingKeyframe {
+    KeyframeInput input;  // without z_q_WI and accel
+    std::optional<Eigen::Quaterniond> q_OS;
+    std::vector<ForceSample> forces_O;
+  };
   bool IsKeyframe(const FeedFrame& frame) const;
+  // The frame's keyframe with the sensors up to its time (and the innovations since the last).
+  PendingKeyframe TakeKeyframe(const FeedFrame& frame);
+  KeyframeInput InWorld(PendingKeyframe pending) const;
 
   KeyframeSelectionOptions selection_;
   Eigen::Quaterniond q_IS_;
@@ -66,6 +83,7 @@ class SmootherFeed {
   std::optional<core::Timestamp_ns> last_keyframe_t_ns_;
   std::vector<FeatureObservation> last_keyframe_observations_;
   InnovationTally innovations_;  // since the last keyframe
+  std::vector<PendingKeyframe> pending_;
 };
 
 // The median image displacement of the features matched in both (0 when none is).

@@ -145,15 +145,16 @@ TEST(SmootherFeed, KeyframesCarryTheGyroRatesInTheInterfaceFrame) {
   FeedFrame frame;
   frame.frame = 0;
   frame.t_ns = 0;
-  ASSERT_TRUE(feed.AddFrame(frame).has_value());
+  ASSERT_EQ(feed.AddFrame(frame).size(), 1u);
   const Eigen::Vector3d w_S(0.3, -0.2, 0.9);
   for (core::Timestamp_ns t = kSamplePeriod_ns; t <= 30 * kSamplePeriod_ns; t += kSamplePeriod_ns) {
     feed.AddInertial({t, w_S, Eigen::Vector3d::Zero()});
   }
   frame.frame = 1;
   frame.t_ns = 20 * kSamplePeriod_ns;
-  const std::optional<KeyframeInput> k = feed.AddFrame(frame);
-  ASSERT_TRUE(k.has_value());
+  const std::vector<KeyframeInput> ready = feed.AddFrame(frame);
+  ASSERT_EQ(ready.size(), 1u);
+  const KeyframeInput* k = &ready.front();
   ASSERT_EQ(k->gyro.size(), 20u);  // the samples up to the keyframe
   for (const RateSample& s : k->gyro) EXPECT_LT((s.w_I_radps - q_IS * w_S).norm(), 1e-15);
   EXPECT_EQ(k->gyro.back().t_ns, frame.t_ns);

@@ -539,6 +539,12 @@ FeedFrame Frame(std::int64_t index, core::Timestamp_ns t_ns, const Eigen::Vector
   return f;
 }
 
+// The one keyframe AddFrame hands out, or nullopt (none, or more than one).
+std::optional<KeyframeInput> Single(std::vector<KeyframeInput> ready) {
+  if (ready.size() != 1) return std::nullopt;
+  return std::move(ready.front());
+}
+
 TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
   // Set here rather than taken from the defaults, which the frame times below are built on.
   KeyframeSelectionOptions selection;
@@ -550,48 +556,109 @@ TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   const Eigen::Vector2d far(50.0, 0.0);  // well beyond min_parallax_px
 
-  // No keyframe before R^WO is settled, whatever the frame.
-  EXPECT_FALSE(feed.AddFrame(Frame(0, 0, zero)));
+  // The first frame is a keyframe; before R^WO is settled it waits.
+  EXPECT_TRUE(feed.AddFrame(Frame(0, 0, zero)).empty());
+  EXPECT_EQ(feed.pending_keyframes(), 1);
   feed.SetAlignment(Eigen::Quaterniond::Identity());
-  // The first frame after it is one.
-  std::optional<KeyframeInput> k = feed.AddFrame(Frame(1, 50 * kMs, zero));
+  // Once aligned it comes out first; frame 1, 50 ms later, is no keyframe.
+  std::optional<KeyframeInput> k = Single(feed.AddFrame(Frame(1, 50 * kMs, zero)));
   ASSERT_TRUE(k);
-  EXPECT_EQ(k->frame, 1);
+  EXPECT_EQ(feed.pending_keyframes(), 0);
+  EXPECT_EQ(k->frame, 0);
   EXPECT_FALSE(k->z_q_WI);      // orientation off
   EXPECT_TRUE(k->accel.empty());  // accelerometer off
-  // The frame before the alignment does not count: one image update since then.
-  EXPECT_EQ(k->innovations.image.updates, 1);
+  EXPECT_EQ(k->innovations.image.updates, 1);  // its own frame's
 
   // Sooner than min_interval_s: never, even with a large parallax.
-  EXPECT_FALSE(feed.AddFrame(Frame(2, 100 * kMs, far)));  // 50 ms
+  EXPECT_TRUE(feed.AddFrame(Frame(2, 60 * kMs, far)).empty());  // 60 ms
   // 98 ms: the feed allows 1 ms of slack for frame stamps rounded to the nanosecond.
-  EXPECT_FALSE(feed.AddFrame(Frame(3, 148 * kMs, far)));  // 98 ms
+  EXPECT_TRUE(feed.AddFrame(Frame(3, 98 * kMs, far)).empty());  // 98 ms
   // Past min_interval_s but below min_parallax_px: no.
-  EXPECT_FALSE(feed.AddFrame(Frame(4, 160 * kMs, Eigen::Vector2d(5.0, 0.0))));  // 110 ms
+  EXPECT_TRUE(feed.AddFrame(Frame(4, 110 * kMs, Eigen::Vector2d(5.0, 0.0))).empty());  // 110 ms
   // Exactly min_parallax_px (|(12, 0)| = 12 exactly): a keyframe.
-  k = feed.AddFrame(Frame(5, 170 * kMs, Eigen::Vector2d(12.0, 0.0)));  // 120 ms
+  k = Single(feed.AddFrame(Frame(5, 120 * kMs, Eigen::Vector2d(12.0, 0.0))));  // 120 ms
   ASSERT_TRUE(k);
   EXPECT_EQ(k->frame, 5);
-  EXPECT_EQ(k->innovations.image.updates, 4) << "frames 2-5 since the last keyframe";
+  EXPECT_EQ(k->innovations.image.updates, 5) << "frames 1-5 since the last keyframe";
 
   // The parallax is measured from the last keyframe (offset 12), not from the first one:
-  // offset 23.9 is 11.9 px from it (but 23.9 px from frame 1).
-  EXPECT_FALSE(feed.AddFrame(Frame(6, 360 * kMs, Eigen::Vector2d(23.9, 0.0))));  // 190 ms
+  // offset 23.9 is 11.9 px from it (but 23.9 px from frame 0).
+  EXPECT_TRUE(feed.AddFrame(Frame(6, 310 * kMs, Eigen::Vector2d(23.9, 0.0))).empty());  // 190 ms
   // max_interval_s passed: a keyframe with no parallax at all.
-  k = feed.AddFrame(Frame(7, 371 * kMs, Eigen::Vector2d(12.0, 0.0)));  // 201 ms
+  k = Single(feed.AddFrame(Frame(7, 321 * kMs, Eigen::Vector2d(12.0, 0.0))));  // 201 ms
   ASSERT_TRUE(k);
   EXPECT_EQ(k->frame, 7);
 
   // Features not matched in both count as no parallax: only the time rule applies.
-  FeedFrame unmatched = Frame(8, 480 * kMs, far);  // 109 ms
+  FeedFrame unmatched = Frame(8, 430 * kMs, far);  // 109 ms
   for (FeatureObservation& o : unmatched.observations) o.feature_id += 100;
-  EXPECT_FALSE(feed.AddFrame(unmatched));
+  EXPECT_TRUE(feed.AddFrame(unmatched).empty());
   // The smoother is behind: no keyframe, even when one is due.
-  EXPECT_FALSE(feed.AddFrame(Frame(9, 600 * kMs, far), /*allow_keyframe=*/false));  // 229 ms
-  k = feed.AddFrame(Frame(10, 610 * kMs, zero));  // 239 ms
+  EXPECT_TRUE(feed.AddFrame(Frame(9, 550 * kMs, far), /*allow_keyframe=*/false).empty());  // 229 ms
+  k = Single(feed.AddFrame(Frame(10, 560 * kMs, zero)));  // 239 ms
   ASSERT_TRUE(k);
   EXPECT_EQ(k->frame, 10);
   EXPECT_EQ(k->innovations.image.updates, 3) << "frames 8-10, the refused one included";
+}
+
+// Keyframes before the alignment keep their sensors in O and come out turned into W with the
+// settled R^WO, in order and with the samples between them; a queue too full to wait for
+// the alignment drops them, and the smoother then starts after it.
+TEST(SmootherFeed, KeyframesBeforeTheAlignmentWaitForIt) {
+  KeyframeSelectionOptions selection;
+  selection.min_parallax_px = 12.0;
+  selection.min_interval_s = 0.1;
+  selection.max_interval_s = 0.2;
+  const Eigen::Quaterniond q_WO = core::QuatFromRotationVector(Eigen::Vector3d(0.0, 0.6, 0.0));
+  const Eigen::Quaterniond q_OS = core::QuatFromRotationVector(Eigen::Vector3d(0.1, -0.2, 0.3));
+  const Eigen::Vector3d f_S(0.2, 9.8, -0.1);
+  const auto make_feed = [&] {
+    auto feed = std::make_unique<SmootherFeed>(selection, Eigen::Quaterniond::Identity(),
+                                               /*use_orientation=*/true, /*use_accelerometer=*/true,
+                                               /*use_gyroscope=*/false);
+    feed->AddOrientation({0, q_OS});
+    return feed;
+  };
+  const auto samples_until = [&](SmootherFeed* feed, core::Timestamp_ns from, core::Timestamp_ns to) {
+    for (core::Timestamp_ns t = from; t <= to; t += kAccelPeriod_ns) {
+      feed->AddInertial({t, Eigen::Vector3d::Zero(), f_S});
+    }
+  };
+
+  std::unique_ptr<SmootherFeed> feed = make_feed();
+  samples_until(feed.get(), 5 * kMs, 400 * kMs);  // 5, 10, ..., 400 ms
+  EXPECT_TRUE(feed->AddFrame(Frame(0, 0, Eigen::Vector2d::Zero())).empty());
+  EXPECT_TRUE(feed->AddFrame(Frame(1, 200 * kMs, Eigen::Vector2d::Zero())).empty());
+  EXPECT_EQ(feed->pending_keyframes(), 2);
+  feed->SetAlignment(q_WO);
+  const std::vector<KeyframeInput> ready = feed->AddFrame(Frame(2, 400 * kMs, Eigen::Vector2d::Zero()));
+  ASSERT_EQ(ready.size(), 3u);
+  for (std::size_t i = 0; i < ready.size(); ++i) {
+    EXPECT_EQ(ready[i].frame, static_cast<std::int64_t>(i));
+    ASSERT_TRUE(ready[i].z_q_WI);
+    EXPECT_LT(core::RotationVectorFromQuat(*ready[i].z_q_WI * (q_WO * q_OS).conjugate()).norm(), 1e-12);
+    for (const WorldAccelSample& s : ready[i].accel) {
+      EXPECT_LT((s.s_W_mps2 - q_WO * (q_OS * f_S)).norm(), 1e-12);
+    }
+  }
+  EXPECT_TRUE(ready[0].accel.empty());  // no sample at or before 0 ms
+  ASSERT_EQ(ready[1].accel.size(), 40u);  // 5, ..., 200 ms
+  EXPECT_EQ(ready[1].accel.back().t_ns, 200 * kMs);
+  ASSERT_EQ(ready[2].accel.size(), 41u);  // 200 (the last at or before frame 1), ..., 400 ms
+  EXPECT_EQ(ready[2].accel.front().t_ns, 200 * kMs);
+
+  // No room while waiting: the waiting keyframes are dropped, and the first after the
+  // alignment starts afresh.
+  feed = make_feed();
+  samples_until(feed.get(), 5 * kMs, 400 * kMs);
+  EXPECT_TRUE(feed->AddFrame(Frame(0, 0, Eigen::Vector2d::Zero())).empty());
+  EXPECT_TRUE(feed->AddFrame(Frame(1, 200 * kMs, Eigen::Vector2d::Zero()), /*allow_keyframe=*/false).empty());
+  EXPECT_EQ(feed->pending_keyframes(), 0);
+  feed->SetAlignment(q_WO);
+  const std::optional<KeyframeInput> k = Single(feed->AddFrame(Frame(2, 400 * kMs, Eigen::Vector2d::Zero())));
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->frame, 2);
+  EXPECT_EQ(k->innovations.image.updates, 1);
 }
 
 // The samples of a keyframe: from the last one at or before the previous keyframe through the
@@ -617,9 +684,9 @@ TEST(SmootherFeed, KeyframeAccelCoversSincePreviousKeyframe) {
     }
   };
   feed_until(100 * kMs);
-  ASSERT_TRUE(feed.AddFrame(Frame(0, 100 * kMs, Eigen::Vector2d::Zero())));
+  ASSERT_EQ(feed.AddFrame(Frame(0, 100 * kMs, Eigen::Vector2d::Zero())).size(), 1u);
   feed_until(301 * kMs);
-  const std::optional<KeyframeInput> k = feed.AddFrame(Frame(1, 301 * kMs, Eigen::Vector2d::Zero()));
+  const std::optional<KeyframeInput> k = Single(feed.AddFrame(Frame(1, 301 * kMs, Eigen::Vector2d::Zero())));
   ASSERT_TRUE(k);
   ASSERT_FALSE(k->accel.empty());
   // Samples at 2, 7, ..., 97 ms precede the first keyframe; 97 ms is the last one at or before it.

@@ -21,8 +21,6 @@ constexpr char kConfig[] = "configs/paper.yaml";
 constexpr double kDuration_s = 6.0;
 // The keyframe rule takes one at the latest every smoother.keyframes.max_interval_s (0.15 s).
 constexpr double kMinKeyframesPerSecond = 5.0;
-// The filter sets R^WO over filter.alignment_window_s (1 s) before the smoother can start.
-constexpr double kAlignmentWindow_s = 1.0;
 
 RunFolder RunOnce(const std::string& dataset_dir, bool smoother, TeleopOutcome* outcome,
                   const std::string& config_file = kConfig) {
@@ -53,9 +51,11 @@ TEST(TeleopSmoother, LeavesTheFilterUntouchedAndReportsEveryKeyframe) {
 
   ASSERT_TRUE(with.smoother_updates.has_value());
   ASSERT_TRUE(with.consistency.has_value());
-  const double smoothed_s = kDuration_s - kAlignmentWindow_s;
+  // From the bootstrap frame on: the keyframes taken while the filter settles R^WO
+  // (filter.alignment_window_s) wait for it and are solved then.
   EXPECT_GE(static_cast<double>(with.smoother_updates->size()),
-            kMinKeyframesPerSecond * smoothed_s - 1.0);
+            kMinKeyframesPerSecond * kDuration_s - 1.0);
+  EXPECT_EQ(with.smoother_updates->front().frame, 0);
   std::set<std::int64_t> frames;
   for (const auto& u : *with.smoother_updates) {
     EXPECT_TRUE(frames.insert(u.frame).second) << "frame " << u.frame << " solved twice";
@@ -66,7 +66,13 @@ TEST(TeleopSmoother, LeavesTheFilterUntouchedAndReportsEveryKeyframe) {
   EXPECT_EQ(with.consistency->size() + config.smoother.window_keyframes,
             with.smoother_updates->size());
   for (const auto& r : *with.consistency) {
-    EXPECT_GT(r.nees.dof, 0);
+    // At the bootstrap frame the filter's pose is exact (P = 0, configs/paper.yaml's
+    // initial_sigma_*): no NEES there; every later keyframe has one.
+    if (r.frame == 0) {
+      EXPECT_EQ(r.nees.dof, 0);
+    } else {
+      EXPECT_GT(r.nees.dof, 0) << "keyframe " << r.frame;
+    }
     EXPECT_TRUE(std::isfinite(r.nees.statistic));
   }
   // Whatever the verdicts, the commands obey the policy for the health they were sent under.
@@ -75,9 +81,10 @@ TEST(TeleopSmoother, LeavesTheFilterUntouchedAndReportsEveryKeyframe) {
 }
 
 // The monitor against the injected faults (issue #7; docs/smoother.md, "Verdicts"), with
-// configs/sensor_spec.yaml: the first seconds of faults_clean and faults_mount_3deg (one ray
-// per pixel, so they render quickly). The clean run gets no inconsistent report; the 3°
-// mounting error is reported inconsistent within 5 s of the start.
+// configs/sensor_spec.yaml: the first seconds of faults_clean, faults_mount_3deg and
+// faults_focal_5pct (one ray per pixel, so they render quickly). The clean run gets no
+// inconsistent report; the 3° mounting error and the 5 % focal error are reported
+// inconsistent within 5 s of the start, the focal error by the calibration test.
 constexpr char kSensorSpecConfig[] = "configs/sensor_spec.yaml";
 constexpr double kFaultRun_s = 8.0;
 constexpr double kMaxDetection_s = 5.0;
@@ -91,27 +98,48 @@ RunFolder RunFaultScenario(const std::string& scenario_file, const std::string& 
   return RunOnce(data, true, &outcome, kSensorSpecConfig);
 }
 
-TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesTheMountingError) {
+// The first inconsistent report whose reason names `test` (any test when empty).
+const backend::smoother::ConsistencyReport* FirstInconsistent(const RunFolder& run,
+                                                              const std::string& test = "") {
+  for (const auto& r : *run.consistency) {
+    if (r.level == backend::smoother::ConsistencyLevel::kInconsistent &&
+        r.reason.find(test) != std::string::npos) {
+      return &r;
+    }
+  }
+  return nullptr;
+}
+
+TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesBothFaults) {
   test::ScopedTempDir dir("teleop_smoother_faults");
   const RunFolder clean =
       RunFaultScenario("configs/scenarios/faults_clean.yaml", dir.Join("clean"));
   const RunFolder mount =
       RunFaultScenario("configs/scenarios/faults_mount_3deg.yaml", dir.Join("mount"));
-  ASSERT_TRUE(clean.consistency.has_value() && mount.consistency.has_value());
+  const RunFolder focal =
+      RunFaultScenario("configs/scenarios/faults_focal_5pct.yaml", dir.Join("focal"));
+  ASSERT_TRUE(clean.consistency.has_value() && mount.consistency.has_value() &&
+              focal.consistency.has_value());
   ASSERT_FALSE(clean.consistency->empty());
   for (const auto& r : *clean.consistency) {
     EXPECT_NE(r.level, backend::smoother::ConsistencyLevel::kInconsistent)
         << "clean run, keyframe at " << core::NanosecondsToSeconds(r.t_ns) << " s: " << r.reason;
   }
-  std::optional<double> first_inconsistent_s;
-  for (const auto& r : *mount.consistency) {
-    if (r.level == backend::smoother::ConsistencyLevel::kInconsistent) {
-      first_inconsistent_s = core::NanosecondsToSeconds(r.t_ns);
-      break;
-    }
+  const backend::smoother::ConsistencyReport* mount_report = FirstInconsistent(mount);
+  ASSERT_NE(mount_report, nullptr) << "the mounting error was never reported";
+  EXPECT_LE(core::NanosecondsToSeconds(mount_report->t_ns), kMaxDetection_s);
+
+  // The focal error: the known features' corners lie 3.8 px from where the recorded
+  // calibration projects them from the start pose, and the smoother's focal scale, started at
+  // the bootstrap frame, moves away from 1 by more than the calibration allows.
+  const backend::smoother::ConsistencyReport* focal_report = FirstInconsistent(focal, "calibration");
+  ASSERT_NE(focal_report, nullptr) << "the focal error was never reported";
+  EXPECT_LE(core::NanosecondsToSeconds(focal_report->t_ns), kMaxDetection_s);
+  EXPECT_LT(focal_report->focal_scale, 1.0);  // the recorded f is 5 % too long
+  for (const auto& r : *clean.consistency) {
+    EXPECT_LT(r.calibration.statistic, r.calibration.doubtful_bound)
+        << "clean run, keyframe at " << core::NanosecondsToSeconds(r.t_ns) << " s";
   }
-  ASSERT_TRUE(first_inconsistent_s.has_value()) << "the mounting error was never reported";
-  EXPECT_LE(*first_inconsistent_s, kMaxDetection_s);
 }
 
 // paper_rapid's shake (9 rad/s, ±56 m/s² within 50 ms) is a clean run too: with the motion

@@ -231,8 +231,7 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
     frame.points = points;
     const auto it = observations.find(frame.frame);
     if (it != observations.end()) frame.observations = it->second;
-    const std::optional<smoother::KeyframeInput> keyframe = feed.AddFrame(frame);
-    if (keyframe) graph.AddKeyframe(*keyframe);
+    for (const smoother::KeyframeInput& keyframe : feed.AddFrame(frame)) graph.AddKeyframe(keyframe);
   }
   result.keyframes = graph.num_keyframes();
   result.every_frame = result.keyframes == result.frames;
