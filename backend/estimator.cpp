@@ -306,8 +306,10 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
                      << cut.corner_offset_px << " px from its projection (the calibration or the "
                      << "start pose is off); patch cut at the corner (" << cut.uv_px.transpose() << ") px";
       } else {
-        VLOG(1) << "known feature " << known.name << ": patch cut at its projection, corner offset "
-                << cut.corner_offset_px << " px";
+        LOG(INFO) << "known feature " << known.name << ": patch cut at its projection (corner "
+                  << (std::isnan(cut.corner_offset_px) ? std::string("not found")
+                                                       : std::to_string(cut.corner_offset_px) + " px away")
+                  << ")";
       }
       cv::getRectSubPix(frame.image, cv::Size(patch_size_px, patch_size_px),
                         cv::Point2f(static_cast<float>(cut.uv_px.x()), static_cast<float>(cut.uv_px.y())),

@@ -14,7 +14,8 @@
 // bootstrap.wait_for_pnp), the pose is the one the options assume (initial_p_WI_m /
 // initial_q_WI, the paper's start at the origin facing the screen). The known features enter
 // as points (AddKnownPoint); those without a patch file have their patch cut from the first
-// frame where they project from the start pose. R^WO = R^WI R^IS (R^OS)^-1 is fixed from the
+// frame where they project from the start pose, or at the image's corner there when it lies
+// clearly elsewhere (CutKnownFeature). R^WO = R^WI R^IS (R^OS)^-1 is fixed from the
 // start pose and the latest orientation sample. Samples before the bootstrap only keep the
 // latest orientation reading.
 //

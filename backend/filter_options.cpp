@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 namespace mimic::backend {
 
@@ -68,9 +69,10 @@ KnownFeatureBootstrapOptions LoadBootstrap(const core::ConfigNode& node) {
       node.GetDouble("corner_search_radius_px", o.corner_search_radius_px, Range::AtLeast(0.0));
   o.corner_tolerance_px = node.GetDouble("corner_tolerance_px", o.corner_tolerance_px, Range::AtLeast(0.0));
   if (o.corner_search_radius_px > 0.0 && !(o.corner_tolerance_px < o.corner_search_radius_px)) {
-    node.Fail("corner_tolerance_px", "must be below corner_search_radius_px (" +
-                                         std::to_string(o.corner_search_radius_px) +
-                                         "), or no corner is ever cut at");
+    std::ostringstream message;
+    message << "must be below corner_search_radius_px (" << o.corner_search_radius_px
+            << "), or no corner is ever cut at";
+    node.Fail("corner_tolerance_px", message.str());
   }
   return o;
 }

@@ -290,7 +290,11 @@ KnownFeatureCut CutKnownFeature(const cv::Mat& image, const Eigen::Vector2d& pro
                                 double min_eigenvalue_grey2) {
   KnownFeatureCut cut;
   cut.uv_px = projection_uv_px;
-  if (options.corner_search_radius_px <= 0.0 || !projection_uv_px.allFinite()) return cut;
+  if (options.corner_search_radius_px <= 0.0 || !projection_uv_px.allFinite() ||
+      projection_uv_px.x() < 0.0 || projection_uv_px.y() < 0.0 || projection_uv_px.x() > image.cols - 1 ||
+      projection_uv_px.y() > image.rows - 1) {
+    return cut;
+  }
   const int u = static_cast<int>(std::lround(projection_uv_px.x()));
   const int v = static_cast<int>(std::lround(projection_uv_px.y()));
   const std::optional<Eigen::Vector2d> corner = frontend::RefineCorner(image, u, v, window_px);

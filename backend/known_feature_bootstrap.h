@@ -57,10 +57,10 @@ struct KnownFeatureBootstrapOptions {
   // warning); true = try again on each later frame, up to max_wait_frames frames, then assume.
   bool wait_for_pnp = false;
   int max_wait_frames = 30;
-  // Known features without a patch file get theirs from the first frame (KnownFeatureCut):
-  // at the image corner nearest their projection from the assumed pose when it lies farther
-  // than corner_tolerance_px and at most corner_search_radius_px from it, else at the
-  // projection. The patch then shows the feature itself when the calibration or the assumed
+  // Known features without a patch file get theirs from the first frame (CutKnownFeature):
+  // at the image's corner by their projection from the assumed pose (the Förstner corner of
+  // the window there) when it lies farther than corner_tolerance_px and at most
+  // corner_search_radius_px from it, else at the projection. The patch then shows the feature itself when the calibration or the assumed
   // pose is off, and the filter measures that error instead of tracking a spot beside the
   // feature as if it were the feature (a focal length 5 % off puts the screen's corners 3.8 px
   // from their projection). Within the tolerance the offset is the corner finder's own error
@@ -75,13 +75,16 @@ struct KnownFeatureCut {
   Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();  // the patch centre (sub-pixel)
   bool at_corner = false;                           // moved from the projection to the corner
   // The corner's distance from the projection; NaN when no corner was found within the
-  // search radius (or the radius is 0).
+  // search radius (none converged, it scored below the threshold or lay at the image border,
+  // the projection was not finite or outside the image, or the radius is 0).
   double corner_offset_px = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The corner is the sub-pixel corner of frontend::RefineCorner over window_px, started at the
-// rounded projection, where the window centred on its rounded position scores at least
-// min_eigenvalue_grey2 (a corner, not an edge). The cut is at it when its offset from
+// rounded projection (and re-centred by it up to three times, so its reach is about half a
+// window beyond the first), where the window centred on its rounded position scores at least
+// min_eigenvalue_grey2 (a corner, not an edge or faint texture). Two corners in one window give
+// a point between them; the score check does not exclude that. The cut is at it when its offset from
 // `projection_uv_px` exceeds options.corner_tolerance_px and is at most
 // options.corner_search_radius_px; at the projection otherwise.
 KnownFeatureCut CutKnownFeature(const cv::Mat& image, const Eigen::Vector2d& projection_uv_px,

@@ -140,8 +140,8 @@ filter:
                                     # warning); true = retry on the next frames ...
     max_wait_frames: 30             # ... up to this many frames, then start from the assumed pose
     corner_search_radius_px: 6.0    # not in the paper: known features without a patch file are
-    corner_tolerance_px: 1.0        # cut from the first frame at the image corner nearest their
-                                    # projection when it lies beyond the tolerance and within the
+    corner_tolerance_px: 1.0        # cut from the first frame at the image's (Foerstner) corner by
+                                    # their projection when it lies beyond the tolerance and within the
                                     # radius [px], else at the projection: their patch then shows
                                     # the feature when the calibration or the start pose is off
                                     # (a 5 % focal error: 3.8 px). Within the tolerance the offset
@@ -278,8 +278,10 @@ smoother:
                                     # focal length the images disagree with (docs/smoother.md;
                                     # with Davison's radial model s is a magnification about the
                                     # principal point). 0 holds s at 1 (no test)
-  queue_capacity: 32                # keyframes waiting for the smoother thread (when full, no
-                                    # new keyframe until it catches up; no measurement is lost)
+  queue_capacity: 32                # keyframes waiting for the smoother thread, those taken
+                                    # before R^WO settles included (when full, no new keyframe
+                                    # until it catches up, no measurement lost; before the
+                                    # alignment the waiting ones are dropped instead)
   min_start_sigma_position_m: 1.0e-3       # floor of the first keyframe's prior on p_WI [m] ...
   min_start_sigma_orientation_rad: 1.0e-3  # ... and on q_WI [rad] (the filter may start exact)
   consistency:                      # the consistency monitor on the smoother's window

@@ -12,7 +12,7 @@ BackgroundSmoother::BackgroundSmoother(const SmootherOptions& options,
                                        const Eigen::Quaterniond& q_IS)
     : options_(options),
       feed_(options.keyframes, q_IS, options.noise.use_orientation, options.noise.use_accelerometer,
-            options.noise.use_gyroscope),
+            options.noise.use_gyroscope, options.queue_capacity),
       smoother_(options, camera),
       monitor_(options.consistency, options.start_prior.sigma_focal_scale),
       worker_([this] { Work(); }) {}
@@ -61,13 +61,13 @@ void BackgroundSmoother::OnFrame(const FrameResult& result, const Estimator& est
     }
   }
   std::vector<KeyframeInput> keyframes = feed_.AddFrame(f, room);
-  if (keyframes.empty()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    stats_.dropped_keyframes = feed_.dropped_keyframes();
     for (KeyframeInput& k : keyframes) queue_.push_back(std::move(k));
     stats_.keyframes += static_cast<int>(keyframes.size());
   }
-  wake_.notify_one();
+  if (!keyframes.empty()) wake_.notify_one();
 }
 
 void BackgroundSmoother::Work() {

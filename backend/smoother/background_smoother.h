@@ -6,7 +6,10 @@
 // settled keyframe to the consistency monitor. The latest verdict is read lock-free.
 // When the worker falls behind (queue_capacity keyframes waiting), no new keyframe is taken
 // until it catches up: the sensors keep accumulating, so no measurement is lost, keyframes
-// just come further apart.
+// just come further apart. The keyframes taken before the filter settles R^WO wait in the
+// feed and count against queue_capacity; were the alignment to take longer than they can
+// wait, they would be dropped with their samples (dropped_keyframes), and the smoother would
+// start at the alignment.
 
 #include <atomic>
 #include <condition_variable>
@@ -37,6 +40,7 @@ struct SmootherUpdate {
 struct BackgroundSmootherStats {
   int keyframes = 0;          // queued for the worker
   int deferred_frames = 0;    // frames that could not become keyframes (queue full)
+  int dropped_keyframes = 0;  // taken before the alignment, dropped when it took too long
   int updates = 0;            // window solves done
   double worker_busy_s = 0.0;
 };

@@ -1,5 +1,7 @@
 #include "backend/smoother/smoother_feed.h"
 
+#include <glog/logging.h>
+
 #include <algorithm>
 #include <unordered_map>
 
@@ -34,12 +36,19 @@ void KeepLatest(std::vector<Sample>* buffer) {
 
 SmootherFeed::SmootherFeed(const KeyframeSelectionOptions& selection,
                            const Eigen::Quaterniond& q_IS, bool use_orientation,
-                           bool use_accelerometer, bool use_gyroscope)
+                           bool use_accelerometer, bool use_gyroscope, int max_pending_keyframes)
     : selection_(selection),
       q_IS_(q_IS.normalized()),
       use_orientation_(use_orientation),
       use_accelerometer_(use_accelerometer),
-      use_gyroscope_(use_gyroscope) {}
+      use_gyroscope_(use_gyroscope),
+      max_pending_keyframes_(max_pending_keyframes) {
+  CHECK_GE(max_pending_keyframes, 0);
+}
+
+bool SmootherFeed::WouldTakeKeyframe(const FeedFrame& frame) const {
+  return (q_WO_ || !gave_up_waiting_) && IsKeyframe(frame);
+}
 
 void SmootherFeed::AddOrientation(const core::OrientationSample& sample) { q_OS_.AddReading(sample); }
 
@@ -101,19 +110,29 @@ KeyframeInput SmootherFeed::InWorld(PendingKeyframe pending) const {
   return k;
 }
 
+void SmootherFeed::GiveUpWaiting() {
+  dropped_keyframes_ += static_cast<int>(pending_.size());
+  pending_.clear();
+  last_keyframe_t_ns_.reset();
+  gave_up_waiting_ = true;
+}
+
 std::vector<KeyframeInput> SmootherFeed::AddFrame(const FeedFrame& frame, bool allow_keyframe) {
   innovations_.Add(frame.innovations);
   std::vector<KeyframeInput> ready;
   if (!q_WO_) {
-    if (!allow_keyframe) {
-      // The queue cannot hold the keyframes the alignment waits for: start afresh after it.
-      pending_.clear();
-      last_keyframe_t_ns_.reset();
+    if (!gave_up_waiting_ && IsKeyframe(frame)) {
+      if (allow_keyframe && pending_keyframes() < max_pending_keyframes_) {
+        pending_.push_back(TakeKeyframe(frame));
+      } else {
+        GiveUpWaiting();  // the alignment takes longer than the keyframes can wait
+      }
+    }
+    if (gave_up_waiting_) {
+      // As before a start at the alignment: the first keyframe after it integrates nothing.
       KeepLatest(&forces_);
       KeepLatest(&rates_);
       innovations_ = InnovationTally{};
-    } else if (IsKeyframe(frame)) {
-      pending_.push_back(TakeKeyframe(frame));
     }
     return ready;
   }

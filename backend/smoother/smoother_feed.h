@@ -8,6 +8,9 @@
 // in the sensor reference O and are handed out, turned into W, once it is: the smoother's
 // first keyframe is the bootstrap frame, where the start pose, the known features and the
 // calibration meet, and the frames after it are where the filter moves to fit the images.
+// At most max_pending_keyframes wait. When one more is due, or the caller has no room for
+// them, the feed gives up waiting: it drops them (dropped_keyframes() counts them) and takes
+// no keyframe until the alignment, keeping only the latest samples, as if it had started then.
 // Used by the teleoperation loop (beside the estimator) and by mimic_refine (replaying a run).
 
 #include <Eigen/Core>
@@ -34,8 +37,10 @@ struct FeedFrame {
 
 class SmootherFeed {
  public:
+  // max_pending_keyframes >= 0 (0: no keyframe before the alignment).
   SmootherFeed(const KeyframeSelectionOptions& selection, const Eigen::Quaterniond& q_IS,
-               bool use_orientation, bool use_accelerometer, bool use_gyroscope);
+               bool use_orientation, bool use_accelerometer, bool use_gyroscope,
+               int max_pending_keyframes);
 
   void AddOrientation(const core::OrientationSample& sample);
   void AddInertial(const core::InertialSample& sample);
@@ -44,14 +49,15 @@ class SmootherFeed {
   bool aligned() const { return q_WO_.has_value(); }
   // True when AddFrame(frame) would make it a keyframe (it reads only the time and the
   // observations): the caller fills the frame's points, a copy of the map, only then.
-  bool WouldTakeKeyframe(const FeedFrame& frame) const { return IsKeyframe(frame); }
+  bool WouldTakeKeyframe(const FeedFrame& frame) const;
   // Keyframes taken before the alignment and not yet handed out.
   int pending_keyframes() const { return static_cast<int>(pending_.size()); }
+  // Keyframes taken before the alignment and dropped when the feed gave up waiting for it.
+  int dropped_keyframes() const { return dropped_keyframes_; }
   // The keyframes ready for the smoother, oldest first: once aligned, the pending ones and
   // this frame when it is a keyframe. With allow_keyframe false (the smoother is behind) the
   // frame only adds its innovations and the sensors keep accumulating for the next one;
-  // before the alignment that drops the pending keyframes instead (the alignment takes longer
-  // than the queue holds), and the smoother starts at the first keyframe after it.
+  // before the alignment the feed gives up waiting instead (see above).
   std::vector<KeyframeInput> AddFrame(const FeedFrame& frame, bool allow_keyframe = true);
 
  private:
@@ -69,12 +75,14 @@ class SmootherFeed {
   // The frame's keyframe with the sensors up to its time (and the innovations since the last).
   PendingKeyframe TakeKeyframe(const FeedFrame& frame);
   KeyframeInput InWorld(PendingKeyframe pending) const;
+  void GiveUpWaiting();
 
   KeyframeSelectionOptions selection_;
   Eigen::Quaterniond q_IS_;
   bool use_orientation_;
   bool use_accelerometer_;
   bool use_gyroscope_;
+  int max_pending_keyframes_;
   std::optional<Eigen::Quaterniond> q_WO_;
   OrientationTracker q_OS_;
   std::vector<ForceSample> forces_;
@@ -84,6 +92,8 @@ class SmootherFeed {
   std::vector<FeatureObservation> last_keyframe_observations_;
   InnovationTally innovations_;  // since the last keyframe
   std::vector<PendingKeyframe> pending_;
+  bool gave_up_waiting_ = false;  // until the alignment: no keyframe, latest samples only
+  int dropped_keyframes_ = 0;
 };
 
 // The median image displacement of the features matched in both (0 when none is).

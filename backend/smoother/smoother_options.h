@@ -82,7 +82,9 @@ struct SmootherOptions {
   SolverOptions solver;
   double marginalization_eigenvalue_floor = 1.0e-12;  // relative; smaller = unobserved
   int min_observations = 2;  // keyframes that must see a point before it enters
-  int queue_capacity = 32;   // keyframes waiting for the smoother thread (oldest dropped)
+  // Keyframes waiting for the smoother thread, those waiting for R^WO included (when full, no
+  // new keyframe is taken; before the alignment the waiting ones are dropped instead).
+  int queue_capacity = 32;
   ConsistencyOptions consistency;
   // R^WO a rotation about the vertical only: W's y is the vertical (the filter's g^W = (0, −g,
   // 0)) and the orientation sensor's reference O is gravity-aligned (the InertiaCube3's is), so

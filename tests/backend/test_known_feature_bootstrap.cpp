@@ -24,6 +24,7 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "core/rotation.h"
+#include "frontend/corner_detector.h"
 #include "frontend/image_patch.h"
 #include "tests/test_calibrations.h"
 #include "tests/test_data.h"
@@ -426,14 +427,14 @@ TEST(BootstrapOptions, RejectsBadValuesByKey) {
 
 // A dark quadrant {x >= c_u, y >= c_v} on a bright ground, each pixel the area average over
 // its square (pixel centres at integers), so the corner lies exactly at (c_u, c_v).
-cv::Mat QuadrantCorner(const Eigen::Vector2d& corner_px, int size_px) {
-  constexpr double kBright = 200.0, kDark = 40.0;
+cv::Mat QuadrantCorner(const Eigen::Vector2d& corner_px, int size_px, double bright_grey = 200.0,
+                       double dark_grey = 40.0) {
   cv::Mat image(size_px, size_px, CV_8UC1);
   for (int v = 0; v < size_px; ++v) {
     for (int u = 0; u < size_px; ++u) {
       const double cover_u = std::clamp(u + 0.5 - corner_px.x(), 0.0, 1.0);
       const double cover_v = std::clamp(v + 0.5 - corner_px.y(), 0.0, 1.0);
-      image.at<uchar>(v, u) = cv::saturate_cast<uchar>(kBright + cover_u * cover_v * (kDark - kBright));
+      image.at<uchar>(v, u) = cv::saturate_cast<uchar>(bright_grey + cover_u * cover_v * (dark_grey - bright_grey));
     }
   }
   return image;
@@ -490,6 +491,17 @@ TEST(CutKnownFeature, AtTheCornerWhenClearlyOffItsProjectionElseAtTheProjection)
   cut = CutKnownFeature(edge, Eigen::Vector2d(29.0, 30.0), options, kWindow_px, kMinEigenvalue);
   EXPECT_FALSE(cut.at_corner);
   EXPECT_EQ(cut.uv_px, Eigen::Vector2d(29.0, 30.0));
+  // A faint corner (10 grey levels): Foerstner still converges on it (its test is relative),
+  // but the window scores far below the detector's threshold, so it is not taken.
+  const cv::Mat faint = QuadrantCorner(corner, 64, 200.0, 190.0);
+  cut = CutKnownFeature(faint, far, options, kWindow_px, kMinEigenvalue);
+  EXPECT_FALSE(cut.at_corner);
+  EXPECT_TRUE(std::isnan(cut.corner_offset_px));
+  EXPECT_TRUE(frontend::RefineCorner(faint, 33, 27, kWindow_px).has_value());
+  // A projection outside the image is not searched.
+  cut = CutKnownFeature(image, Eigen::Vector2d(-3.0, 20.0), options, kWindow_px, kMinEigenvalue);
+  EXPECT_FALSE(cut.at_corner);
+  EXPECT_TRUE(std::isnan(cut.corner_offset_px));
 }
 
 TEST(BootstrapOptions, PatchFilesResolveFromTheConfigFolderOrTheDataDir) {

@@ -140,7 +140,7 @@ TEST(SmootherFeed, KeyframesCarryTheGyroRatesInTheInterfaceFrame) {
   KeyframeSelectionOptions every_frame{0.0, 0.0, 0.0};
   const Eigen::Quaterniond q_IS = core::QuatFromRotationVector(Eigen::Vector3d(0.2, -1.1, 0.4));
   SmootherFeed feed(every_frame, q_IS, /*use_orientation=*/false, /*use_accelerometer=*/false,
-                    /*use_gyroscope=*/true);
+                    /*use_gyroscope=*/true, /*max_pending_keyframes=*/0);
   feed.SetAlignment(Eigen::Quaterniond::Identity());
   FeedFrame frame;
   frame.frame = 0;

@@ -552,7 +552,7 @@ TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
   selection.min_interval_s = 0.1;
   selection.max_interval_s = 0.2;
   SmootherFeed feed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/false,
-                    /*use_accelerometer=*/false, /*use_gyroscope=*/false);
+                    /*use_accelerometer=*/false, /*use_gyroscope=*/false, /*max_pending_keyframes=*/1);
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   const Eigen::Vector2d far(50.0, 0.0);  // well beyond min_parallax_px
 
@@ -602,63 +602,106 @@ TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
 }
 
 // Keyframes before the alignment keep their sensors in O and come out turned into W with the
-// settled R^WO, in order and with the samples between them; a queue too full to wait for
-// the alignment drops them, and the smoother then starts after it.
-TEST(SmootherFeed, KeyframesBeforeTheAlignmentWaitForIt) {
+// settled R^WO, in order, each with its own orientation reading and the forces between it
+// and the previous keyframe as the orientation sensor had them then. When more would have to
+// wait than max_pending_keyframes, or the caller has no room, the feed gives up waiting:
+// nothing is pending or taken until the alignment, and it starts there afresh.
+constexpr int kMaxPending = 3;
+SmootherFeed AlignmentFeed() {
   KeyframeSelectionOptions selection;
   selection.min_parallax_px = 12.0;
   selection.min_interval_s = 0.1;
   selection.max_interval_s = 0.2;
-  const Eigen::Quaterniond q_WO = core::QuatFromRotationVector(Eigen::Vector3d(0.0, 0.6, 0.0));
-  const Eigen::Quaterniond q_OS = core::QuatFromRotationVector(Eigen::Vector3d(0.1, -0.2, 0.3));
-  const Eigen::Vector3d f_S(0.2, 9.8, -0.1);
-  const auto make_feed = [&] {
-    auto feed = std::make_unique<SmootherFeed>(selection, Eigen::Quaterniond::Identity(),
-                                               /*use_orientation=*/true, /*use_accelerometer=*/true,
-                                               /*use_gyroscope=*/false);
-    feed->AddOrientation({0, q_OS});
-    return feed;
-  };
-  const auto samples_until = [&](SmootherFeed* feed, core::Timestamp_ns from, core::Timestamp_ns to) {
-    for (core::Timestamp_ns t = from; t <= to; t += kAccelPeriod_ns) {
-      feed->AddInertial({t, Eigen::Vector3d::Zero(), f_S});
-    }
-  };
+  return SmootherFeed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/true,
+                      /*use_accelerometer=*/true, /*use_gyroscope=*/false, kMaxPending);
+}
 
-  std::unique_ptr<SmootherFeed> feed = make_feed();
-  samples_until(feed.get(), 5 * kMs, 400 * kMs);  // 5, 10, ..., 400 ms
-  EXPECT_TRUE(feed->AddFrame(Frame(0, 0, Eigen::Vector2d::Zero())).empty());
-  EXPECT_TRUE(feed->AddFrame(Frame(1, 200 * kMs, Eigen::Vector2d::Zero())).empty());
-  EXPECT_EQ(feed->pending_keyframes(), 2);
-  feed->SetAlignment(q_WO);
-  const std::vector<KeyframeInput> ready = feed->AddFrame(Frame(2, 400 * kMs, Eigen::Vector2d::Zero()));
-  ASSERT_EQ(ready.size(), 3u);
-  for (std::size_t i = 0; i < ready.size(); ++i) {
-    EXPECT_EQ(ready[i].frame, static_cast<std::int64_t>(i));
-    ASSERT_TRUE(ready[i].z_q_WI);
-    EXPECT_LT(core::RotationVectorFromQuat(*ready[i].z_q_WI * (q_WO * q_OS).conjugate()).norm(), 1e-12);
-    for (const WorldAccelSample& s : ready[i].accel) {
-      EXPECT_LT((s.s_W_mps2 - q_WO * (q_OS * f_S)).norm(), 1e-12);
+TEST(SmootherFeed, KeyframesBeforeTheAlignmentWaitForIt) {
+  const Eigen::Quaterniond q_WO = core::QuatFromRotationVector(Eigen::Vector3d(0.0, 0.6, 0.0));
+  // A new orientation reading with each frame (no rate, so R^OS is the last reading).
+  const std::vector<Eigen::Quaterniond> q_OS = {
+      core::QuatFromRotationVector(Eigen::Vector3d(0.1, -0.2, 0.3)),
+      core::QuatFromRotationVector(Eigen::Vector3d(-0.4, 0.1, 0.2)),
+      core::QuatFromRotationVector(Eigen::Vector3d(0.3, 0.5, -0.1))};
+  const Eigen::Vector3d f_S(0.2, 9.8, -0.1);
+  SmootherFeed feed = AlignmentFeed();
+  std::vector<KeyframeInput> ready;
+  for (int k = 0; k < 3; ++k) {
+    const core::Timestamp_ns t_k = k * 200 * kMs;
+    feed.AddOrientation({t_k, q_OS[k]});
+    // The samples up to the next frame, 5 ms apart, after this frame's reading.
+    for (core::Timestamp_ns t = t_k; t < t_k + 200 * kMs; t += kAccelPeriod_ns) {
+      if (t > 0) feed.AddInertial({t, Eigen::Vector3d::Zero(), f_S});
+      if (t == t_k) {
+        if (k == 2) feed.SetAlignment(q_WO);  // settled just before frame 2
+        std::vector<KeyframeInput> out = feed.AddFrame(Frame(k, t_k, Eigen::Vector2d::Zero()));
+        EXPECT_EQ(feed.pending_keyframes(), k < 2 ? k + 1 : 0);
+        for (KeyframeInput& x : out) ready.push_back(std::move(x));
+      }
     }
   }
+  ASSERT_EQ(ready.size(), 3u);
+  EXPECT_EQ(feed.dropped_keyframes(), 0);
+  for (int k = 0; k < 3; ++k) {
+    const KeyframeInput& kf = ready[static_cast<std::size_t>(k)];
+    EXPECT_EQ(kf.frame, k);
+    ASSERT_TRUE(kf.z_q_WI);
+    EXPECT_LT(core::RotationVectorFromQuat(*kf.z_q_WI * (q_WO * q_OS[k]).conjugate()).norm(), 1e-12)
+        << "keyframe " << k << ": its own reading, turned into W";
+    EXPECT_EQ(kf.innovations.image.updates, 1);
+  }
   EXPECT_TRUE(ready[0].accel.empty());  // no sample at or before 0 ms
-  ASSERT_EQ(ready[1].accel.size(), 40u);  // 5, ..., 200 ms
-  EXPECT_EQ(ready[1].accel.back().t_ns, 200 * kMs);
-  ASSERT_EQ(ready[2].accel.size(), 41u);  // 200 (the last at or before frame 1), ..., 400 ms
-  EXPECT_EQ(ready[2].accel.front().t_ns, 200 * kMs);
+  for (int k = 1; k < 3; ++k) {
+    const std::vector<WorldAccelSample>& a = ready[static_cast<std::size_t>(k)].accel;
+    // From the last sample at or before the previous keyframe (none before frame 0) to 200 k ms.
+    ASSERT_EQ(a.size(), k == 1 ? 40u : 41u) << "keyframe " << k;
+    EXPECT_EQ(a.back().t_ns, k * 200 * kMs);
+    for (const WorldAccelSample& x : a) {
+      // Each frame's reading came before the sample at the frame's time.
+      const Eigen::Quaterniond q_OS_then = x.t_ns == k * 200 * kMs ? q_OS[k] : q_OS[k - 1];
+      EXPECT_LT((x.s_W_mps2 - q_WO * (q_OS_then * f_S)).norm(), 1e-12) << "sample at " << x.t_ns;
+    }
+  }
+}
 
-  // No room while waiting: the waiting keyframes are dropped, and the first after the
-  // alignment starts afresh.
-  feed = make_feed();
-  samples_until(feed.get(), 5 * kMs, 400 * kMs);
-  EXPECT_TRUE(feed->AddFrame(Frame(0, 0, Eigen::Vector2d::Zero())).empty());
-  EXPECT_TRUE(feed->AddFrame(Frame(1, 200 * kMs, Eigen::Vector2d::Zero()), /*allow_keyframe=*/false).empty());
-  EXPECT_EQ(feed->pending_keyframes(), 0);
-  feed->SetAlignment(q_WO);
-  const std::optional<KeyframeInput> k = Single(feed->AddFrame(Frame(2, 400 * kMs, Eigen::Vector2d::Zero())));
-  ASSERT_TRUE(k);
-  EXPECT_EQ(k->frame, 2);
-  EXPECT_EQ(k->innovations.image.updates, 1);
+TEST(SmootherFeed, GivesUpWaitingWhenTheAlignmentTakesTooLong) {
+  const Eigen::Quaterniond q_WO = core::QuatFromRotationVector(Eigen::Vector3d(0.0, -0.3, 0.0));
+  const Eigen::Vector3d f_S(0.0, 9.81, 0.0);
+  for (const bool room : {true, false}) {
+    SCOPED_TRACE(room ? "more than max_pending_keyframes due" : "no room in the caller's queue");
+    SmootherFeed feed = AlignmentFeed();
+    feed.AddOrientation({0, Eigen::Quaterniond::Identity()});
+    core::Timestamp_ns t_sample = kAccelPeriod_ns;
+    const auto frame = [&](int k, bool allow) {
+      const core::Timestamp_ns t_k = k * 200 * kMs;
+      for (; t_sample <= t_k; t_sample += kAccelPeriod_ns) {
+        feed.AddInertial({t_sample, Eigen::Vector3d::Zero(), f_S});
+      }
+      return feed.AddFrame(Frame(k, t_k, Eigen::Vector2d::Zero()), allow);
+    };
+    const int waiting = room ? kMaxPending : 1;
+    for (int k = 0; k < waiting; ++k) EXPECT_TRUE(frame(k, true).empty());
+    EXPECT_EQ(feed.pending_keyframes(), waiting);
+    // One more keyframe due: beyond kMaxPending, or refused by the caller.
+    EXPECT_TRUE(frame(waiting, room).empty());
+    EXPECT_EQ(feed.pending_keyframes(), 0);
+    EXPECT_EQ(feed.dropped_keyframes(), waiting);
+    // Still unaligned, with room: it does not start waiting again.
+    const FeedFrame due = Frame(waiting + 1, (waiting + 1) * 200 * kMs, Eigen::Vector2d::Zero());
+    EXPECT_FALSE(feed.WouldTakeKeyframe(due));
+    EXPECT_TRUE(frame(waiting + 1, true).empty());
+    EXPECT_EQ(feed.pending_keyframes(), 0);
+    // Aligned: the next frame is the first keyframe, as if the feed had started there.
+    feed.SetAlignment(q_WO);
+    const std::optional<KeyframeInput> k = Single(frame(waiting + 2, true));
+    ASSERT_TRUE(k);
+    EXPECT_EQ(k->frame, waiting + 2);
+    EXPECT_EQ(k->innovations.image.updates, 1);
+    ASSERT_FALSE(k->accel.empty());
+    EXPECT_EQ(k->accel.front().t_ns, (waiting + 1) * 200 * kMs);  // the latest kept sample
+    EXPECT_EQ(k->accel.back().t_ns, (waiting + 2) * 200 * kMs);
+    EXPECT_EQ(feed.dropped_keyframes(), waiting);
+  }
 }
 
 // The samples of a keyframe: from the last one at or before the previous keyframe through the
@@ -668,7 +711,7 @@ TEST(SmootherFeed, KeyframeAccelCoversSincePreviousKeyframe) {
   const Eigen::Quaterniond q_WO = core::QuatFromRotationVector(Eigen::Vector3d(0.1, -0.4, 0.2));
   const Eigen::Quaterniond q_OS = core::QuatFromRotationVector(Eigen::Vector3d(-0.3, 0.2, 0.5));
   SmootherFeed feed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/true,
-                    /*use_accelerometer=*/true, /*use_gyroscope=*/true);
+                    /*use_accelerometer=*/true, /*use_gyroscope=*/true, /*max_pending_keyframes=*/0);
   feed.AddOrientation({0, q_OS});
   feed.SetAlignment(q_WO);
   const Eigen::Vector3d f_S(0.5, 9.7, -0.3);

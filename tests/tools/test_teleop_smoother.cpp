@@ -136,10 +136,14 @@ TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesBothFaults) {
   ASSERT_NE(focal_report, nullptr) << "the focal error was never reported";
   EXPECT_LE(core::NanosecondsToSeconds(focal_report->t_ns), kMaxDetection_s);
   EXPECT_LT(focal_report->focal_scale, 1.0);  // the recorded f is 5 % too long
+  int calibration_tests = 0;
   for (const auto& r : *clean.consistency) {
+    if (r.calibration.dof == 0) continue;  // no verdict (too little information on s yet)
+    ++calibration_tests;
     EXPECT_LT(r.calibration.statistic, r.calibration.doubtful_bound)
         << "clean run, keyframe at " << core::NanosecondsToSeconds(r.t_ns) << " s";
   }
+  EXPECT_GT(calibration_tests, 0);
 }
 
 // paper_rapid's shake (9 rad/s, ±56 m/s² within 50 ms) is a clean run too: with the motion

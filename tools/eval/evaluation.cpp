@@ -138,7 +138,8 @@ EvalReport EvaluateFiles(const EvalOptions& options) {
 }
 
 // The map against the scene of --scenario (throws core::Error naming the flag and the file
-// when the scenario does not load, or when there is no ground truth to cast rays from).
+// when the scenario does not load, when its camera's resolution is not the dataset's, or when
+// there is no ground truth to cast rays from).
 MapAccuracy EvaluateMap(const EvalOptions& options, const core::Dataset& dataset,
                         const core::Trajectory& ground_truth, const RunFolder& run,
                         const core::Similarity3& S_RE, const std::string& map_source,

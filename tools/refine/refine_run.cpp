@@ -194,8 +194,10 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
   const std::vector<smoother::PointEstimate> points = PointsOf(run.map, config.refine.point_prior_sigma_m);
   const std::vector<Eigen::Vector3d> v_W_mps = FiniteDifferenceVelocities(run.trajectory);
 
+  // Aligned before the first frame (below), so no keyframe ever waits for R^WO.
+  constexpr int kNoPendingKeyframes = 0;
   smoother::SmootherFeed feed(config.refine.keyframes, filter.q_IS, use_orientation, use_accelerometer,
-                              filter.sensors.use_gyroscope);
+                              filter.sensors.use_gyroscope, kNoPendingKeyframes);
   if (need_alignment) {
     const std::optional<SensorAlignment> alignment =
         MeanSensorAlignment(run.trajectory, dataset.orientation, filter.q_IS);

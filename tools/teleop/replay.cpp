@@ -248,6 +248,7 @@ void AddSmootherStats(const backend::smoother::BackgroundSmoother& smoother,
   const int updates = static_cast<int>(run->smoother_updates->size());
   n.emplace_back("smoother_keyframes", static_cast<double>(stats.keyframes));
   n.emplace_back("smoother_deferred_frames", static_cast<double>(stats.deferred_frames));
+  n.emplace_back("smoother_dropped_keyframes", static_cast<double>(stats.dropped_keyframes));
   n.emplace_back("smoother_updates", static_cast<double>(updates));
   n.emplace_back("smoother_updates_per_s", outcome.wall_s > 0.0 ? updates / outcome.wall_s : 0.0);
   n.emplace_back("smoother_solve_ms_mean", updates > 0 ? solve_ms_sum / updates : 0.0);
