@@ -1,12 +1,15 @@
 // The robot layer's share of the frame-to-command budget (5 ms, issue 6): the policy's decision,
-// recording it, encoding a command, the link's Send, and the robot side's decoding.
+// recording it, encoding a command, the link's Send, the robot side's decoding, and the
+// latency from Send (and from the frame's arrival) to the command's last byte on the socket.
 //
 //   build/bench/robot_bench_command_path
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #include "robot/command_log.h"
 #include "robot/command_policy.h"
@@ -14,6 +17,8 @@
 #include "robot/recording_robot_link.h"
 #include "robot/robot_commander.h"
 #include "robot/tcp_robot_link.h"
+#include "tests/robot/wait_helpers.h"
+#include "tools/robot_sim/robot_server.h"
 
 namespace mimic::robot {
 namespace {
@@ -90,6 +95,52 @@ void BM_TcpLinkSend(benchmark::State& state) {
   link.Shutdown();
 }
 BENCHMARK(BM_TcpLinkSend);
+
+// Send → last byte written (LinkStats::send_latency) and frame arrival → written
+// (origin_latency), against mimic_robot_sim's server in-process on loopback, at a camera-like
+// pace: each "frame" arrived kFrameToSend before its command is sent, a head target and a move
+// alternate, kCommandPeriod apart. The counters are the link's own percentiles [ms], to hold
+// against the 5 ms budget; the iteration time includes the pacing sleep only when timing is
+// not paused (it is, around the sleep).
+constexpr int kPacedCommands = 150;
+constexpr std::chrono::milliseconds kCommandPeriod{5};
+constexpr core::Timestamp_ns kFrameToSend_ns = 100'000;  // 0.1 ms
+void BM_TcpLinkLatencyToRobot(benchmark::State& state) {
+  tools::robot_sim::RobotServer server(tools::robot_sim::RobotSimOptions(),
+                                       RobotAddress{"127.0.0.1", 0}, nullptr);
+  server.Start();
+  LinkOptions o;
+  o.address = "tcp://127.0.0.1:" + std::to_string(server.port());
+  TcpRobotLink link(o, PolicyCommandLimits(PolicyOptions()), "bench");
+  if (!test::WaitFor([&] { return link.connected(); })) {
+    state.SkipWithError("the link did not connect to the in-process robot");
+    return;
+  }
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    const core::Timestamp_ns arrival_ns = SteadyNow_ns() - kFrameToSend_ns;
+    const RobotCommand c = i % 2 == 0 ? RobotCommand::Head(0.001 * static_cast<double>(i), 0.0)
+                                      : RobotCommand::MoveTo(0.01 * static_cast<double>(i), 0.0, 0.3);
+    benchmark::DoNotOptimize(link.Send(c, arrival_ns));
+    ++i;
+    state.PauseTiming();
+    std::this_thread::sleep_for(kCommandPeriod);
+    state.ResumeTiming();
+  }
+  if (!test::WaitFor([&] { return link.Stats().commands_written >= i; })) {
+    state.SkipWithError("not every command was written");
+    return;
+  }
+  const LinkStats stats = link.Stats();
+  state.counters["send_p50_ms"] = stats.send_latency.p50_ms;
+  state.counters["send_p99_ms"] = stats.send_latency.p99_ms;
+  state.counters["send_max_ms"] = stats.send_latency.max_ms;
+  state.counters["frame_p50_ms"] = stats.origin_latency.p50_ms;
+  state.counters["frame_p99_ms"] = stats.origin_latency.p99_ms;
+  state.counters["nacks"] = static_cast<double>(stats.nacks);
+  link.Shutdown();
+}
+BENCHMARK(BM_TcpLinkLatencyToRobot)->Iterations(kPacedCommands)->UseRealTime();
 
 }  // namespace
 }  // namespace mimic::robot
