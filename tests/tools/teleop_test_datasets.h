@@ -2,8 +2,11 @@
 // Short simulated datasets for the teleoperation tests, rendered by the simulator library
 // (tools/simulate) into a test's temporary folder.
 
+#include <gtest/gtest.h>
+
 #include <string>
 
+#include "tools/common/run_folder.h"
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/simulation.h"
 #include "tools/teleop/replay.h"
@@ -34,6 +37,15 @@ inline tools::simulate::Scenario ForwardWalk(double distance_m, double walk_s, d
   last.t_s = duration_s;
   s.motion.waypoints = {start, end, last};
   return s;
+}
+
+// A run's summary.json number by key (a test failure, and -1, when it has none).
+inline double SummaryNumber(const tools::RunFolder& run, const std::string& key) {
+  for (const auto& [name, value] : run.summary.numbers) {
+    if (name == key) return value;
+  }
+  ADD_FAILURE() << "summary has no " << key;
+  return -1.0;
 }
 
 inline std::string SimulateInto(const tools::simulate::Scenario& scenario, const std::string& dir) {

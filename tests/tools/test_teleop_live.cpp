@@ -62,13 +62,7 @@ double AteRmse_m(const core::Trajectory& estimate, const core::Dataset& dataset)
   return estimate.empty() ? 0.0 : std::sqrt(sum_m2 / estimate.size());
 }
 
-double SummaryNumber(const RunFolder& run, const std::string& key) {
-  for (const auto& [name, value] : run.summary.numbers) {
-    if (name == key) return value;
-  }
-  ADD_FAILURE() << "summary has no " << key;
-  return -1.0;
-}
+using test::SummaryNumber;
 
 TeleopOptions BaseOptions(const std::string& out) {
   TeleopOptions o;

@@ -136,6 +136,11 @@ TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesBothFaults) {
   ASSERT_NE(focal_report, nullptr) << "the focal error was never reported";
   EXPECT_LE(core::NanosecondsToSeconds(focal_report->t_ns), kMaxDetection_s);
   EXPECT_LT(focal_report->focal_scale, 1.0);  // the recorded f is 5 % too long
+  // The verdict reached the robot once its keyframe had settled, after the keyframe itself
+  // (when exactly depends on how far the smoother's thread lags in this fast replay).
+  EXPECT_GT(test::SummaryNumber(focal, "first_inconsistent_frame_s"),
+            test::SummaryNumber(focal, "first_inconsistent_s"));
+  EXPECT_EQ(test::SummaryNumber(clean, "first_inconsistent_frame_s"), -1.0);
   int calibration_tests = 0;
   for (const auto& r : *clean.consistency) {
     if (r.calibration.dof == 0) continue;  // no verdict (too little information on s yet)

@@ -256,16 +256,23 @@ void AddSmootherStats(const backend::smoother::BackgroundSmoother& smoother,
   n.emplace_back("smoother_busy_s", stats.worker_busy_s);
   n.emplace_back("doubtful_frames", static_cast<double>(outcome.doubtful_frames));
   n.emplace_back("inconsistent_frames", static_cast<double>(outcome.inconsistent_frames));
-  // When the monitor first said inconsistent (s after the first frame), -1 when never.
+  // The first keyframe the monitor judged inconsistent (s after the first frame), and the
+  // first frame the robot's health was inconsistent at, when the verdict reached it; -1 when
+  // never.
+  const core::Timestamp_ns t0_ns = run->trajectory.front().t_ns;
   double first_inconsistent_s = -1.0;
   const auto& reports = *run->consistency;
   for (const auto& r : reports) {
     if (r.level == backend::smoother::ConsistencyLevel::kInconsistent) {
-      first_inconsistent_s = core::NanosecondsToSeconds(r.t_ns - run->trajectory.front().t_ns);
+      first_inconsistent_s = core::NanosecondsToSeconds(r.t_ns - t0_ns);
       break;
     }
   }
   n.emplace_back("first_inconsistent_s", first_inconsistent_s);
+  n.emplace_back("first_inconsistent_frame_s",
+                 outcome.first_inconsistent_frame_t_ns
+                     ? core::NanosecondsToSeconds(*outcome.first_inconsistent_frame_t_ns - t0_ns)
+                     : -1.0);
   run->summary.text.emplace_back(
       "final_consistency",
       reports.empty() ? "none" : backend::smoother::ToString(reports.back().level));

@@ -253,7 +253,10 @@ TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource
       if (!frame->health.ok()) ++outcome.unhealthy_frames;
       if (health == robot::EstimateHealth::kTrackingLost) ++outcome.lost_frames;
       if (health == robot::EstimateHealth::kDoubtful) ++outcome.doubtful_frames;
-      if (health == robot::EstimateHealth::kInconsistent) ++outcome.inconsistent_frames;
+      if (health == robot::EstimateHealth::kInconsistent) {
+        ++outcome.inconsistent_frames;
+        if (!outcome.first_inconsistent_frame_t_ns) outcome.first_inconsistent_frame_t_ns = frame->t_ns;
+      }
 
       if (observer) {
         FrameView view;

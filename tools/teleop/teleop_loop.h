@@ -59,6 +59,9 @@ struct TeleopOutcome {
   int lost_frames = 0;       // tracking lost (not bootstrapped, or no match for too long)
   int doubtful_frames = 0;      // the consistency monitor doubted the estimate (slower moves)
   int inconsistent_frames = 0;  // ... found the filter inconsistent (robot stopped)
+  // The first frame the robot's health was inconsistent at: when the verdict reached the
+  // robot, which is later than the keyframe it judged (that keyframe had to settle first).
+  std::optional<core::Timestamp_ns> first_inconsistent_frame_t_ns;
   int rejected_updates = 0;
   double wall_s = 0.0;
   double frame_ms_mean = 0.0;  // estimator time per camera frame
