@@ -19,9 +19,12 @@
 #include "core/text_table.h"
 #include "core/trajectory.h"
 #include "tests/test_data.h"
+#include "tests/error_of.h"
 
 namespace mimic::core {
 namespace {
+
+using test::ErrorOf;
 
 using ::testing::HasSubstr;
 
@@ -30,16 +33,6 @@ constexpr double kDegPerRad = 180.0 / kPi;
 constexpr double kRadPerDeg = kPi / 180.0;
 constexpr Timestamp_ns kImuPeriod_ns = 5'000'000;  // 200 Hz, as EuRoC's imu0
 constexpr Timestamp_ns kStart_ns = 1'000'000'000;
-
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 double WrapAngle(double a_rad) { return std::atan2(std::sin(a_rad), std::cos(a_rad)); }
 

@@ -9,9 +9,12 @@
 #include "core/config.h"
 #include "core/error.h"
 #include "tests/test_data.h"
+#include "tests/error_of.h"
 
 namespace mimic::core {
 namespace {
+
+using test::ErrorOf;
 
 using ::testing::HasSubstr;
 
@@ -19,17 +22,6 @@ std::string WriteYaml(const test::ScopedTempDir& dir, const std::string& name, c
   const std::string path = dir.Join(name);
   std::ofstream(path) << "%YAML:1.0\n" << body;
   return path;
-}
-
-// The message of the core::Error that `f` throws ("" when it throws none).
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(Config, ReadsTypedValuesAndDefaults) {

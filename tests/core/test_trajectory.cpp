@@ -14,9 +14,12 @@
 
 #include "core/error.h"
 #include "tests/test_data.h"
+#include "tests/error_of.h"
 
 namespace mimic::core {
 namespace {
+
+using test::ErrorOf;
 
 using ::testing::HasSubstr;
 
@@ -26,17 +29,6 @@ constexpr double kOrthonormalTolerance = 1e-12;
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
-}
-
-// The message of the core::Error `read` throws ("" when it throws none).
-template <typename Read>
-std::string ErrorOf(const Read& read) {
-  try {
-    read();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 void ExpectUnitQuaternions(const Trajectory& trajectory) {

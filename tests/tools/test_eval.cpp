@@ -28,9 +28,12 @@
 #include "tools/eval/relative_error.h"
 #include "tools/eval/report_files.h"
 #include "tools/eval/trajectory_input.h"
+#include "tests/error_of.h"
 
 namespace mimic::tools::eval {
 namespace {
+
+using test::ErrorOf;
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
@@ -54,16 +57,6 @@ void ExpectSignificant(double measured, double published, int digits, const std:
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
-}
-
-template <typename Run>
-std::string ErrorOf(const Run& run) {
-  try {
-    run();
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // ---- Agreement with evo ---------------------------------------------------------------------

@@ -27,9 +27,12 @@
 #include "tools/eval/map_accuracy.h"
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/scene.h"
+#include "tests/error_of.h"
 
 namespace mimic::tools::eval {
 namespace {
+
+using test::ErrorOf;
 
 using ::testing::HasSubstr;
 
@@ -41,17 +44,6 @@ constexpr double kPixelTolerance_px = 1e-6;
 constexpr std::uint64_t kSeed = 1;
 constexpr core::Timestamp_ns kFrame0_ns = 1'000'000'000;
 constexpr core::Timestamp_ns kGroundTruthStep_ns = 5'000'000;  // 200 Hz
-
-// The message of the core::Error that `run` throws ("" when it throws none).
-template <typename Run>
-std::string ErrorOf(const Run& run) {
-  try {
-    run();
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // The pose of I at p_WI turned by yaw about y^W (yaw 0: facing the screen, +z^W).
 core::StampedPose PoseFacingScreen(core::Timestamp_ns t_ns, const Eigen::Vector3d& p_WI_m,
