@@ -290,27 +290,17 @@ KnownFeatureCut CutKnownFeature(const cv::Mat& image, const Eigen::Vector2d& pro
                                 double min_eigenvalue_grey2) {
   KnownFeatureCut cut;
   cut.uv_px = projection_uv_px;
-  if (options.corner_search_radius_px <= 0.0 || !projection_uv_px.allFinite() ||
-      projection_uv_px.x() < 0.0 || projection_uv_px.y() < 0.0 || projection_uv_px.x() > image.cols - 1 ||
-      projection_uv_px.y() > image.rows - 1) {
-    return cut;
-  }
+  const bool in_image = projection_uv_px.allFinite() && projection_uv_px.x() >= 0.0 &&
+                        projection_uv_px.y() >= 0.0 && projection_uv_px.x() <= image.cols - 1 &&
+                        projection_uv_px.y() <= image.rows - 1;
+  if (options.corner_search_radius_px <= 0.0 || !in_image) return cut;
   const int u = static_cast<int>(std::lround(projection_uv_px.x()));
   const int v = static_cast<int>(std::lround(projection_uv_px.y()));
-  const std::optional<Eigen::Vector2d> corner = frontend::RefineCorner(image, u, v, window_px);
+  const std::optional<Eigen::Vector2d> corner = frontend::RefineScoredCorner(
+      image, u, v, window_px, min_eigenvalue_grey2, cv::Rect(0, 0, image.cols, image.rows));
   if (!corner) return cut;
   const double offset_px = (*corner - projection_uv_px).norm();
   if (offset_px > options.corner_search_radius_px) return cut;
-  // RefineCorner also converges where the gradients merely point across (a curved edge, a
-  // blob): only a window that scores as a corner has one.
-  const int corner_u = static_cast<int>(std::lround(corner->x()));
-  const int corner_v = static_cast<int>(std::lround(corner->y()));
-  const int margin = window_px / 2 + 1;
-  if (corner_u < margin || corner_v < margin || corner_u >= image.cols - margin ||
-      corner_v >= image.rows - margin ||
-      frontend::MinEigenvalueAt(image, corner_u, corner_v, window_px) < min_eigenvalue_grey2) {
-    return cut;
-  }
   cut.corner_offset_px = offset_px;
   if (offset_px > options.corner_tolerance_px) {
     cut.uv_px = *corner;

@@ -60,10 +60,10 @@ struct KnownFeatureBootstrapOptions {
   // Known features without a patch file get theirs from the first frame (CutKnownFeature):
   // at the image's corner by their projection from the assumed pose (the Förstner corner of
   // the window there) when it lies farther than corner_tolerance_px and at most
-  // corner_search_radius_px from it, else at the projection. The patch then shows the feature itself when the calibration or the assumed
-  // pose is off, and the filter measures that error instead of tracking a spot beside the
-  // feature as if it were the feature (a focal length 5 % off puts the screen's corners 3.8 px
-  // from their projection). Within the tolerance the offset is the corner finder's own error
+  // corner_search_radius_px from it, else at the projection. The patch then shows the feature
+  // itself when the calibration or the assumed pose is off, and the filter measures that error
+  // instead of tracking a spot beside the feature as if it were the feature (a focal length
+  // 5 % off puts the screen's corners 3.8 px from their projection). Within the tolerance the offset is the corner finder's own error
   // (0.1-0.15 px on the simulator's screen corners), and the projection, exact when the
   // calibration and the pose are, is kept. 0: always at the projection. [px]
   double corner_search_radius_px = 6.0;
@@ -80,13 +80,13 @@ struct KnownFeatureCut {
   double corner_offset_px = std::numeric_limits<double>::quiet_NaN();
 };
 
-// The corner is the sub-pixel corner of frontend::RefineCorner over window_px, started at the
-// rounded projection (and re-centred by it up to three times, so its reach is about half a
-// window beyond the first), where the window centred on its rounded position scores at least
-// min_eigenvalue_grey2 (a corner, not an edge or faint texture). Two corners in one window give
-// a point between them; the score check does not exclude that. The cut is at it when its offset from
-// `projection_uv_px` exceeds options.corner_tolerance_px and is at most
-// options.corner_search_radius_px; at the projection otherwise.
+// The corner is frontend::RefineScoredCorner's over window_px, started at the rounded
+// projection (RefineCorner re-centres up to three times, so its reach is about half a window
+// beyond the first) and scoring at least min_eigenvalue_grey2 (a corner, not an edge or faint
+// texture). Two corners in one window give a point between them; the score check does not
+// exclude that. The cut is at it when its offset from `projection_uv_px` exceeds
+// options.corner_tolerance_px and is at most options.corner_search_radius_px; at the
+// projection otherwise.
 KnownFeatureCut CutKnownFeature(const cv::Mat& image, const Eigen::Vector2d& projection_uv_px,
                                 const KnownFeatureBootstrapOptions& options, int window_px,
                                 double min_eigenvalue_grey2);

@@ -126,6 +126,22 @@ std::optional<Eigen::Vector2d> RefineCorner(const cv::Mat& image, int u_px, int 
   return corner;
 }
 
+std::optional<Eigen::Vector2d> RefineScoredCorner(const cv::Mat& image, int u_px, int v_px,
+                                                  int window_px, double min_eigenvalue_grey2,
+                                                  const cv::Rect& allowed_px,
+                                                  double* score) {
+  const std::optional<Eigen::Vector2d> corner = RefineCorner(image, u_px, v_px, window_px);
+  if (!corner) return std::nullopt;
+  const cv::Point rounded(static_cast<int>(std::lround(corner->x())),
+                          static_cast<int>(std::lround(corner->y())));
+  const cv::Rect allowed = allowed_px & InnerArea(image.size(), window_px / 2 + 1);
+  if (!allowed.contains(rounded)) return std::nullopt;
+  const double rounded_score = MinEigenvalueAt(image, rounded.x, rounded.y, window_px);
+  if (rounded_score < min_eigenvalue_grey2) return std::nullopt;
+  if (score != nullptr) *score = rounded_score;
+  return corner;
+}
+
 std::optional<DetectedCorner> FindBestCorner(const cv::Mat& image, const cv::Rect& box_px,
                                              const DetectionOptions& options) {
   CHECK_EQ(image.type(), CV_8UC1) << "detection runs on 8-bit grey images";
@@ -223,22 +239,17 @@ std::optional<DetectedCorner> FindBestCorner(const cv::Mat& image, const cv::Rec
   int u = centres.x + best_j;
   int v = centres.y + best_i;
   if (options.refine_corner) {
-    const std::optional<Eigen::Vector2d> corner = RefineCorner(image, u, v, window);
+    // The refined centre must stay within the window it came from (else it converged on
+    // some other structure) and inside the margins; it may leave the box by up to half a
+    // window, which feature_separation_px allows for.
+    const cv::Rect around_px(u - half, v - half, window, window);
+    double refined_score = 0.0;
+    const std::optional<Eigen::Vector2d> corner = RefineScoredCorner(
+        image, u, v, window, options.min_eigenvalue_grey2, inner & around_px, &refined_score);
     if (corner) {
-      const int refined_u = static_cast<int>(std::lround(corner->x()));
-      const int refined_v = static_cast<int>(std::lround(corner->y()));
-      // The refined centre must stay within the window it came from (else it converged on
-      // some other structure) and inside the margins; it may leave the box by up to half a
-      // window, which feature_separation_px allows for.
-      if (std::abs(refined_u - u) <= half && std::abs(refined_v - v) <= half &&
-          inner.contains(cv::Point(refined_u, refined_v))) {
-        const double refined_score = MinEigenvalueAt(image, refined_u, refined_v, window);
-        if (refined_score >= options.min_eigenvalue_grey2) {
-          u = refined_u;
-          v = refined_v;
-          best_score = refined_score;
-        }
-      }
+      u = static_cast<int>(std::lround(corner->x()));
+      v = static_cast<int>(std::lround(corner->y()));
+      best_score = refined_score;
     }
   }
   DetectedCorner detected;

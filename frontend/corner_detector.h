@@ -66,6 +66,16 @@ std::optional<DetectedCorner> FindBestCorner(const cv::Mat& image, const cv::Rec
 // gradients) or would leave the image.
 std::optional<Eigen::Vector2d> RefineCorner(const cv::Mat& image, int u_px, int v_px, int window_px);
 
+// RefineCorner, kept only where it found a corner: its rounded pixel lies inside `allowed_px`
+// (and far enough from the border for a window's gradients) and the window_px window centred
+// there scores at least min_eigenvalue_grey2 (RefineCorner also converges where gradients
+// merely point across, as on a curved edge). The sub-pixel corner, with that score in *score
+// when given; nullopt otherwise.
+std::optional<Eigen::Vector2d> RefineScoredCorner(const cv::Mat& image, int u_px, int v_px,
+                                                  int window_px, double min_eigenvalue_grey2,
+                                                  const cv::Rect& allowed_px,
+                                                  double* score = nullptr);
+
 // True when no predicted feature lies within separation_px of the box (Chebyshev distance).
 bool IsBoxFree(const cv::Rect& box_px, const std::vector<Eigen::Vector2d>& predicted_uv_px,
                int separation_px);
