@@ -1,4 +1,4 @@
-# mimic::backend — see ../DESIGN.md for what lives here.
+# mimic::backend — see ../docs/design.md ("Shape") for what lives here.
 file(GLOB MIMIC_BACKEND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/smoother/*.cpp)
 add_library(mimic_backend ${MIMIC_BACKEND_SOURCES})

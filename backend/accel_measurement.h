@@ -5,7 +5,7 @@
 // The accelerometer reports the specific force f^S in its frame S (what it feels: a − g, so
 // +g up at rest). The world-frame measurement the model compares with is
 //   a_m^W = R^WO R^OS f^S + g^W,   g^W = (0, −g, 0)  (W has y up),
-// using the orientation sensor's own rotation R^WO R^OS (DESIGN.md), so a_m^W = 0 at rest.
+// using the orientation sensor's own rotation R^WO R^OS (docs/design.md), so a_m^W = 0 at rest.
 // The lever arm between S and I is neglected, as in the paper.
 
 #include <Eigen/Core>

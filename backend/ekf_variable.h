@@ -89,8 +89,8 @@ class AccelBias final : public VectorVariable<3> {  // b^W, m/s², accelerometer
 // ---- Calibration --------------------------------------------------------------------------
 
 // The correction δθ (rotation vector, rad) of the orientation sensor's alignment: the true
-// R^WO = R(δθ) R̂^WO with R̂^WO the estimator's fixed initial alignment (DESIGN.md: R^WO from
-// the first vision poses). Kept in the state so that vision keeps refining it and its error
+// R^WO = R(δθ) R̂^WO with R̂^WO the estimator's fixed initial alignment (docs/design.md:
+// R^WO from the first vision poses). Kept in the state so that vision keeps refining it and its error
 // is in P instead of biasing every orientation and acceleration measurement unseen.
 class SensorAlignment final : public VectorVariable<3> {
  public:

@@ -2,7 +2,7 @@
 // The orientation sensor's measurement model (paper Sec. III.B): h_q = q^WI, the 4-vector
 // (w, x, y, z), with R = σ_q² I₄ on the components. H = ∂h_q/∂q_WI = I₄, zero elsewhere.
 //
-// Frames (DESIGN.md): the sensor reports q^OS (its frame S in its own gravity-aligned
+// Frames (docs/design.md): the sensor reports q^OS (its frame S in its own gravity-aligned
 // reference O); R^IS is the mounting; R^WO is fixed at bootstrap from the first vision pose.
 
 #include <Eigen/Core>

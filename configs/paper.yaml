@@ -6,7 +6,7 @@
 # _m metres, _mps metres/second, _mps2 m/s^2, _mps3 m/s^3, _rad radians, _radps rad/s,
 # _radps2 rad/s^2, _px pixels, _s seconds.
 #
-# Frames (DESIGN.md): W is right-handed with y up, z toward the screen and x = y × z, to the
+# Frames (docs/design.md): W is right-handed with y up, z toward the screen and x = y × z, to the
 # user's left; the interface frame I is the camera frame (x left, y up, z optical axis).
 
 frontend:

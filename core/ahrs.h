@@ -3,7 +3,7 @@
 // the orientation sensor's stand-in for datasets without orient0/. It turns imu0's gyro and
 // accelerometer into q^OS at the inertial rate.
 //
-// Frames (DESIGN.md, "Frames and conventions"):
+// Frames (docs/design.md, "Frames and conventions"):
 // - S: the inertial sensor frame, in which w_S_radps and f_S_mps2 are measured.
 // - O: the AHRS's own gravity-aligned reference, fixed when the filter initializes:
 //     z_O points up, opposite to gravity (an accelerometer at rest measures f ≈ +g·z_O,
@@ -16,7 +16,7 @@
 //   O's yaw is therefore only as good as the gyro: it drifts with the unobservable part of the
 //   gyro bias (the component along gravity); tilt (roll and pitch) does not drift.
 // - The output q_OS rotates S-vectors into O: x_O = R(q_OS) · x_S.
-//   O is z-up while mimic's world W is y-up; the bootstrap's R^WO (DESIGN.md) absorbs that,
+//   O is z-up while mimic's world W is y-up; the bootstrap's R^WO (docs/design.md) absorbs that,
 //   together with the unknown yaw of O.
 //
 // Units: seconds and radians in the math, int64 nanoseconds on timestamps.

@@ -1,6 +1,6 @@
 #pragma once
 // Camera models: projection of points given in the interface frame I (x left, y up, z along
-// the optical axis; DESIGN.md, "Frames and conventions") to distorted pixels, and back.
+// the optical axis; docs/design.md, "Frames and conventions") to distorted pixels, and back.
 //
 // Pixel coordinates are OpenCV's: (0, 0) is the centre of the top-left pixel, u grows to the
 // right, v downward. Without distortion both models are the paper's

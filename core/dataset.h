@@ -1,6 +1,6 @@
 #pragma once
 // A recorded (or simulated) session in the ASL/EuRoC layout plus mimic's additions; see
-// core/dataset_layout.h for the files and DESIGN.md "Data on disk" for their formats.
+// core/dataset_layout.h for the files and docs/design.md "Data on disk" for their formats.
 // Images are referenced, not decoded: LoadCameraFrame reads one when it is needed.
 
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-// Where each file of a dataset lives (DESIGN.md, "Data on disk"): the ASL/EuRoC layout, so
+// Where each file of a dataset lives (docs/design.md, "Data on disk"): the ASL/EuRoC layout, so
 // real EuRoC folders load unchanged, plus mimic's orientation sensor and floor markers.
 //
 //   ROOT/mav0/cam0/data.csv, cam0/data/<t_ns>.png, cam0/sensor.yaml     (required)

@@ -2,7 +2,7 @@
 // Rotations for the filter: Hamilton quaternions, their rotation-vector exponential, and the
 // Jacobians the motion and measurement models need.
 //
-// Conventions (DESIGN.md, "Frames and conventions"):
+// Conventions (docs/design.md, "Frames and conventions"):
 // - Hamilton product, p ⊗ q = (pw qw − pv·qv, pw qv + qw pv + pv × qv); a unit q rotates a
 //   vector x as q ⊗ (0, x) ⊗ q*, and q^WI rotates I-vectors into W.
 // - Values are Eigen::Quaterniond. The filter state stores a quaternion as the 4-vector

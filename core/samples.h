@@ -1,7 +1,7 @@
 #pragma once
 // The sensor samples that flow from the sources into the estimator, each stamped in ns.
 // Frames: S is the inertial/orientation sensor frame, O the orientation sensor's own
-// gravity-aligned reference frame (see DESIGN.md, "Frames and conventions").
+// gravity-aligned reference frame (see docs/design.md, "Frames and conventions").
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

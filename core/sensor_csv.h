@@ -1,5 +1,5 @@
 #pragma once
-// The sensor tables of a dataset (EuRoC's CSV format, DESIGN.md "Data on disk"):
+// The sensor tables of a dataset (EuRoC's CSV format, docs/design.md "Data on disk"):
 //   cam0/data.csv      #timestamp [ns],filename                 (filename = <t_ns>.png)
 //   imu0/data.csv      #timestamp [ns],w_RS_S_x [rad s^-1],...,a_RS_S_z [m s^-2]
 //   orient0/data.csv   #timestamp [ns],q_w,q_x,q_y,q_z          (q^OS, Hamilton)

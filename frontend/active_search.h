@@ -20,7 +20,7 @@
 
 namespace mimic::frontend {
 
-// What run folders record per feature and frame (DESIGN.md tracks.csv).
+// What run folders record per feature and frame (docs/run-folder.md, tracks.csv).
 enum class MatchStatus { kMatched, kFailed, kNotTried };
 
 // Why. A failed search counts as a match attempt; a search not tried does not.

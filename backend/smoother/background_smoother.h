@@ -1,5 +1,5 @@
 #pragma once
-// The smoother in a thread of its own beside the filter (DESIGN.md: the real-time path never
+// The smoother in a thread of its own beside the filter (docs/design.md: the real-time path never
 // waits on the smoother). The filter's thread hands over each sample and frame result; the
 // feed there only copies a little (the frame's matches and the map, ~30 points), and a
 // keyframe is queued for the worker, which adds it to the window, solves, and passes each

@@ -1,7 +1,7 @@
 %YAML:1.0
 # paper_robot: the robot-control experiment of the paper (Sec. IV.C, Figs. 9-10): 0-9 s the user
 # walks backward, 13-20 s diagonally forward right, 23-31 s diagonally forward left, ending near
-# the start; in between the head turns. The robot starts 1.5 m to the right (DESIGN.md).
+# the start; in between the head turns. The robot starts 1.5 m to the right (docs/design.md).
 #   mimic_simulate --scenario configs/scenarios/paper_robot.yaml --out DIR [--seed N]
 # Same room, camera and sensors as paper_markers.yaml; docs/simulator.md lists every key.
 

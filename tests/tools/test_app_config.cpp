@@ -42,7 +42,7 @@ TEST(PaperConfig, HoldsThePapersParameters) {
   EXPECT_DOUBLE_EQ(config.filter.measurement.sigma_orientation, 3.0e-3);
   EXPECT_DOUBLE_EQ(config.filter.measurement.sigma_accel_mps2, 0.5);
   EXPECT_DOUBLE_EQ(config.filter.measurement.sigma_pixel_px, 1.0);
-  // Sec. IV.A: the screen corners, with x^W to the user's left (DESIGN.md).
+  // Sec. IV.A: the screen corners, with x^W to the user's left (docs/design.md).
   ASSERT_EQ(config.filter.known_features.size(), 4u);
   const double half_width_m = 1.22 / 2.0;
   const double half_height_m = 0.91 / 2.0;

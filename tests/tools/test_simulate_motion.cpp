@@ -1,5 +1,5 @@
 // The motion model's analytic derivatives agree with numerical ones, the path is C2, and the
-// sensors' frames are what DESIGN.md says.
+// sensors' frames are what docs/design.md says.
 
 #include <gtest/gtest.h>
 

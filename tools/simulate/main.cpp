@@ -1,5 +1,5 @@
 // mimic_simulate: renders a scenario (configs/scenarios/*.yaml) into a dataset with ground
-// truth, in the layout of DESIGN.md "Data on disk".
+// truth, in the layout of docs/design.md "Data on disk".
 //
 //   mimic_simulate --scenario configs/scenarios/paper_markers.yaml --out DIR [--seed N]
 //

@@ -1,5 +1,5 @@
 #pragma once
-// One scenario rendered into one dataset (DESIGN.md "Data on disk"): camera frames, imu0,
+// One scenario rendered into one dataset (docs/design.md "Data on disk"): camera frames, imu0,
 // orient0, ground truth, markers.csv and markers.yaml, all from the scenario and the seed.
 
 #include <cstdint>
