@@ -21,6 +21,7 @@ std::optional<SettledKeyframe> SlidingWindowSmoother::Add(const KeyframeInput& i
   last_solve_.final_cost = summary.final_cost;
   last_solve_.converged = summary.termination_type == ceres::CONVERGENCE;
   last_solve_.covariance_ms = 0.0;
+  last_solve_.residuals = graph_.CountResiduals();
   if (graph_.num_keyframes() <= options_.window_keyframes) return std::nullopt;
 
   SettledKeyframe settled;

@@ -33,6 +33,7 @@ struct SolveStats {
   double final_cost = 0.0;
   bool converged = false;
   double covariance_ms = 0.0;  // the focal scale's variance, computed when a keyframe settles
+  ResidualCounts residuals;    // the window's residual blocks by kind, at this solve
 };
 
 class SlidingWindowSmoother {

@@ -44,6 +44,9 @@ SmootherFeed::SmootherFeed(const KeyframeSelectionOptions& selection,
       use_gyroscope_(use_gyroscope),
       max_pending_keyframes_(max_pending_keyframes) {
   CHECK_GE(max_pending_keyframes, 0);
+  // R^WO turns only the orientation readings and the forces into W: without either sensor
+  // there is nothing to wait for (the gyroscope's rates go into I with q_IS alone).
+  if (!use_orientation_ && !use_accelerometer_) q_WO_ = Eigen::Quaterniond::Identity();
 }
 
 bool SmootherFeed::WouldTakeKeyframe(const FeedFrame& frame) const {

@@ -8,6 +8,7 @@
 // in the sensor reference O and are handed out, turned into W, once it is: the smoother's
 // first keyframe is the bootstrap frame, where the start pose, the known features and the
 // calibration meet, and the frames after it are where the filter moves to fit the images.
+// Without the orientation sensor and the accelerometer nothing needs R^WO, and nothing waits.
 // At most max_pending_keyframes wait. When one more is due, or the caller has no room for
 // them, the feed gives up waiting: it drops them (dropped_keyframes() counts them) and takes
 // no keyframe until the alignment, keeping only the latest samples, as if it had started then.

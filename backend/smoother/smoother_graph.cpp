@@ -165,7 +165,7 @@ void SmootherGraph::AddKeyframe(const KeyframeInput& input) {
 
   if (options_.noise.use_orientation && input.z_q_WI) {
     AddResidual(ResidualKind::kOrientation,
-                MakeOrientationCost(*input.z_q_WI, options_.noise.OrientationCovariance_W()).release(),
+                MakeOrientationCost(*input.z_q_WI, options_.noise.orientation_covariance_W_rad2).release(),
                 nullptr, {node->q, alignment_rad_});
   }
   if (options_.noise.use_accelerometer && previous != nullptr && !input.accel.empty()) {
@@ -419,6 +419,21 @@ std::optional<double> SmootherGraph::FocalScaleVariance() {
   // Ceres could not evaluate the Jacobian (it leaves the block empty), not certainty.
   if (!(variance > 0.0) || !std::isfinite(variance)) return std::nullopt;
   return variance;
+}
+
+ResidualCounts SmootherGraph::CountResiduals() const {
+  ResidualCounts c;
+  for (const auto& [id, kind] : kinds_) {
+    switch (kind) {
+      case ResidualKind::kReprojection: ++c.reprojection; break;
+      case ResidualKind::kOrientation: ++c.orientation; break;
+      case ResidualKind::kAccel: ++c.accel; break;
+      case ResidualKind::kGyro: ++c.gyro; break;
+      case ResidualKind::kPrior:
+      case ResidualKind::kPointPrior: break;
+    }
+  }
+  return c;
 }
 
 ResidualStatistics SmootherGraph::Statistics() {

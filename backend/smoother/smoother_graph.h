@@ -55,6 +55,14 @@ struct ResidualStatistics {
   int gyro_residuals = 0;
 };
 
+// How many residual blocks of each measurement kind the problem holds.
+struct ResidualCounts {
+  int reprojection = 0;
+  int orientation = 0;
+  int accel = 0;
+  int gyro = 0;
+};
+
 class SmootherGraph {
  public:
   // `camera` must outlive the graph.
@@ -93,6 +101,7 @@ class SmootherGraph {
   // held points' ids.
   std::vector<int> HoldPointsBelowParallax(double min_angle_rad);
   ResidualStatistics Statistics();
+  ResidualCounts CountResiduals() const;
   int num_residual_blocks() const { return problem_.NumResidualBlocks(); }
 
  private:

@@ -27,15 +27,6 @@ SolverOptions LoadSolver(const core::ConfigNode& node, SolverOptions o) {
 
 }  // namespace
 
-Eigen::Matrix3d ResidualNoise::OrientationCovariance_W() const {
-  // The filter's model (orientation_noise.h), from the sigmas as this struct holds them.
-  MeasurementNoiseOptions filter_noise;
-  filter_noise.sigma_orientation = sigma_orientation_rad / kRotationVectorPerQuaternionComponent;
-  filter_noise.sigma_orientation_heading_rad = sigma_orientation_heading_rad;
-  filter_noise.sigma_orientation_tilt_rad = sigma_orientation_tilt_rad;
-  return OrientationErrorCovariance_W(filter_noise);
-}
-
 Eigen::Quaterniond AlignmentForSmoother(const SmootherOptions& o, const Eigen::Quaterniond& q_WO) {
   return o.alignment_yaw_only ? core::RotationAboutVertical(q_WO) : q_WO.normalized();
 }
@@ -84,10 +75,7 @@ SmootherOptions LoadSmootherOptions(const core::ConfigNode& node, const FilterOp
 SmootherOptions WithFilterNoise(SmootherOptions o, const FilterOptions& filter) {
   // The residuals weigh each measurement as the filter does.
   o.noise.sigma_pixel_px = filter.measurement.sigma_pixel_px;
-  o.noise.sigma_orientation_rad =
-      kRotationVectorPerQuaternionComponent * filter.measurement.sigma_orientation;
-  o.noise.sigma_orientation_heading_rad = filter.measurement.sigma_orientation_heading_rad;
-  o.noise.sigma_orientation_tilt_rad = filter.measurement.sigma_orientation_tilt_rad;
+  o.noise.orientation_covariance_W_rad2 = OrientationErrorCovariance_W(filter.measurement);
   o.noise.sigma_accel_mps2 = filter.measurement.sigma_accel_mps2;
   o.noise.sigma_bias_rate_mps3 = filter.process.sigma_bias_rate_mps3;
   o.noise.sigma_gyro_radps = filter.measurement.sigma_gyro_radps;

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "backend/filter_options.h"
+#include "backend/orientation_noise.h"
 #include "core/config.h"
 
 namespace mimic::backend::smoother {
@@ -23,13 +24,11 @@ struct KeyframeSelectionOptions {
 // The noise of each residual, from the filter's measurement and process noise.
 struct ResidualNoise {
   double sigma_pixel_px = 1.0;
-  double sigma_orientation_rad = 6.0e-3;  // 2 σ_q: the rotation vector of the quaternion's σ_q
-  // The heading/tilt model (filter sigma_orientation_heading_rad / _tilt_rad); both 0: the
-  // isotropic sigma_orientation_rad above.
-  double sigma_orientation_heading_rad = 0.0;
-  double sigma_orientation_tilt_rad = 0.0;
-  // Σ_θ^W of the orientation residual [rad²].
-  Eigen::Matrix3d OrientationCovariance_W() const;
+  // Σ_θ^W of the orientation residual [rad²]: the filter's orientation sensor model
+  // (orientation_noise.h) turned into a rotation-vector covariance once, by WithFilterNoise;
+  // the default is that of the filter's default noise (the paper's isotropic R_q).
+  Eigen::Matrix3d orientation_covariance_W_rad2 =
+      OrientationErrorCovariance_W(MeasurementNoiseOptions{});
   double sigma_accel_mps2 = 0.5;
   double sigma_bias_rate_mps3 = 1.0e-5;
   double sigma_gyro_radps = 0.05;  // per gyroscope sample, on each axis (the filter's R_w)

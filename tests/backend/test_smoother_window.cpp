@@ -192,7 +192,7 @@ Simulation Simulate(const core::CameraModel& camera, const SmootherOptions& opti
     }
 
     in.z_q_WI =
-        core::QuatFromRotationVector(Gaussian3(&rng, options.noise.sigma_orientation_rad)) * q_true;
+        core::QuatFromRotationVector(Gaussian3(&rng, std::sqrt(options.noise.orientation_covariance_W_rad2(0, 0)))) * q_true;
     if (k > 0) {
       // (previous keyframe, t]: starting with the sample at the previous keyframe.
       for (const WorldAccelSample& s : accel) {
@@ -551,7 +551,8 @@ TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
   selection.min_parallax_px = 12.0;
   selection.min_interval_s = 0.1;
   selection.max_interval_s = 0.2;
-  SmootherFeed feed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/false,
+  // The orientation sensor on (so keyframes wait for R^WO), but no reading is given.
+  SmootherFeed feed(selection, Eigen::Quaterniond::Identity(), /*use_orientation=*/true,
                     /*use_accelerometer=*/false, /*use_gyroscope=*/false, /*max_pending_keyframes=*/1);
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   const Eigen::Vector2d far(50.0, 0.0);  // well beyond min_parallax_px
@@ -565,7 +566,7 @@ TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
   ASSERT_TRUE(k);
   EXPECT_EQ(feed.pending_keyframes(), 0);
   EXPECT_EQ(k->frame, 0);
-  EXPECT_FALSE(k->z_q_WI);      // orientation off
+  EXPECT_FALSE(k->z_q_WI);      // no orientation reading
   EXPECT_TRUE(k->accel.empty());  // accelerometer off
   EXPECT_EQ(k->innovations.image.updates, 1);  // its own frame's
 
@@ -599,6 +600,19 @@ TEST(SmootherFeed, KeyframesRespectIntervalsAndParallax) {
   ASSERT_TRUE(k);
   EXPECT_EQ(k->frame, 10);
   EXPECT_EQ(k->innovations.image.updates, 3) << "frames 8-10, the refused one included";
+}
+
+// Without the orientation sensor and the accelerometer nothing needs R^WO (a vision-only run,
+// mimic_teleop --no-inertial --smoother): the first keyframe comes out at once.
+TEST(SmootherFeed, VisionOnlyKeyframesDoNotWaitForTheAlignment) {
+  SmootherFeed feed(KeyframeSelectionOptions{}, Eigen::Quaterniond::Identity(),
+                    /*use_orientation=*/false, /*use_accelerometer=*/false,
+                    /*use_gyroscope=*/true, /*max_pending_keyframes=*/1);
+  EXPECT_TRUE(feed.aligned());
+  std::optional<KeyframeInput> k = Single(feed.AddFrame(Frame(0, 0, Eigen::Vector2d::Zero())));
+  ASSERT_TRUE(k);
+  EXPECT_EQ(k->frame, 0);
+  EXPECT_EQ(feed.pending_keyframes(), 0);
 }
 
 // Keyframes before the alignment keep their sensors in O and come out turned into W with the
