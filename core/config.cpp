@@ -167,6 +167,8 @@ cv::FileNode ConfigNode::RequireChild(const std::string& key) const {
   return child;
 }
 
+void ConfigNode::PassOver(const std::string& key) const { Child(key, /*mark_used=*/true); }
+
 ConfigNode ConfigNode::Section(const std::string& key) const {
   const cv::FileNode child = Child(key, /*mark_used=*/false);
   if (child.isNone()) Fail(key, "missing section (required)");

@@ -42,6 +42,9 @@ class ConfigNode {
 
   // A required nested map.
   ConfigNode Section(const std::string& key) const;
+  // Marks the whole subtree under `key` (when present) as read without reading it: a section
+  // that belongs to another tool, which validates it when it runs (tools/common/app_config.h).
+  void PassOver(const std::string& key) const;
   // The elements of a required sequence of maps (e.g. the known features).
   std::vector<ConfigNode> Sequence(const std::string& key) const;
 

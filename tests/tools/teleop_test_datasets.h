@@ -9,7 +9,9 @@
 #include "tools/common/run_folder.h"
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/simulation.h"
-#include "tools/teleop/replay.h"
+#include "tools/teleop/pipeline.h"
+#include "tools/teleop/run_output.h"
+#include "tools/teleop/run_summary.h"
 
 namespace mimic::test {
 

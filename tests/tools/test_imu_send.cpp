@@ -13,9 +13,9 @@
 #include "core/dataset_writer.h"
 #include "core/sensor_stream.h"
 #include "tests/test_data.h"
-#include "tools/common/inertial_line_source.h"
-#include "tools/common/live_camera_source.h"
-#include "tools/common/live_source.h"
+#include "tools/teleop/inertial_line_source.h"
+#include "tools/teleop/live_camera_source.h"
+#include "tools/teleop/live_source.h"
 
 namespace mimic::tools::imu_send {
 namespace {

@@ -1,4 +1,4 @@
-// Live sources (tools/common/live_source.h, live_camera_source.h, inertial_line_source.h): the
+// Live sources (tools/teleop/live_source.h, live_camera_source.h, inertial_line_source.h): the
 // line format, a UDP round trip on 127.0.0.1, a serial round trip through a pseudo-terminal, a
 // lossless video round trip, and the time-ordered merge. Every wait is bounded.
 
@@ -19,9 +19,9 @@
 #include "core/error.h"
 #include "robot/clock.h"
 #include "tests/test_data.h"
-#include "tools/common/inertial_line_source.h"
-#include "tools/common/live_camera_source.h"
-#include "tools/common/live_source.h"
+#include "tools/teleop/inertial_line_source.h"
+#include "tools/teleop/live_camera_source.h"
+#include "tools/teleop/live_source.h"
 
 namespace mimic::tools {
 namespace {

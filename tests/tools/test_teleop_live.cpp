@@ -26,7 +26,9 @@
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/imu_send/imu_send.h"
-#include "tools/teleop/replay.h"
+#include "tools/teleop/pipeline.h"
+#include "tools/teleop/run_output.h"
+#include "tools/teleop/run_summary.h"
 
 namespace mimic::tools::teleop {
 namespace {

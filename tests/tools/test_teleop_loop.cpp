@@ -22,7 +22,9 @@
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
 #include "tools/teleop/paced_source.h"
-#include "tools/teleop/replay.h"
+#include "tools/teleop/pipeline.h"
+#include "tools/teleop/run_output.h"
+#include "tools/teleop/run_summary.h"
 #include "tools/teleop/teleop_loop.h"
 
 namespace mimic::tools::teleop {

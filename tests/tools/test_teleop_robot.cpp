@@ -38,7 +38,9 @@
 #include "tools/robot_sim/robot_server.h"
 #include "tools/robot_sim/sim_options.h"
 #include "tools/robot_sim/state_log.h"
-#include "tools/teleop/replay.h"
+#include "tools/teleop/pipeline.h"
+#include "tools/teleop/run_output.h"
+#include "tools/teleop/run_summary.h"
 
 extern char** environ;
 

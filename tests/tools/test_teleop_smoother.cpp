@@ -12,7 +12,10 @@
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
 #include "tools/simulate/scenario.h"
-#include "tools/teleop/replay.h"
+#include "tools/teleop/pipeline.h"
+#include "tools/teleop/run_output.h"
+#include "tools/teleop/run_summary.h"
+#include "tools/teleop/teleop_config.h"
 
 namespace mimic::tools::teleop {
 namespace {
@@ -78,6 +81,54 @@ TEST(TeleopSmoother, LeavesTheFilterUntouchedAndReportsEveryKeyframe) {
   // Whatever the verdicts, the commands obey the policy for the health they were sent under.
   EXPECT_TRUE(robot::CheckCommands(with.commands, config.robot).empty());
   EXPECT_EQ(with_outcome.frames, without_outcome.frames);
+}
+
+// --no-inertial switches every inertial sensor off for the filter and the smoother together:
+// the resolved config's smoother has no orientation, accelerometer or gyroscope residual,
+// and the window solved over a run of a dataset that has all three sensors holds none of
+// them (with the sensors on, the same run's windows hold all three kinds: the check can fail).
+TEST(TeleopSmoother, NoInertialLeavesTheSmootherWithoutInertialResiduals) {
+  test::ScopedTempDir dir("teleop_smoother_no_inertial");
+  const std::string data = test::SimulateInto(test::ShortPaperRobot(3.0), dir.Join("data"));
+  TeleopOptions o;
+  o.dataset_dir = data;
+  o.config_file = kConfig;
+  o.smoother = true;
+  o.loop.progress_every_frames = 0;
+
+  const TeleopConfig with_inertial = ResolveTeleopConfig(o);
+  const backend::smoother::ResidualNoise& on = with_inertial.app.smoother.noise;
+  ASSERT_TRUE(on.use_orientation && on.use_accelerometer && on.use_gyroscope);
+  o.use_inertial = false;
+  const TeleopConfig vision_only = ResolveTeleopConfig(o);
+  const backend::smoother::ResidualNoise& off = vision_only.app.smoother.noise;
+  EXPECT_FALSE(off.use_orientation);
+  EXPECT_FALSE(off.use_accelerometer);
+  EXPECT_FALSE(off.use_gyroscope);
+
+  const auto counts_over_run = [&](const TeleopOptions& options) {
+    TeleopOutcome outcome;
+    const RunFolder run = RunTeleop(options, nullptr, {}, &outcome);
+    backend::smoother::ResidualCounts total;
+    EXPECT_TRUE(run.smoother_updates.has_value());
+    for (const auto& u : *run.smoother_updates) {
+      total.reprojection += u.solve.residuals.reprojection;
+      total.orientation += u.solve.residuals.orientation;
+      total.accel += u.solve.residuals.accel;
+      total.gyro += u.solve.residuals.gyro;
+    }
+    return total;
+  };
+  const backend::smoother::ResidualCounts none = counts_over_run(o);
+  EXPECT_GT(none.reprojection, 0);
+  EXPECT_EQ(none.orientation, 0);
+  EXPECT_EQ(none.accel, 0);
+  EXPECT_EQ(none.gyro, 0);
+  o.use_inertial = true;
+  const backend::smoother::ResidualCounts all = counts_over_run(o);
+  EXPECT_GT(all.orientation, 0);
+  EXPECT_GT(all.accel, 0);
+  EXPECT_GT(all.gyro, 0);
 }
 
 // The monitor against the injected faults (issue #7; docs/smoother.md, "Verdicts"), with

@@ -1,8 +1,15 @@
 #include "tools/common/app_config.h"
 
+#include <algorithm>
+
 namespace mimic::tools {
 
-AppConfig LoadAppConfig(const std::string& path) {
+const std::vector<std::string>& ToolOwnedSections() {
+  static const std::vector<std::string> sections = {"teleop", "view"};
+  return sections;
+}
+
+AppConfig LoadAppConfig(const std::string& path, const ToolSections& tool) {
   const core::ConfigFile file = core::ConfigFile::Open(path);
   const core::ConfigNode root = file.Root();
   AppConfig config;
@@ -12,14 +19,18 @@ AppConfig LoadAppConfig(const std::string& path) {
   if (root.Has("filter")) config.filter = backend::LoadFilterOptions(root.Section("filter"));
   if (root.Has("robot")) config.robot = robot::LoadPolicyOptions(root.Section("robot"));
   if (root.Has("ahrs")) config.ahrs = core::LoadAhrsOptions(root.Section("ahrs"));
-  if (root.Has("teleop")) config.teleop = LoadTeleopLoopOptions(root.Section("teleop"));
-  if (root.Has("view")) config.view = LoadOperatorViewOptions(root.Section("view"));
   // After `filter:`, whose noises the smoother's residuals take over.
   config.smoother =
       root.Has("smoother")
           ? backend::smoother::LoadSmootherOptions(root.Section("smoother"), config.filter)
           : backend::smoother::WithFilterNoise(backend::smoother::SmootherOptions{}, config.filter);
   if (root.Has("refine")) config.refine = backend::smoother::LoadRefineOptions(root.Section("refine"));
+  for (const std::string& section : ToolOwnedSections()) {
+    if (std::find(tool.names.begin(), tool.names.end(), section) == tool.names.end()) {
+      root.PassOver(section);
+    }
+  }
+  if (tool.read) tool.read(root);
   file.CheckAllKeysUsed();
   return config;
 }

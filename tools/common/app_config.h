@@ -1,19 +1,22 @@
 #pragma once
-// The whole configuration of a mimic run, read once from one YAML file (configs/paper.yaml
-// and its siblings). Each module's section is handed to that module's loader; keys that no
-// loader reads are rejected, so a misspelt key is an error rather than a silent default.
+// The configuration every estimator-running tool shares, read once from one YAML file
+// (configs/paper.yaml and its siblings): each module's section is handed to that module's
+// loader. A tool's own sections (mimic_teleop's `teleop:` and `view:`) are read by the tool
+// itself through ToolSections; the other tools pass over them. Keys that no loader reads are
+// rejected, so a misspelt key is an error rather than a silent default.
 
+#include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "backend/filter_options.h"
 #include "backend/smoother/smoother_options.h"
 #include "core/ahrs.h"
 #include "core/camera_calibration.h"
+#include "core/config.h"
 #include "frontend/frontend_options.h"
 #include "robot/policy_options.h"
-#include "tools/common/teleop_options.h"
-#include "tools/common/view_options.h"
 
 namespace mimic::tools {
 
@@ -26,18 +29,26 @@ struct AppConfig {
   robot::PolicyOptions robot;
   // The orientation sensor's stand-in, used where a dataset has no orient0/.
   core::AhrsOptions ahrs;
-  // The operator's view (`view:`): what it draws and, unless mimic_teleop's --view or
-  // --headless --view_out override them, where it goes (sink none by default).
-  OperatorViewOptions view;
-  // The teleoperation loop's tunables (the `teleop:` section).
-  TeleopLoopOptions teleop;
-  // The sliding-window smoother (`smoother:`); its residual noises come from `filter`.
+  // The sliding-window smoother (`smoother:`); its residual noises and sensor switches come
+  // from `filter` (backend::smoother::WithFilterNoise): a tool that changes the filter's
+  // sensors re-derives them in the same step.
   backend::smoother::SmootherOptions smoother;
   // mimic_refine's batch optimization over a whole run (`refine:`).
   backend::smoother::RefineOptions refine;
 };
 
+// The top-level sections that belong to one tool (mimic_teleop's `teleop:` and `view:`): a tool
+// that does not read them passes over them, and the tool they belong to validates them.
+const std::vector<std::string>& ToolOwnedSections();
+
+// A tool's own sections: their names (among ToolOwnedSections) and the reader, called with
+// the root once the shared sections are read, before the check for unknown keys.
+struct ToolSections {
+  std::vector<std::string> names;
+  std::function<void(const core::ConfigNode& root)> read;
+};
+
 // Throws core::Error naming the file and key on any problem.
-AppConfig LoadAppConfig(const std::string& path);
+AppConfig LoadAppConfig(const std::string& path, const ToolSections& tool = {});
 
 }  // namespace mimic::tools

@@ -14,7 +14,7 @@
 
 #include "core/camera_frame_ref.h"
 #include "core/error.h"
-#include "tools/common/inertial_line_source.h"
+#include "tools/common/inertial_line.h"
 
 namespace mimic::tools::imu_send {
 

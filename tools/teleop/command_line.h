@@ -6,8 +6,8 @@
 #include <functional>
 #include <string>
 
-#include "tools/common/live_source.h"
-#include "tools/common/teleop_options.h"
+#include "tools/teleop/live_source.h"
+#include "tools/teleop/teleop_options.h"
 
 namespace mimic::tools::teleop {
 

@@ -23,7 +23,9 @@
 
 #include "core/error.h"
 #include "tools/common/exit_codes.h"
-#include "tools/teleop/replay.h"
+#include "tools/teleop/pipeline.h"
+#include "tools/teleop/run_output.h"
+#include "tools/teleop/run_summary.h"
 
 namespace {
 

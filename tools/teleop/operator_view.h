@@ -32,7 +32,7 @@
 #include "backend/frame_result.h"
 #include "core/config.h"
 #include "robot/command_policy.h"
-#include "tools/common/view_options.h"
+#include "tools/teleop/view_options.h"
 
 namespace cv {
 class VideoWriter;
@@ -40,7 +40,7 @@ class VideoWriter;
 
 namespace mimic::tools::teleop {
 
-// The options and their loader live in tools/common (the `view:` section of AppConfig).
+// The options and their loader (the `view:` section of the config): tools/teleop/view_options.h.
 using ::mimic::tools::LoadOperatorViewOptions;
 using ::mimic::tools::OperatorViewOptions;
 using ::mimic::tools::Validate;

@@ -176,117 +176,169 @@ robot::EstimateHealth HealthOf(const backend::FrameResult& result, int unmatched
   return robot::EstimateHealth::kTracking;
 }
 
+namespace {
+
+// One run of the loop: its parts, and the counters it fills.
+class FrameLoop {
+ public:
+  FrameLoop(const TeleopLoopOptions& options, core::SensorSource* source,
+            backend::Estimator* estimator, robot::RobotCommander* commander, robot::RobotLink* link,
+            const std::atomic<bool>* stop, const FrameObserver& observer, RunFolder* run,
+            SmootherTap* smoother)
+      : options_(options), source_(source), estimator_(estimator), commander_(commander),
+        link_(link), stop_(stop), observer_(observer), run_(run), smoother_(smoother) {}
+
+  TeleopOutcome Run() {
+    const Clock::time_point start = Clock::now();
+    try {
+      core::SensorSample sample;
+      while (NextSample(&sample)) {
+        if (OnSample(sample)) break;
+      }
+    } catch (...) {
+      outcome_.ended = LoopEnd::kStopRequested;  // no waiting for the robot: stop it now
+      Finish(start);
+      throw;
+    }
+    Finish(start);
+    return outcome_;
+  }
+
+ private:
+  bool stop_set() const { return stop_ != nullptr && stop_->load(); }
+
+  // False at the end of the source or on a stop request (outcome_.ended says which).
+  bool NextSample(core::SensorSample* sample) {
+    if (stop_set()) {
+      outcome_.ended = LoopEnd::kStopRequested;
+      return false;
+    }
+    if (!source_->Next(sample)) {
+      outcome_.ended = stop_set() ? LoopEnd::kStopRequested : LoopEnd::kEndOfData;
+      return false;
+    }
+    return true;
+  }
+
+  // One sample through the steps; true when the observer asked to stop after it.
+  bool OnSample(const core::SensorSample& sample) {
+    const core::Timestamp_ns arrival_ns = robot::SteadyNow_ns();
+    const Clock::time_point sample_start = Clock::now();
+    // 1. estimate
+    const std::optional<backend::FrameResult> frame = estimator_->AddSample(sample);
+    if (!frame) {
+      if (smoother_ != nullptr) smoother_->OnSample(sample);  // 4. (an inertial sample)
+      return false;
+    }
+    const double total_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - sample_start).count();
+    const robot::EstimateHealth health = Judge(*frame);   // 2. judge
+    Command(*frame, health, arrival_ns);                  // 3. command
+    if (smoother_ != nullptr) smoother_->OnFrame(*frame, *estimator_);  // 4. smoother
+    RecordFrame(*frame, health, total_ms);                // 5. record
+    const bool stop = Show(std::get<core::CameraFrame>(sample), *frame, health, arrival_ns);  // 6.
+    ++outcome_.frames;
+    if (options_.progress_every_frames > 0 && outcome_.frames % options_.progress_every_frames == 0) {
+      LogProgress(options_, outcome_.frames, *frame, health, total_ms, *link_);
+    }
+    if (stop) outcome_.ended = LoopEnd::kStopRequested;
+    return stop;
+  }
+
+  robot::EstimateHealth Judge(const backend::FrameResult& frame) {
+    unmatched_in_a_row_ = frame.features_measured > 0 ? 0 : unmatched_in_a_row_ + 1;
+    return HealthOf(frame, unmatched_in_a_row_, options_,
+                    smoother_ != nullptr ? smoother_->level()
+                                         : backend::smoother::ConsistencyLevel::kConsistent);
+  }
+
+  void Command(const backend::FrameResult& frame, robot::EstimateHealth health,
+               core::Timestamp_ns arrival_ns) {
+    robot::PoseInput pose;
+    pose.t_ns = frame.t_ns;
+    pose.p_WI_m = frame.p_WI_m;
+    pose.q_WI = frame.q_WI;
+    pose.health = health;
+    commander_->OnPose(pose, arrival_ns);
+    const core::Timestamp_ns queued_ns = robot::SteadyNow_ns();
+    // The commands have left the estimator's hands: bookkeeping from here on.
+    const std::vector<robot::CommandDecision>& decisions = commander_->last_decisions();
+    if (SentMoveOrHead(decisions)) frame_to_queued_.Add(queued_ns - arrival_ns);
+    Record(decisions, &outcome_, run_);
+    last_t_ns_ = std::max(last_t_ns_, frame.t_ns);
+  }
+
+  void RecordFrame(const backend::FrameResult& frame, robot::EstimateHealth health, double total_ms) {
+    AppendFrame(outcome_.frames, frame, total_ms, run_);
+    frame_ms_sum_ += total_ms;
+    outcome_.frame_ms_max = std::max(outcome_.frame_ms_max, total_ms);
+    if (!frame.health.ok()) ++outcome_.unhealthy_frames;
+    if (health == robot::EstimateHealth::kTrackingLost) ++outcome_.lost_frames;
+    if (health == robot::EstimateHealth::kDoubtful) ++outcome_.doubtful_frames;
+    if (health == robot::EstimateHealth::kInconsistent) {
+      ++outcome_.inconsistent_frames;
+      if (!outcome_.first_inconsistent_frame_t_ns) outcome_.first_inconsistent_frame_t_ns = frame.t_ns;
+    }
+  }
+
+  // True when the observer asked to stop after this frame.
+  bool Show(const core::CameraFrame& image, const backend::FrameResult& frame,
+            robot::EstimateHealth health, core::Timestamp_ns arrival_ns) {
+    if (!observer_) return false;
+    FrameView view;
+    view.frame_index = outcome_.frames;
+    view.frame = &image;
+    view.result = &frame;
+    view.estimator = estimator_;
+    view.health = health;
+    view.decisions = &commander_->last_decisions();
+    view.robot_state = link_->LatestState();
+    view.arrival_ns = arrival_ns;
+    observer_(view);
+    return view.stop_requested;
+  }
+
+  void Finish(Clock::time_point start) {
+    if (outcome_.ended == LoopEnd::kEndOfData && options_.end_drain_max_s > 0.0) {
+      outcome_.end_drain_s = DrainRobot(link_, options_, stop_);
+    }
+    outcome_.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+    outcome_.rejected_updates = estimator_->rejected_updates();
+    outcome_.frame_ms_mean = outcome_.frames > 0 ? frame_ms_sum_ / outcome_.frames : 0.0;
+    outcome_.frame_to_queued = frame_to_queued_.Summary();
+    // The robot stops whatever ended the loop.
+    outcome_.robot_acked_shutdown = commander_->Shutdown(last_t_ns_);
+    Record(commander_->last_decisions(), &outcome_, run_);
+    outcome_.link = link_->Stats();
+  }
+
+  const TeleopLoopOptions& options_;
+  core::SensorSource* source_;
+  backend::Estimator* estimator_;
+  robot::RobotCommander* commander_;
+  robot::RobotLink* link_;
+  const std::atomic<bool>* stop_;
+  const FrameObserver& observer_;
+  RunFolder* run_;
+  SmootherTap* smoother_;
+
+  TeleopOutcome outcome_;
+  robot::LatencyRecorder frame_to_queued_;
+  double frame_ms_sum_ = 0.0;
+  int unmatched_in_a_row_ = 0;
+  core::Timestamp_ns last_t_ns_ = 0;
+};
+
+}  // namespace
+
 TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource* source,
                             backend::Estimator* estimator, robot::RobotCommander* commander,
                             robot::RobotLink* link, const std::atomic<bool>* stop,
-                            const FrameObserver& observer, RunFolder* run,
-                            backend::smoother::BackgroundSmoother* smoother) {
+                            const FrameObserver& observer, RunFolder* run, SmootherTap* smoother) {
   CHECK(source != nullptr && estimator != nullptr && commander != nullptr && link != nullptr &&
         run != nullptr);
   if (run->timing.stage_names.empty()) run->timing.stage_names = StageNames();
-  TeleopOutcome outcome;
-  robot::LatencyRecorder frame_to_queued;
-  double frame_ms_sum = 0.0;
-  int unmatched_in_a_row = 0;
-  core::Timestamp_ns last_t_ns = 0;
-  const Clock::time_point start = Clock::now();
-
-  const auto finish = [&] {
-    if (outcome.ended == LoopEnd::kEndOfData && options.end_drain_max_s > 0.0) {
-      outcome.end_drain_s = DrainRobot(link, options, stop);
-    }
-    outcome.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-    outcome.rejected_updates = estimator->rejected_updates();
-    outcome.frame_ms_mean = outcome.frames > 0 ? frame_ms_sum / outcome.frames : 0.0;
-    outcome.frame_to_queued = frame_to_queued.Summary();
-    // The robot stops whatever ended the loop.
-    outcome.robot_acked_shutdown = commander->Shutdown(last_t_ns);
-    Record(commander->last_decisions(), &outcome, run);
-    outcome.link = link->Stats();
-  };
-
-  try {
-    core::SensorSample sample;
-    bool observer_stop = false;
-    while (true) {
-      if (stop != nullptr && stop->load()) {
-        outcome.ended = LoopEnd::kStopRequested;
-        break;
-      }
-      if (!source->Next(&sample)) {
-        outcome.ended = (stop != nullptr && stop->load()) ? LoopEnd::kStopRequested
-                                                          : LoopEnd::kEndOfData;
-        break;
-      }
-      const core::Timestamp_ns arrival_ns = robot::SteadyNow_ns();
-      const Clock::time_point sample_start = Clock::now();
-      const std::optional<backend::FrameResult> frame = estimator->AddSample(sample);
-      if (!frame) {
-        if (smoother != nullptr) smoother->OnSample(sample);
-        continue;
-      }
-      const double total_ms =
-          std::chrono::duration<double, std::milli>(Clock::now() - sample_start).count();
-      unmatched_in_a_row = frame->features_measured > 0 ? 0 : unmatched_in_a_row + 1;
-      const robot::EstimateHealth health =
-          HealthOf(*frame, unmatched_in_a_row, options,
-                   smoother != nullptr ? smoother->level()
-                                       : backend::smoother::ConsistencyLevel::kConsistent);
-
-      robot::PoseInput pose;
-      pose.t_ns = frame->t_ns;
-      pose.p_WI_m = frame->p_WI_m;
-      pose.q_WI = frame->q_WI;
-      pose.health = health;
-      commander->OnPose(pose, arrival_ns);
-      const core::Timestamp_ns queued_ns = robot::SteadyNow_ns();
-      // The commands have left the estimator's hands: bookkeeping from here on.
-      const std::vector<robot::CommandDecision>& decisions = commander->last_decisions();
-      if (SentMoveOrHead(decisions)) frame_to_queued.Add(queued_ns - arrival_ns);
-      Record(decisions, &outcome, run);
-      last_t_ns = std::max(last_t_ns, frame->t_ns);
-      if (smoother != nullptr) smoother->OnFrame(*frame, *estimator);
-
-      AppendFrame(outcome.frames, *frame, total_ms, run);
-      frame_ms_sum += total_ms;
-      outcome.frame_ms_max = std::max(outcome.frame_ms_max, total_ms);
-      if (!frame->health.ok()) ++outcome.unhealthy_frames;
-      if (health == robot::EstimateHealth::kTrackingLost) ++outcome.lost_frames;
-      if (health == robot::EstimateHealth::kDoubtful) ++outcome.doubtful_frames;
-      if (health == robot::EstimateHealth::kInconsistent) {
-        ++outcome.inconsistent_frames;
-        if (!outcome.first_inconsistent_frame_t_ns) outcome.first_inconsistent_frame_t_ns = frame->t_ns;
-      }
-
-      if (observer) {
-        FrameView view;
-        view.frame_index = outcome.frames;
-        view.frame = &std::get<core::CameraFrame>(sample);
-        view.result = &*frame;
-        view.estimator = estimator;
-        view.health = health;
-        view.decisions = &decisions;
-        view.robot_state = link->LatestState();
-        view.arrival_ns = arrival_ns;
-        observer(view);
-        observer_stop = view.stop_requested;
-      }
-      ++outcome.frames;
-      if (options.progress_every_frames > 0 && outcome.frames % options.progress_every_frames == 0) {
-        LogProgress(options, outcome.frames, *frame, health, total_ms, *link);
-      }
-      if (observer_stop) {
-        outcome.ended = LoopEnd::kStopRequested;
-        break;
-      }
-    }
-  } catch (...) {
-    outcome.ended = LoopEnd::kStopRequested;  // no waiting for the robot: stop it now
-    finish();
-    throw;
-  }
-  finish();
-  return outcome;
+  return FrameLoop(options, source, estimator, commander, link, stop, observer, run, smoother).Run();
 }
 
 }  // namespace mimic::tools::teleop

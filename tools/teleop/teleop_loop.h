@@ -1,14 +1,18 @@
 #pragma once
-// The teleoperation loop (docs/teleop.md): pull samples from any core::SensorSource (a replayed
-// dataset, paced or not, or a live source), feed backend::Estimator, and for every camera frame
-// hand the pose to robot::RobotCommander (policy -> commands.csv record -> link), append the
-// frame to the run folder, let an optional observer (the operator's view) see it, and log a
-// progress line. It ends at the end of the source or when the stop flag is set (a signal), and
-// always shuts the commander down, which stops the robot.
+// The teleoperation loop (docs/teleop.md, "The pipeline"): per sample of any core::SensorSource
+// (a replayed dataset, paced or not, or a live source)
+//   1. estimate  backend::Estimator takes the sample (a camera frame gives a FrameResult)
+//   2. judge     the frame's health: the filter's checks, lost tracking, the smoother's verdict
+//   3. command   robot::RobotCommander: policy -> commands.csv record -> link (only queues)
+//   4. smoother  the frame (and every other sample) to the smoother's feed, if there is one
+//   5. record    the frame into the run folder (trajectory, covariance, timing, tracks)
+//   6. show      an optional observer (the operator's view) sees the frame; a progress line
+// It ends at the end of the source or when the stop flag is set (a signal), and always shuts
+// the commander down, which stops the robot.
 //
-// Real-time path: per camera frame, AddSample, then OnPose (the link only queues), then the
-// bookkeeping; the observer and the link's locked calls (LatestState) come after the commands
-// have been handed over, so they never add to the frame -> command latency.
+// Real-time path: steps 1-3 per camera frame; the smoother's feed, the bookkeeping, the
+// observer and the link's locked calls (LatestState) come after the commands have been handed
+// over, so they never add to the frame -> command latency.
 
 #include <atomic>
 #include <cstdint>
@@ -19,7 +23,6 @@
 
 #include "backend/estimator.h"
 #include "backend/frame_result.h"
-#include "backend/smoother/background_smoother.h"
 #include "backend/smoother/consistency_monitor.h"
 #include "core/samples.h"
 #include "core/sensor_stream.h"
@@ -28,7 +31,8 @@
 #include "robot/robot_commander.h"
 #include "robot/robot_link.h"
 #include "tools/common/run_folder.h"
-#include "tools/common/teleop_options.h"
+#include "tools/teleop/smoother_tap.h"
+#include "tools/teleop/teleop_options.h"
 
 namespace mimic::tools::teleop {
 
@@ -83,15 +87,15 @@ struct TeleopOutcome {
 // `run` (trajectory, covariances, timing, tracks, commands; not the map or the summary), then
 // shuts `commander` down. `link` is the commander's (for its state and statistics). Exceptions
 // from the source (a sample that cannot be produced) propagate, after the shutdown.
-// With a `smoother` (mimic_teleop --smoother), every sample and frame result also goes to it,
-// after the frame's commands have left; its latest consistency verdict joins the health the
-// policy sees on the next frames (doubtful: slower, inconsistent: stop). The loop does not
+// With a `smoother` (mimic_teleop --smoother), every sample and frame result also goes to its
+// feed, after the frame's commands have left; its latest consistency verdict joins the health
+// the policy sees on the next frames (doubtful: slower, inconsistent: stop). The loop does not
 // finish the smoother.
 TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource* source,
                             backend::Estimator* estimator, robot::RobotCommander* commander,
                             robot::RobotLink* link, const std::atomic<bool>* stop,
                             const FrameObserver& observer, RunFolder* run,
-                            backend::smoother::BackgroundSmoother* smoother = nullptr);
+                            SmootherTap* smoother = nullptr);
 
 // The estimator's verdict on a frame as the policy sees it. `unmatched_frames_in_a_row`
 // includes this frame. The filter's own checks and lost tracking come first; then the

@@ -1,4 +1,4 @@
-#include "tools/common/live_source.h"
+#include "tools/teleop/live_source.h"
 
 #include <glog/logging.h>
 

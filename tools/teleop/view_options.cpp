@@ -1,4 +1,4 @@
-#include "tools/common/view_options.h"
+#include "tools/teleop/view_options.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "tools/common/live_camera_source.h"
+#include "tools/teleop/live_camera_source.h"
 
 #include <glog/logging.h>
 

@@ -1,4 +1,4 @@
-#include "tools/common/teleop_options.h"
+#include "tools/teleop/teleop_options.h"
 
 namespace mimic::tools {
 

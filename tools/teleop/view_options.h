@@ -1,6 +1,7 @@
 #pragma once
-// The operator's view's options (tools/teleop/operator_view.h draws with them), here so that
-// AppConfig can read the config's `view:` section (configs/paper.yaml documents every key).
+// The operator's view's options (tools/teleop/operator_view.h draws with them): the config's
+// `view:` section, which mimic_teleop reads (teleop_config.h; configs/paper.yaml documents
+// every key).
 
 #include <string>
 

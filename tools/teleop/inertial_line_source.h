@@ -15,34 +15,12 @@
 #include <memory>
 #include <string>
 #include <string_view>
-#include <variant>
 
 #include "core/samples.h"
-#include "tools/common/live_source.h"
+#include "tools/common/inertial_line.h"
+#include "tools/teleop/live_source.h"
 
 namespace mimic::tools {
-
-// ---- The line format -------------------------------------------------------------------------
-
-struct ParsedInertialLine {
-  enum class Kind { kSkip, kInertial, kOrientation, kEnd };
-  Kind kind = Kind::kSkip;
-  core::InertialSample inertial;
-  core::OrientationSample orientation;
-};
-
-// Parses one line (without its '\n'). False, with *error saying why, when it is malformed.
-// Quaternions are normalized; |norm − 1| > quaternion_norm_tolerance is malformed.
-bool ParseInertialLine(std::string_view line, double quaternion_norm_tolerance, ParsedInertialLine* out,
-                       std::string* error);
-
-// The lines for a sample, with '\n'; values are written with 17 significant digits, so that
-// parsing gives back exactly the same doubles.
-std::string FormatInertialLine(const core::InertialSample& sample);
-std::string FormatOrientationLine(const core::OrientationSample& sample);
-inline constexpr const char* kEndLine = "end\n";
-
-// ---- The source ------------------------------------------------------------------------------
 
 struct InertialLineOptions {
   std::string source;  // udp://HOST:PORT or a serial device path (/dev/ttyUSB0)
@@ -60,10 +38,6 @@ struct InertialLineOptions {
 };
 // Throws core::Error naming the option ("imu.NAME: ...") or the source.
 void Validate(const InertialLineOptions& options);
-
-// "udp://HOST:PORT" -> host and port (port 0: any free port). False when not a udp:// URL;
-// throws core::Error naming the URL when it is one but malformed.
-bool ParseUdpUrl(const std::string& url, std::string* host, int* port);
 
 class InertialLineProducer final : public LiveProducer {
  public:

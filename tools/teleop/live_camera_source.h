@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/time.h"
-#include "tools/common/live_source.h"
+#include "tools/teleop/live_source.h"
 
 namespace cv {
 class VideoCapture;
