@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/child_process.h"
@@ -58,25 +59,23 @@ int RunRefine(const test::ScopedTempDir& dir, const std::vector<std::string>& ar
   return status;
 }
 
-TEST(RefineCommandLine, NamesTheMissingOrUnknownFlag) {
-  auto parse = [](std::vector<std::string> args) {
-    args.insert(args.begin(), "mimic_refine");
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    return ParseCommandLine(static_cast<int>(argv.size()), argv.data());
-  };
-  EXPECT_THAT(parse({"--dataset", "d", "--out", "o"}).error, HasSubstr("--run"));
-  EXPECT_THAT(parse({"--run", "r", "--out", "o"}).error, HasSubstr("--dataset"));
-  EXPECT_THAT(parse({"--run", "r", "--dataset", "d"}).error, HasSubstr("--out"));
-  EXPECT_THAT(parse({"--run", "r", "--dataset", "d", "--out", "o", "--bogus", "1"}).error,
-              HasSubstr("--bogus"));
-  EXPECT_THAT(parse({"--run", "r", "--dataset", "d", "--out"}).error, HasSubstr("--out"));
-  EXPECT_THAT(parse({"--run=", "--dataset", "d", "--out", "o"}).error, HasSubstr("--run"));
-  const CommandLine ok = parse({"--run=r", "--dataset", "d", "--out", "o", "--scenario", "s"});
-  EXPECT_EQ(ok.error, "");
-  EXPECT_EQ(ok.flags.run_dir, "r");
-  EXPECT_EQ(ok.flags.config_file, kDefaultConfig);
-  EXPECT_EQ(ok.flags.scenario_file, "s");
+TEST(RefineCommandLine, NamesTheMissingFlag) {
+  RefineFlags ok;
+  ok.run_dir = "r";
+  ok.dataset_dir = "d";
+  ok.out_dir = "o";
+  EXPECT_EQ(CheckRefineFlags(ok), "");
+  EXPECT_EQ(ok.config_file, kDefaultConfig);
+  const std::pair<std::string RefineFlags::*, const char*> required[] = {
+      {&RefineFlags::run_dir, "--run"},
+      {&RefineFlags::dataset_dir, "--dataset"},
+      {&RefineFlags::out_dir, "--out"},
+      {&RefineFlags::config_file, "--config"}};
+  for (const auto& [field, flag] : required) {
+    RefineFlags missing = ok;
+    (missing.*field).clear();
+    EXPECT_EQ(CheckRefineFlags(missing), std::string(flag) + " is required (see --help)");
+  }
 }
 
 TEST(RefineTool, BadFlagsAndMissingFilesExitTwoNamingThemAndWriteNothing) {

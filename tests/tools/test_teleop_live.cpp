@@ -16,6 +16,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -26,6 +27,7 @@
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/imu_send/imu_send.h"
+#include "tools/teleop/command_line.h"
 #include "tools/teleop/replay.h"
 
 namespace mimic::tools::teleop {
@@ -190,50 +192,81 @@ TEST_F(TeleopLive, LiveStreamsGiveTheReplaysAccuracyWithinACentimetre) {
   EXPECT_EQ(first.rows, 2 * image.height);
 }
 
-std::vector<char*> Argv(std::vector<std::string>* args) {
-  std::vector<char*> argv;
-  for (std::string& a : *args) argv.push_back(a.data());
-  return argv;
-}
-
-CommandLine Parse(std::vector<std::string> args) {
-  args.insert(args.begin(), "mimic_teleop");
-  std::vector<char*> argv = Argv(&args);
-  return ParseCommandLine(static_cast<int>(argv.size()), argv.data());
-}
-
-TEST(TeleopLiveCommandLine, ParsesTheLiveAndViewFlagsAndRefusesBadCombinationsNamingTheFlag) {
-  const std::vector<std::string> base = {"--config", "c", "--out", "o"};
-  auto with = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = base;
-    args.insert(args.end(), extra.begin(), extra.end());
-    return Parse(args);
+TEST(TeleopLiveOptions, RefusesBadCombinationsOfTheLiveAndViewFlagsNamingTheFlag) {
+  auto check = [](const std::function<void(TeleopOptions*)>& set, LiveFlagsGiven given = {}) {
+    TeleopOptions o;
+    o.config_file = "c";
+    o.out_dir = "o";
+    set(&o);
+    return CheckTeleopOptions(o, given);
   };
-  const CommandLine ok = with({"--camera", "frames.avi", "--imu", "udp://127.0.0.1:7430", "--live_timestamps",
-                               "sender", "--camera_yaml", "cam0.yaml", "--headless", "--view_out", "v",
-                               "--camera_latency_s", "0.02"});
-  EXPECT_EQ(ok.error, "");
-  EXPECT_EQ(ok.options.camera, "frames.avi");
-  EXPECT_EQ(ok.options.imu, "udp://127.0.0.1:7430");
-  EXPECT_EQ(ok.options.live_timestamps, LiveTimestamps::kSender);
-  EXPECT_EQ(ok.options.camera_yaml, "cam0.yaml");
-  EXPECT_DOUBLE_EQ(ok.options.camera_latency_s, 0.02);
-  EXPECT_TRUE(ok.options.headless);
-  EXPECT_EQ(with({"--dataset", "d", "--view"}).error, "");
+  EXPECT_EQ(check([](TeleopOptions* o) {
+              o->camera = "frames.avi";
+              o->imu = "udp://127.0.0.1:7430";
+              o->live_timestamps = LiveTimestamps::kSender;
+              o->camera_yaml = "cam0.yaml";
+              o->headless = true;
+              o->view_out = "v";
+              o->camera_latency_s = 0.02;
+            },
+            {/*timestamps=*/true, /*latency=*/true}),
+            "");
+  EXPECT_EQ(check([](TeleopOptions* o) {
+              o->dataset_dir = "d";
+              o->view = true;
+            }),
+            "");
 
-  EXPECT_THAT(with({"--dataset", "d", "--camera", "0", "--imu", "udp://127.0.0.1:1"}).error,
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->dataset_dir = "d";
+                o->camera = "0";
+                o->imu = "udp://127.0.0.1:1";
+              }),
               HasSubstr("--camera"));
-  EXPECT_THAT(with({"--imu", "udp://127.0.0.1:1"}).error, HasSubstr("--imu: needs --camera"));
-  EXPECT_THAT(with({"--camera", "0", "--realtime"}).error, HasSubstr("--realtime"));
-  EXPECT_THAT(with({"--camera", "0", "--live_timestamps", "gps"}).error, HasSubstr("--live_timestamps"));
-  EXPECT_THAT(with({"--dataset", "d", "--live_timestamps", "sender"}).error, HasSubstr("--live_timestamps"));
-  EXPECT_THAT(with({"--dataset", "d", "--camera_yaml", "f"}).error, HasSubstr("--camera_yaml"));
-  EXPECT_THAT(with({"--camera", "0", "--imu_latency_s", "-1"}).error, HasSubstr("--imu_latency_s"));
-  EXPECT_THAT(with({"--dataset", "d", "--headless"}).error, HasSubstr("--headless: needs --view_out"));
-  EXPECT_THAT(with({"--dataset", "d", "--view_out", "v"}).error, HasSubstr("--view_out"));
-  EXPECT_THAT(with({"--dataset", "d", "--view", "--headless", "--view_out", "v"}).error,
+  EXPECT_THAT(check([](TeleopOptions* o) { o->imu = "udp://127.0.0.1:1"; }),
+              HasSubstr("--imu: needs --camera"));
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->camera = "0";
+                o->realtime = true;
+              }),
+              HasSubstr("--realtime"));
+  // Given with --dataset, the live-only flags are refused even when they restate the default.
+  EXPECT_THAT(check([](TeleopOptions* o) { o->dataset_dir = "d"; }, {/*timestamps=*/true, false}),
+              HasSubstr("--live_timestamps"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->dataset_dir = "d"; }, {false, /*latency=*/true}),
+              HasSubstr("--camera_latency_s / --imu_latency_s"));
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->dataset_dir = "d";
+                o->camera_yaml = "f";
+              }),
+              HasSubstr("--camera_yaml"));
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->camera = "0";
+                o->imu_latency_s = -1.0;
+              }),
+              HasSubstr("--imu_latency_s: '-1' is not a latency"));
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->dataset_dir = "d";
+                o->headless = true;
+              }),
+              HasSubstr("--headless: needs --view_out"));
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->dataset_dir = "d";
+                o->view_out = "v";
+              }),
+              HasSubstr("--view_out"));
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->dataset_dir = "d";
+                o->view = true;
+                o->headless = true;
+                o->view_out = "v";
+              }),
               HasSubstr("--view and --headless"));
-  EXPECT_THAT(with({"--dataset", "d", "--headless", "--view_out", kConfig}).error,
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->dataset_dir = "d";
+                o->headless = true;
+                o->view_out = kConfig;  // a file
+              }),
               HasSubstr("--view_out"));
 }
 

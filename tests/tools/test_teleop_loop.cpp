@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <thread>
 
 #include "core/dataset.h"
@@ -21,6 +22,7 @@
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
+#include "tools/teleop/command_line.h"
 #include "tools/teleop/paced_source.h"
 #include "tools/teleop/replay.h"
 #include "tools/teleop/teleop_loop.h"
@@ -240,32 +242,36 @@ TEST(PacedSource, AStopRequestEndsTheWait) {
   EXPECT_LT(test::SecondsSince(start_ns), test::kMaxWait_s);
 }
 
-CommandLine Parse(std::vector<std::string> args) {
-  args.insert(args.begin(), "mimic_teleop");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  return ParseCommandLine(static_cast<int>(argv.size()), argv.data());
-}
-
-TEST(TeleopCommandLine, ParsesTheRobotAndRealtimeAndRefusesWhatItCannotDo) {
-  const std::vector<std::string> base = {"--dataset", "d", "--config", "c", "--out", "o"};
-  auto with = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = base;
-    args.insert(args.end(), extra.begin(), extra.end());
-    return Parse(args);
+TEST(TeleopOptionsCheck, NamesTheRobotAndRealtimeProblemsAndTheMissingInput) {
+  auto check = [](const std::function<void(TeleopOptions*)>& set) {
+    TeleopOptions o;
+    o.dataset_dir = "d";
+    o.config_file = "c";
+    o.out_dir = "o";
+    set(&o);
+    return CheckTeleopOptions(o, LiveFlagsGiven{});
   };
-  const CommandLine ok = with({"--realtime", "--robot", "tcp://127.0.0.1:7420"});
-  EXPECT_EQ(ok.error, "");
-  EXPECT_TRUE(ok.options.realtime);
-  EXPECT_EQ(ok.options.robot_address, "tcp://127.0.0.1:7420");
-  EXPECT_THAT(with({"--robot", "127.0.0.1"}).error, HasSubstr("--robot"));
-  EXPECT_THAT(with({"--robot", "tcp://127.0.0.1:0"}).error, HasSubstr("--robot"));
-  EXPECT_THAT(with({"--robot"}).error, HasSubstr("--robot: needs a value"));
-  EXPECT_THAT(with({"--progress_every", "x"}).error, HasSubstr("--progress_every"));
-  EXPECT_THAT(with({"--camera", "0"}).error, HasSubstr("--camera"));
-  EXPECT_THAT(with({"--imu", "udp://127.0.0.1:5000"}).error, HasSubstr("--imu"));
-  EXPECT_THAT(with({"--headless"}).error, HasSubstr("--headless"));
-  EXPECT_THAT(Parse({"--config", "c", "--out", "o"}).error, HasSubstr("--dataset"));
+  EXPECT_EQ(check([](TeleopOptions* o) {
+              o->realtime = true;
+              o->robot_address = "tcp://127.0.0.1:7420";
+            }),
+            "");
+  EXPECT_THAT(check([](TeleopOptions* o) { o->robot_address = "127.0.0.1"; }), HasSubstr("--robot"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->robot_address = "tcp://127.0.0.1:0"; }),
+              HasSubstr("--robot tcp://127.0.0.1:0: needs the robot's port"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->loop.progress_every_frames = -1; }),
+              HasSubstr("--progress_every"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->camera = "0"; }), HasSubstr("--camera"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->imu = "udp://127.0.0.1:5000"; }), HasSubstr("--imu"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->headless = true; }), HasSubstr("--headless"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->dataset_dir.clear(); }), HasSubstr("--dataset"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->config_file.clear(); }), HasSubstr("--config"));
+  EXPECT_THAT(check([](TeleopOptions* o) { o->out_dir.clear(); }), HasSubstr("--out"));
+  EXPECT_THAT(check([](TeleopOptions* o) {
+                o->use_inertial = false;
+                o->use_vision = false;
+              }),
+              HasSubstr("--no-inertial and --no-vision"));
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "core/time.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/flags.h"
 #include "tools/eval/command_line.h"
 #include "tools/eval/evaluation.h"
 #include "tools/eval/report_files.h"
@@ -130,20 +131,13 @@ eval::EvalOptions OptionsFromFlags() {
 int main(int argc, char** argv) {
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
-  gflags::SetUsageMessage(
-      "compares a run or a trajectory with ground truth and writes a report\n"
-      "  mimic_eval --run RUN --dataset DIR --out REPORT_DIR [--align none|se3|sim3|posyaw]\n"
-      "             [--scenario SCENARIO.yaml]\n"
-      "  mimic_eval --estimate FILE --reference FILE --out REPORT_DIR [--align ...]");
-  const std::string flag_error = eval::CheckCommandLine(argc, argv);
-  if (!flag_error.empty()) {
-    LOG(ERROR) << flag_error;
-    return mimic::tools::kExitBadInput;
-  }
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
-  if (argc > 1) {
-    LOG(ERROR) << "unexpected argument '" << argv[1] << "' (every input is a flag; see --help)";
-    return mimic::tools::kExitBadInput;
+  if (const auto status = mimic::tools::ParseFlags(
+          "compares a run or a trajectory with ground truth and writes a report\n"
+          "  mimic_eval --run RUN --dataset DIR --out REPORT_DIR [--align none|se3|sim3|posyaw]\n"
+          "             [--scenario SCENARIO.yaml]\n"
+          "  mimic_eval --estimate FILE --reference FILE --out REPORT_DIR [--align ...]",
+          &argc, &argv)) {
+    return *status;
   }
   try {
     if (FLAGS_out.empty()) throw Error("flag --out is required (the report folder to write)");

@@ -11,6 +11,7 @@
 #include "core/dataset.h"
 #include "core/error.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/flags.h"
 #include "tools/imu_send/imu_send.h"
 
 DEFINE_string(dataset, "", "Dataset folder (ASL/EuRoC layout with mav0/).");
@@ -25,9 +26,11 @@ DEFINE_string(video_fourcc, "FFV1", "Codec of --video: FFV1 (lossless), Y800 (ra
 
 int main(int argc, char** argv) {
   using namespace mimic;
-  gflags::SetUsageMessage(
-      "mimic_imu_send --dataset DIR (--udp udp://HOST:PORT [--realtime] | --video OUT.avi)");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  if (const auto status = tools::ParseFlags(
+          "mimic_imu_send --dataset DIR (--udp udp://HOST:PORT [--realtime] | --video OUT.avi)", &argc,
+          &argv)) {
+    return *status;
+  }
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
   if (FLAGS_dataset.empty()) {

@@ -1,6 +1,7 @@
 #pragma once
-// mimic_refine's command line (docs/refine.md, "Usage"). Checked here for what the flags alone
-// can tell; the run checks the files (tools/refine/refine_run.h).
+// mimic_refine's options (docs/refine.md, "Usage"). The flags themselves are gflags, defined in
+// tools/refine/main.cpp and translated once into RefineFlags; checked here for what the flags
+// alone can tell; the run checks the files (tools/refine/refine_run.h).
 
 #include <string>
 
@@ -17,14 +18,11 @@ struct RefineFlags {
   std::string scenario_file;  // --scenario: adds the map accuracy against the scene (optional)
 };
 
-// What the tool parsed; `error` names the bad flag (empty when fine).
-struct CommandLine {
-  RefineFlags flags;
-  bool help = false;
-  std::string error;
-};
+// The first required flag that is missing or empty (--run, --dataset, --out, --config), as a
+// message naming it; "" when all are there.
+std::string CheckRefineFlags(const RefineFlags& flags);
 
-CommandLine ParseCommandLine(int argc, char** argv);
+// The synopsis --help prints.
 const char* Usage();
 
 }  // namespace mimic::tools::refine

@@ -9,6 +9,7 @@
 // then not written either).
 
 #include <ceres/iteration_callback.h>
+#include <gflags/gflags.h>
 #include <glog/logging.h>
 
 #include <chrono>
@@ -18,14 +19,33 @@
 #include "core/error.h"
 #include "tools/common/app_config.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/flags.h"
 #include "tools/refine/command_line.h"
 #include "tools/refine/refine_output.h"
 #include "tools/refine/refine_report.h"
 #include "tools/refine/refine_run.h"
 
+DEFINE_string(run, "", "the run folder to refine (docs/run-folder.md)");
+DEFINE_string(dataset, "", "the dataset the run was made on");
+DEFINE_string(out, "", "the refined run folder (with its report) to write");
+DEFINE_string(config, mimic::tools::refine::kDefaultConfig,
+              "the app config (filter:, smoother:, refine:, camera: sections)");
+DEFINE_string(scenario, "",
+              "a simulated dataset's scenario: adds the map accuracy against the scene");
+
 namespace {
 
 namespace refine = mimic::tools::refine;
+
+refine::RefineFlags FlagsFromCommandLine() {
+  refine::RefineFlags flags;
+  flags.run_dir = FLAGS_run;
+  flags.dataset_dir = FLAGS_dataset;
+  flags.out_dir = FLAGS_out;
+  flags.config_file = FLAGS_config;
+  flags.scenario_file = FLAGS_scenario;
+  return flags;
+}
 
 // The progress line: one log line per Ceres iteration (iteration, cost, time so far).
 class ProgressLog : public ceres::IterationCallback {
@@ -46,19 +66,17 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 int main(int argc, char** argv) {
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
-  const refine::CommandLine line = refine::ParseCommandLine(argc, argv);
-  if (line.help) {
-    std::cout << refine::Usage() << "\n";
-    return mimic::tools::kExitOk;
-  }
-  if (!line.error.empty()) {
-    LOG(ERROR) << line.error << "\n" << refine::Usage();
+  if (const auto status = mimic::tools::ParseFlags(refine::Usage(), &argc, &argv)) return *status;
+  const refine::RefineFlags flags = FlagsFromCommandLine();
+  const std::string flag_error = refine::CheckRefineFlags(flags);
+  if (!flag_error.empty()) {
+    LOG(ERROR) << flag_error << "\n" << refine::Usage();
     return mimic::tools::kExitBadInput;
   }
   const auto start = std::chrono::steady_clock::now();
   try {
     refine::RefineReport report;
-    report.flags = line.flags;
+    report.flags = flags;
     // Everything that can fail on the input is checked before the solve.
     refine::CheckOutputFolder(report.flags.out_dir);
     const mimic::tools::AppConfig config = mimic::tools::LoadAppConfig(report.flags.config_file);

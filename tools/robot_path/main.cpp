@@ -6,6 +6,7 @@
 // lengths and how far the user's true path strays from the robot's. Exit status 0, or 2 on
 // bad input (naming the flag or file).
 
+#include <gflags/gflags.h>
 #include <glog/logging.h>
 
 #include <cstdio>
@@ -17,8 +18,14 @@
 #include "core/error.h"
 #include "core/trajectory.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/flags.h"
 #include "tools/robot_path/path_report.h"
 #include "tools/robot_sim/state_log.h"
+
+DEFINE_string(state_csv, "", "mimic_robot_sim's state log (--state_csv of mimic_robot_sim)");
+DEFINE_string(run, "", "the mimic_teleop run folder (its trajectory.tum)");
+DEFINE_string(dataset, "", "the run's dataset: adds the user's true path");
+DEFINE_string(plot, "", "write a top-down plot of the paths to this PNG");
 
 namespace {
 
@@ -40,30 +47,16 @@ void Print(const std::string& name, const tools::robot_path::PathSummary& s) {
 int main(int argc, char** argv) {
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
-  std::string state_csv, run_dir, dataset_dir, plot_png;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    std::string* target = nullptr;
-    if (arg == "--state_csv") target = &state_csv;
-    else if (arg == "--run") target = &run_dir;
-    else if (arg == "--dataset") target = &dataset_dir;
-    else if (arg == "--plot") target = &plot_png;
-    else if (arg == "--help" || arg == "-h") {
-      std::cout << Usage() << "\n";
-      return tools::kExitOk;
-    }
-    if (target == nullptr || i + 1 >= argc) {
-      std::cerr << (target == nullptr ? "unexpected argument '" + arg + "'" : arg + ": needs a value")
-                << "\nusage: " << Usage() << "\n";
-      return tools::kExitBadInput;
-    }
-    *target = argv[++i];
-  }
-  if (state_csv.empty() || run_dir.empty()) {
-    std::cerr << (state_csv.empty() ? "--state_csv" : "--run") << ": required\nusage: " << Usage()
+  if (const auto status = tools::ParseFlags(Usage(), &argc, &argv)) return *status;
+  if (FLAGS_state_csv.empty() || FLAGS_run.empty()) {
+    std::cerr << (FLAGS_state_csv.empty() ? "--state_csv" : "--run") << ": required\nusage: " << Usage()
               << "\n";
     return tools::kExitBadInput;
   }
+  const std::string& state_csv = FLAGS_state_csv;
+  const std::string& run_dir = FLAGS_run;
+  const std::string& dataset_dir = FLAGS_dataset;
+  const std::string& plot_png = FLAGS_plot;
   try {
     Path2 robot;
     for (const tools::robot_sim::StateLogRow& row : tools::robot_sim::ReadStateLog(state_csv)) {

@@ -22,6 +22,7 @@
 #include "robot/clock.h"
 #include "robot/link_options.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/flags.h"
 #include "tools/robot_sim/robot_server.h"
 #include "tools/robot_sim/sim_options.h"
 
@@ -56,14 +57,14 @@ constexpr auto kMainLoopPeriod = std::chrono::milliseconds(20);
 int main(int argc, char** argv) {
   using namespace mimic;
   FLAGS_logtostderr = true;
-  gflags::SetUsageMessage(
-      "a simulated robot (two-wheel base, pan/tilt head) speaking the robot protocol");
-  gflags::ParseCommandLineFlags(&argc, &argv, /*remove_flags=*/true);
-  google::InitGoogleLogging(argv[0]);
-  if (argc > 1) {
-    std::cerr << "mimic_robot_sim: unexpected argument '" << argv[1] << "'\n";
-    return tools::kExitBadInput;
+  if (const auto status = tools::ParseFlags(
+          "a simulated robot (two-wheel base, pan/tilt head) speaking the robot protocol\n"
+          "  mimic_robot_sim [--listen 127.0.0.1:7420] [--config configs/robot_sim.yaml]\n"
+          "                  [--state_csv FILE] [--duration_s 0]",
+          &argc, &argv)) {
+    return *status;
   }
+  google::InitGoogleLogging(argv[0]);
   if (FLAGS_duration_s < 0.0) {
     std::cerr << "mimic_robot_sim: --duration_s must not be negative\n";
     return tools::kExitBadInput;

@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/flags.h"
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/simulation.h"
 
@@ -63,14 +64,12 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("mimic_simulate --scenario configs/scenarios/NAME.yaml --out DIR [--seed N]");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  if (const auto status = mimic::tools::ParseFlags(
+          "mimic_simulate --scenario configs/scenarios/NAME.yaml --out DIR [--seed N]", &argc, &argv)) {
+    return *status;
+  }
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
-  if (argc > 1) {
-    std::cerr << "unexpected argument '" << argv[1] << "' (all inputs are flags; see --help)\n";
-    return mimic::tools::kExitBadInput;
-  }
   try {
     return Run();
   } catch (const mimic::core::Error& e) {

@@ -1,10 +1,9 @@
 #include "tools/teleop/command_line.h"
 
-#include <cmath>
 #include <filesystem>
 #include <string>
 
-#include "core/error.h"
+#include "core/number_format.h"
 #include "robot/link_options.h"
 
 namespace mimic::tools::teleop {
@@ -25,42 +24,14 @@ const char* Usage() {
 
 namespace {
 
-bool TakeValue(int argc, char** argv, int* i, const std::string& arg, const std::string& name,
-               std::string* value, std::string* error) {
-  const std::string flag = "--" + name;
-  if (arg == flag) {
-    if (*i + 1 >= argc) {
-      *error = flag + ": needs a value";
-      return true;
-    }
-    *value = argv[++*i];
-    return true;
-  }
-  if (arg.rfind(flag + "=", 0) == 0) {
-    *value = arg.substr(flag.size() + 1);
-    return true;
-  }
-  return false;
-}
-
-// A latency flag's value: finite seconds >= 0; false (and *error naming the flag) otherwise.
-bool ParseLatency(const std::string& flag, const std::string& text, double* value, std::string* error) {
-  if (text.empty()) return true;
-  std::size_t used = 0;
-  try {
-    *value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(*value) || *value < 0.0) {
-    *error = flag + ": '" + text + "' is not a latency in seconds >= 0";
-    return false;
-  }
-  return true;
+// A latency [s] must be >= 0 (gflags has checked that it is a finite number).
+std::string CheckLatency(const std::string& flag, double value_s) {
+  if (value_s >= 0.0) return "";
+  return flag + ": '" + core::FormatExact(value_s) + "' is not a latency in seconds >= 0";
 }
 
 // The first problem with the input flags (dataset or live sources), or "".
-std::string CheckInputFlags(const TeleopOptions& o, bool timestamps_given, bool latency_given) {
+std::string CheckInputFlags(const TeleopOptions& o, const LiveFlagsGiven& given) {
   if (o.live()) {
     if (!o.dataset_dir.empty()) {
       return std::string(o.camera.empty() ? "--imu" : "--camera") +
@@ -73,8 +44,8 @@ std::string CheckInputFlags(const TeleopOptions& o, bool timestamps_given, bool 
     return "";
   }
   if (!o.camera_yaml.empty()) return "--camera_yaml: only with --camera (a dataset brings its cam0/sensor.yaml)";
-  if (timestamps_given) return "--live_timestamps: only with --camera / --imu";
-  if (latency_given) return "--camera_latency_s / --imu_latency_s: only with --camera / --imu";
+  if (given.timestamps) return "--live_timestamps: only with --camera / --imu";
+  if (given.latency) return "--camera_latency_s / --imu_latency_s: only with --camera / --imu";
   if (o.dataset_dir.empty()) {
     return "--dataset: required (a dataset folder with mav0/, or a folder of images), or --camera "
            "and --imu for live sources";
@@ -94,86 +65,29 @@ std::string CheckViewFlags(const TeleopOptions& o) {
 
 }  // namespace
 
-CommandLine ParseCommandLine(int argc, char** argv) {
-  CommandLine cl;
-  TeleopOptions& o = cl.options;
-  std::string progress, timestamps, camera_latency, imu_latency;
-  for (int i = 1; i < argc && cl.error.empty(); ++i) {
-    const std::string arg = argv[i];
-    if (TakeValue(argc, argv, &i, arg, "dataset", &o.dataset_dir, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "config", &o.config_file, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "out", &o.out_dir, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "robot", &o.robot_address, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "progress_every", &progress, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "camera", &o.camera, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "imu", &o.imu, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "camera_yaml", &o.camera_yaml, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "live_timestamps", &timestamps, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "camera_latency_s", &camera_latency, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "imu_latency_s", &imu_latency, &cl.error)) continue;
-    if (TakeValue(argc, argv, &i, arg, "view_out", &o.view_out, &cl.error)) continue;
-    if (arg == "--no-inertial") {
-      o.use_inertial = false;
-    } else if (arg == "--no-vision") {
-      o.use_vision = false;
-    } else if (arg == "--realtime") {
-      o.realtime = true;
-    } else if (arg == "--smoother") {
-      o.smoother = true;
-    } else if (arg == "--headless") {
-      o.headless = true;
-    } else if (arg == "--view") {
-      o.view = true;
-    } else if (arg == "--help" || arg == "-h") {
-      cl.help = true;
-    } else {
-      cl.error = "unexpected argument '" + arg + "'";
-    }
+std::string CheckTeleopOptions(const TeleopOptions& o, const LiveFlagsGiven& given) {
+  if (o.loop.progress_every_frames < 0) {
+    return "--progress_every: " + std::to_string(o.loop.progress_every_frames) +
+           " is not a frame count >= 0";
   }
-  if (!cl.error.empty() || cl.help) return cl;
-  if (!progress.empty()) {
-    std::size_t used = 0;
-    try {
-      o.loop.progress_every_frames = std::stoi(progress, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != progress.size() || o.loop.progress_every_frames < 0) {
-      cl.error = "--progress_every: '" + progress + "' is not a frame count >= 0";
-      return cl;
-    }
+  for (const std::string& problem : {CheckLatency("--camera_latency_s", o.camera_latency_s),
+                                     CheckLatency("--imu_latency_s", o.imu_latency_s),
+                                     CheckInputFlags(o, given), CheckViewFlags(o)}) {
+    if (!problem.empty()) return problem;
   }
-  if (!timestamps.empty()) {
-    try {
-      o.live_timestamps = ParseLiveTimestamps(timestamps, "--live_timestamps");
-    } catch (const core::Error& e) {
-      cl.error = e.what();
-      return cl;
-    }
+  if (o.config_file.empty()) return "--config: required (e.g. configs/paper.yaml)";
+  if (o.out_dir.empty()) return "--out: required (the run folder to write)";
+  if (!o.use_inertial && !o.use_vision) {
+    return "--no-inertial and --no-vision together leave nothing to estimate with";
   }
-  if (!ParseLatency("--camera_latency_s", camera_latency, &o.camera_latency_s, &cl.error) ||
-      !ParseLatency("--imu_latency_s", imu_latency, &o.imu_latency_s, &cl.error)) {
-    return cl;
+  if (o.robot_address.empty()) return "";
+  robot::RobotAddress address;
+  std::string why;
+  if (!robot::ParseRobotAddress(o.robot_address, &address, &why)) {
+    return "--robot " + o.robot_address + ": " + why;
   }
-  cl.error = CheckInputFlags(o, !timestamps.empty(), !camera_latency.empty() || !imu_latency.empty());
-  if (cl.error.empty()) cl.error = CheckViewFlags(o);
-  if (!cl.error.empty()) return cl;
-  if (o.config_file.empty()) {
-    cl.error = "--config: required (e.g. configs/paper.yaml)";
-  } else if (o.out_dir.empty()) {
-    cl.error = "--out: required (the run folder to write)";
-  } else if (!o.use_inertial && !o.use_vision) {
-    cl.error = "--no-inertial and --no-vision together leave nothing to estimate with";
-  } else if (!o.robot_address.empty()) {
-    robot::RobotAddress address;
-    std::string why;
-    if (!robot::ParseRobotAddress(o.robot_address, &address, &why)) {
-      cl.error = "--robot " + o.robot_address + ": " + why;
-    } else if (address.port <= 0) {
-      cl.error = "--robot " + o.robot_address + ": needs the robot's port (not 0)";
-    }
-  }
-  return cl;
+  if (address.port <= 0) return "--robot " + o.robot_address + ": needs the robot's port (not 0)";
+  return "";
 }
 
 }  // namespace mimic::tools::teleop

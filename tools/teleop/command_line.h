@@ -1,7 +1,8 @@
 #pragma once
-// mimic_teleop's command line (docs/teleop.md, "Flags"): what to run on (a dataset, or the live
-// sources), the robot, pacing, the operator's view. Checked here for what the flags alone can
-// tell; the run checks the rest against the config (tools/teleop/replay.h).
+// mimic_teleop's options (docs/teleop.md, "Flags"): what to run on (a dataset, or the live
+// sources), the robot, pacing, the operator's view. The flags themselves are gflags, defined in
+// tools/teleop/main.cpp and translated once into TeleopOptions; checked here for what the
+// options alone can tell; the run checks the rest against the config (tools/teleop/replay.h).
 
 #include <functional>
 #include <string>
@@ -53,13 +54,19 @@ struct TeleopOptions {
   bool live() const { return !camera.empty() || !imu.empty(); }
 };
 
-// What the tool parsed from its command line; `error` names the bad flag (empty when fine).
-struct CommandLine {
-  TeleopOptions options;
-  bool help = false;
-  std::string error;
+// Which of the live-only flags were given with the options: refused with --dataset even when
+// they restate their defaults.
+struct LiveFlagsGiven {
+  bool timestamps = false;  // --live_timestamps
+  bool latency = false;     // --camera_latency_s or --imu_latency_s
 };
-CommandLine ParseCommandLine(int argc, char** argv);
+
+// The first problem with the options that they alone can tell (flags that exclude or need each
+// other, a required flag missing, a latency or frame count out of range, a bad --robot
+// address), as a message naming the flag; "" when there is none.
+std::string CheckTeleopOptions(const TeleopOptions& options, const LiveFlagsGiven& given);
+
+// The synopsis --help prints.
 const char* Usage();
 
 }  // namespace mimic::tools::teleop

@@ -13,6 +13,7 @@
 // input (naming the flag or file), 128 + the signal's number after SIGINT (130) or SIGTERM
 // (143): the robot is stopped and the run folder of what was processed is written first.
 
+#include <gflags/gflags.h>
 #include <glog/logging.h>
 #include <signal.h>
 
@@ -20,12 +21,86 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include "core/error.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/flags.h"
+#include "tools/common/live_source.h"
+#include "tools/teleop/command_line.h"
 #include "tools/teleop/replay.h"
 
+// docs/teleop.md, "Flags", says more about each.
+DEFINE_string(dataset, "", "dataset folder (ASL/EuRoC layout with mav0/, or a folder of images)");
+DEFINE_string(config, "", "the YAML config, e.g. configs/paper.yaml");
+DEFINE_string(out, "", "the run folder to write (an existing run folder or empty folder is replaced)");
+DEFINE_bool(realtime, false, "paced replay: each sample at its dataset time, as if live (--dataset only)");
+DEFINE_string(camera, "", "live camera instead of --dataset: a device index, device path or video file");
+DEFINE_string(imu, "", "live inertial sensors: udp://HOST:PORT or a serial device (/dev/tty...)");
+DEFINE_string(camera_yaml, "", "the live camera's calibration, a EuRoC cam0/sensor.yaml");
+DEFINE_string(live_timestamps, "arrival",
+              "live sample stamps: arrival (when it arrives, minus its latency) or sender");
+DEFINE_double(camera_latency_s, 0.0, "arrival stamps: a frame's exposure to its arrival [s]");
+DEFINE_double(imu_latency_s, 0.0, "arrival stamps: an inertial reading to its arrival [s]");
+DEFINE_string(robot, "", "tcp://HOST:PORT of a robot speaking the robot protocol; empty: none");
+DEFINE_bool(view, false, "the operator's view in a window");
+DEFINE_bool(headless, false, "the operator's view as files in --view_out");
+DEFINE_string(view_out, "", "with --headless: the folder of the view's video and snapshots");
+// "--no-inertial" and "--no-vision" on the command line: gflags reads '-' in a name as '_'.
+DEFINE_bool(no_inertial, false, "orientation sensor, accelerometer and gyroscope off (vision only)");
+DEFINE_bool(no_vision, false, "camera measurements off (inertial only)");
+DEFINE_bool(smoother, false, "the sliding-window smoother and its consistency monitor beside the filter");
+DEFINE_int32(progress_every, mimic::tools::TeleopLoopOptions().progress_every_frames,
+             "a progress line every N camera frames (0: none)");
+
 namespace {
+
+namespace teleop = mimic::tools::teleop;
+
+// The flags, translated once; throws core::Error naming a flag whose value is not one of its
+// words.
+teleop::TeleopOptions OptionsFromFlags() {
+  teleop::TeleopOptions o;
+  o.dataset_dir = FLAGS_dataset;
+  o.config_file = FLAGS_config;
+  o.out_dir = FLAGS_out;
+  o.use_inertial = !FLAGS_no_inertial;
+  o.use_vision = !FLAGS_no_vision;
+  o.realtime = FLAGS_realtime;
+  o.smoother = FLAGS_smoother;
+  o.robot_address = FLAGS_robot;
+  o.loop.progress_every_frames = FLAGS_progress_every;
+  o.camera = FLAGS_camera;
+  o.imu = FLAGS_imu;
+  o.camera_yaml = FLAGS_camera_yaml;
+  o.live_timestamps = mimic::tools::ParseLiveTimestamps(FLAGS_live_timestamps, "--live_timestamps");
+  o.camera_latency_s = FLAGS_camera_latency_s;
+  o.imu_latency_s = FLAGS_imu_latency_s;
+  o.view = FLAGS_view;
+  o.headless = FLAGS_headless;
+  o.view_out = FLAGS_view_out;
+  return o;
+}
+
+// The options from the command line, or the exit status when the program ends now.
+std::optional<int> ReadCommandLine(int argc, char** argv, teleop::TeleopOptions* options) {
+  if (const auto status = mimic::tools::ParseFlags(teleop::Usage(), &argc, &argv)) return status;
+  std::string problem;
+  try {
+    *options = OptionsFromFlags();
+    teleop::LiveFlagsGiven given;
+    given.timestamps = mimic::tools::FlagGiven("live_timestamps");
+    given.latency =
+        mimic::tools::FlagGiven("camera_latency_s") || mimic::tools::FlagGiven("imu_latency_s");
+    problem = teleop::CheckTeleopOptions(*options, given);
+  } catch (const mimic::core::Error& e) {
+    problem = e.what();
+  }
+  if (problem.empty()) return std::nullopt;
+  std::cerr << problem << "\nusage: " << teleop::Usage() << "\n";
+  return mimic::tools::kExitBadInput;
+}
 
 // Set by the signal handler, read by the loop (lock-free atomics are async-signal-safe).
 std::atomic<bool> g_stop{false};
@@ -54,20 +129,15 @@ void InstallSignalHandlers() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace mimic::tools;
+  using mimic::tools::kExitBadInput;
+  using mimic::tools::kExitFailure;
+  using mimic::tools::kExitOk;
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
-  const teleop::CommandLine cl = teleop::ParseCommandLine(argc, argv);
-  if (cl.help) {
-    std::cout << teleop::Usage() << "\n";
-    return kExitOk;
-  }
-  if (!cl.error.empty()) {
-    std::cerr << cl.error << "\nusage: " << teleop::Usage() << "\n";
-    return kExitBadInput;
-  }
+  teleop::TeleopOptions options;
+  if (const auto status = ReadCommandLine(argc, argv, &options)) return *status;
   try {
-    teleop::CheckOutputFolder(cl.options.out_dir);
+    teleop::CheckOutputFolder(options.out_dir);
   } catch (const std::exception& e) {
     std::cerr << "--out: " << e.what() << "\n";
     return kExitBadInput;
@@ -76,18 +146,18 @@ int main(int argc, char** argv) {
   teleop::TeleopOutcome outcome;
   mimic::tools::RunFolder run;
   try {
-    run = teleop::RunTeleop(cl.options, &g_stop, /*observer=*/{}, &outcome);
+    run = teleop::RunTeleop(options, &g_stop, /*observer=*/{}, &outcome);
   } catch (const mimic::core::Error& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
   }
   try {
-    teleop::WriteRunFolderAtomically(cl.options.out_dir, run);
+    teleop::WriteRunFolderAtomically(options.out_dir, run);
   } catch (const std::exception& e) {
-    std::cerr << "--out " << cl.options.out_dir << ": " << e.what() << "\n";
+    std::cerr << "--out " << options.out_dir << ": " << e.what() << "\n";
     return kExitBadInput;
   }
-  LOG(INFO) << teleop::OutcomeLine(outcome, run) << " -> " << cl.options.out_dir;
+  LOG(INFO) << teleop::OutcomeLine(outcome, run) << " -> " << options.out_dir;
   if (outcome.ended == teleop::LoopEnd::kStopRequested) {
     LOG(INFO) << "stopped by signal " << g_signal.load() << " (" << strsignal(g_signal.load())
               << "): robot stopped, run folder written";
