@@ -24,6 +24,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio h
 find_package(Ceres 2.0 REQUIRED)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
+find_package(nlohmann_json 3.9 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 

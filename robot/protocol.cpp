@@ -1,5 +1,6 @@
 #include "robot/protocol.h"
 
+#include <limits>
 #include <set>
 
 #include "robot/json_line.h"
@@ -39,6 +40,20 @@ constexpr MessageType kAllTypes[] = {
     MessageType::kHello,     MessageType::kMoveTo, MessageType::kHead, MessageType::kStop,
     MessageType::kHeartbeat, MessageType::kAck,    MessageType::kNack, MessageType::kState};
 
+// True when `value` is an integer as written (no fraction, no exponent) that fits an int64;
+// then *out holds it.
+bool AsInt64(const JsonObject& value, std::int64_t* out) {
+  if (value.is_number_unsigned()) {
+    const auto u = value.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) return false;
+    *out = static_cast<std::int64_t>(u);
+    return true;
+  }
+  if (!value.is_number_integer()) return false;
+  *out = value.get<std::int64_t>();
+  return true;
+}
+
 // Typed, strict access to a parsed object: the first problem becomes the reason, and
 // NoOtherFields() rejects any key no getter asked for.
 class FieldReader {
@@ -46,27 +61,28 @@ class FieldReader {
   explicit FieldReader(const JsonObject& object) : object_(object) {}
 
   bool String(const char* key, std::string* out) {
-    const JsonValue* v = Get(key, JsonValue::Type::kString);
+    const JsonObject* v = Get(key, &JsonObject::is_string, "a string");
     if (v == nullptr) return false;
-    *out = v->string_value();
+    *out = v->get<std::string>();
     return true;
   }
   bool Number(const char* key, double* out) {
-    const JsonValue* v = Get(key, JsonValue::Type::kNumber);
+    const JsonObject* v = Get(key, &JsonObject::is_number, "a number");
     if (v == nullptr) return false;
-    *out = v->number();
+    *out = v->get<double>();
     return true;
   }
   bool Bool(const char* key, bool* out) {
-    const JsonValue* v = Get(key, JsonValue::Type::kBool);
+    const JsonObject* v = Get(key, &JsonObject::is_boolean, "a boolean");
     if (v == nullptr) return false;
-    *out = v->bool_value();
+    *out = v->get<bool>();
     return true;
   }
+  // An integer literal (no fraction, no exponent) that fits an int64.
   bool Integer(const char* key, std::int64_t* out) {
-    const JsonValue* v = Get(key, JsonValue::Type::kNumber);
+    const JsonObject* v = Get(key, &JsonObject::is_number, "a number");
     if (v == nullptr) return false;
-    if (!v->AsInt64(out)) return Fail(kReasonWrongType, std::string(key) + " must be an integer");
+    if (!AsInt64(*v, out)) return Fail(kReasonWrongType, std::string(key) + " must be an integer");
     return true;
   }
   // A non-negative integer (sequence numbers, versions, timestamps).
@@ -78,8 +94,8 @@ class FieldReader {
     return true;
   }
   bool NoOtherFields() {
-    for (const auto& field : object_.fields()) {
-      if (read_.count(field.first) == 0) return Fail(kReasonUnknownField, field.first);
+    for (const auto& field : object_.items()) {
+      if (read_.count(field.key()) == 0) return Fail(kReasonUnknownField, field.key());
     }
     return true;
   }
@@ -90,19 +106,20 @@ class FieldReader {
   const std::string& reason() const { return reason_; }
 
  private:
-  const JsonValue* Get(const char* key, JsonValue::Type type) {
+  const JsonObject* Get(const char* key, bool (JsonObject::*is_type)() const noexcept,
+                        const char* type_name) {
     read_.insert(key);
-    const JsonValue* v = object_.Find(key);
-    if (v == nullptr) {
+    const auto it = object_.find(key);
+    if (it == object_.end()) {
       Fail(kReasonMissingField, key);
       return nullptr;
     }
-    if (v->type() != type) {
-      Fail(kReasonWrongType, std::string(key) + " must be " + JsonTypeName(type) + ", got " +
-                                 JsonTypeName(v->type()));
+    if (!((*it).*is_type)()) {
+      Fail(kReasonWrongType,
+           std::string(key) + " must be " + type_name + ", got " + JsonTypeName(*it));
       return nullptr;
     }
-    return v;
+    return &*it;
   }
 
   const JsonObject& object_;
@@ -157,8 +174,22 @@ bool ReadProtocol(FieldReader* fields) {
   return true;
 }
 
-void WriteProtocol(JsonLineWriter* w) {
-  w->String(kProtocol, kProtocolName).Integer(kVersion, kProtocolVersion);
+// A message's first fields: its type, and the protocol's name and version in a hello.
+JsonObject Message(MessageType type) {
+  JsonObject m = JsonObject::object();
+  m[kType] = MessageTypeName(type);
+  if (type == MessageType::kHello) {
+    m[kProtocol] = kProtocolName;
+    m[kVersion] = kProtocolVersion;
+  }
+  return m;
+}
+
+// The line of a message that holds no number that could be non-finite.
+std::string LineOf(const JsonObject& message) {
+  std::string line;
+  WriteJsonLine(message, &line);
+  return line;
 }
 
 bool DecodeClientFields(MessageType type, FieldReader* f, ClientMessage* m) {
@@ -226,39 +257,39 @@ std::string MessageTypeName(MessageType type) {
 }
 
 std::string EncodeClientHello(const ClientHello& hello) {
-  JsonLineWriter w;
-  w.String(kType, MessageTypeName(MessageType::kHello));
-  WriteProtocol(&w);
-  w.String(kClient, hello.client);
-  std::string line;
-  w.Finish(&line);  // no numbers that could be non-finite
-  return line;
+  JsonObject m = Message(MessageType::kHello);
+  m[kClient] = hello.client;
+  return LineOf(m);
 }
 
 bool EncodeCommand(std::int64_t seq, const RobotCommand& command, std::string* line) {
-  JsonLineWriter w;
+  JsonObject m;
   switch (command.kind) {
     case CommandKind::kMove:
-      w.String(kType, MessageTypeName(MessageType::kMoveTo)).Integer(kSeq, seq);
-      w.Number(kX, command.x_m).Number(kY, command.y_m).Number(kMaxSpeed, command.max_speed_mps);
+      m = Message(MessageType::kMoveTo);
+      m[kSeq] = seq;
+      m[kX] = command.x_m;
+      m[kY] = command.y_m;
+      m[kMaxSpeed] = command.max_speed_mps;
       break;
     case CommandKind::kHead:
-      w.String(kType, MessageTypeName(MessageType::kHead)).Integer(kSeq, seq);
-      w.Number(kPan, command.pan_rad).Number(kTilt, command.tilt_rad);
+      m = Message(MessageType::kHead);
+      m[kSeq] = seq;
+      m[kPan] = command.pan_rad;
+      m[kTilt] = command.tilt_rad;
       break;
     case CommandKind::kStop:
-      w.String(kType, MessageTypeName(MessageType::kStop)).Integer(kSeq, seq);
+      m = Message(MessageType::kStop);
+      m[kSeq] = seq;
       break;
   }
-  return w.Finish(line);
+  return WriteJsonLine(m, line);
 }
 
 std::string EncodeHeartbeat(std::int64_t seq) {
-  JsonLineWriter w;
-  w.String(kType, MessageTypeName(MessageType::kHeartbeat)).Integer(kSeq, seq);
-  std::string line;
-  w.Finish(&line);
-  return line;
+  JsonObject m = Message(MessageType::kHeartbeat);
+  m[kSeq] = seq;
+  return LineOf(m);
 }
 
 bool DecodeRobotMessage(std::string_view line, RobotMessage* message, std::string* error) {
@@ -282,9 +313,9 @@ bool DecodeClientMessage(std::string_view line, ClientMessage* message, std::str
   ClientMessage m;
   if (!ParseTyped(line, &object, &m.type, reason)) {
     // Echo the seq of a well-formed object with a bad type, so the client can match the nack.
-    const JsonValue* seq = object.Find(kSeq);
+    const auto seq = object.find(kSeq);
     std::int64_t value = 0;
-    if (seq != nullptr && seq->AsInt64(&value) && value >= 0) message->seq = value;
+    if (seq != object.end() && AsInt64(*seq, &value) && value >= 0) message->seq = value;
     return false;
   }
   FieldReader fields(object);
@@ -305,52 +336,46 @@ bool DecodeClientMessage(std::string_view line, ClientMessage* message, std::str
 }
 
 bool EncodeRobotHello(const RobotHello& hello, std::string* line) {
-  JsonLineWriter w;
-  w.String(kType, MessageTypeName(MessageType::kHello));
-  WriteProtocol(&w);
   const CommandLimits& l = hello.limits;
-  w.String(kRobot, hello.robot)
-      .Number(kMaxTarget, l.max_target_abs_m)
-      .Number(kMaxSpeed, l.max_speed_mps)
-      .Number(kPanMin, l.pan_min_rad)
-      .Number(kPanMax, l.pan_max_rad)
-      .Number(kTiltMin, l.tilt_min_rad)
-      .Number(kTiltMax, l.tilt_max_rad)
-      .Number(kHeartbeatTimeout, hello.heartbeat_timeout_s)
-      .Number(kStatePeriod, hello.state_period_s);
-  return w.Finish(line);
+  JsonObject m = Message(MessageType::kHello);
+  m[kRobot] = hello.robot;
+  m[kMaxTarget] = l.max_target_abs_m;
+  m[kMaxSpeed] = l.max_speed_mps;
+  m[kPanMin] = l.pan_min_rad;
+  m[kPanMax] = l.pan_max_rad;
+  m[kTiltMin] = l.tilt_min_rad;
+  m[kTiltMax] = l.tilt_max_rad;
+  m[kHeartbeatTimeout] = hello.heartbeat_timeout_s;
+  m[kStatePeriod] = hello.state_period_s;
+  return WriteJsonLine(m, line);
 }
 
 std::string EncodeAck(std::int64_t seq) {
-  JsonLineWriter w;
-  w.String(kType, MessageTypeName(MessageType::kAck)).Integer(kSeq, seq);
-  std::string line;
-  w.Finish(&line);
-  return line;
+  JsonObject m = Message(MessageType::kAck);
+  m[kSeq] = seq;
+  return LineOf(m);
 }
 
 std::string EncodeNack(std::int64_t seq, const std::string& reason) {
-  JsonLineWriter w;
-  w.String(kType, MessageTypeName(MessageType::kNack)).Integer(kSeq, seq).String(kReason, reason);
-  std::string line;
-  w.Finish(&line);
-  return line;
+  JsonObject m = Message(MessageType::kNack);
+  m[kSeq] = seq;
+  m[kReason] = reason;
+  return LineOf(m);
 }
 
 bool EncodeState(const RobotStateMessage& s, std::string* line) {
-  JsonLineWriter w;
-  w.String(kType, MessageTypeName(MessageType::kState))
-      .Integer(kTime, s.t_ns)
-      .Number(kX, s.x_m)
-      .Number(kY, s.y_m)
-      .Number(kYaw, s.yaw_rad)
-      .Number(kSpeed, s.v_mps)
-      .Number(kOmega, s.omega_radps)
-      .Number(kPan, s.pan_rad)
-      .Number(kTilt, s.tilt_rad)
-      .Bool(kMoving, s.moving)
-      .String(kMode, s.mode);
-  return w.Finish(line);
+  JsonObject m = Message(MessageType::kState);
+  m[kTime] = s.t_ns;
+  m[kX] = s.x_m;
+  m[kY] = s.y_m;
+  m[kYaw] = s.yaw_rad;
+  m[kSpeed] = s.v_mps;
+  m[kOmega] = s.omega_radps;
+  m[kPan] = s.pan_rad;
+  m[kTilt] = s.tilt_rad;
+  m[kMoving] = s.moving;
+  m[kMode] = s.mode;
+  return WriteJsonLine(m, line);
 }
 
 }  // namespace mimic::robot

@@ -142,7 +142,8 @@ TEST(Protocol, HelloChecksProtocolAndVersion) {
 
 TEST(Protocol, ClientMessagesAreDecodedStrictly) {
   std::int64_t seq = 0;
-  EXPECT_THAT(ReasonFor("not json", &seq), StartsWith("malformed: column 1"));
+  // "n" could start null: the reader stops at the "o".
+  EXPECT_THAT(ReasonFor("not json", &seq), StartsWith("malformed: column 2: syntax error"));
   EXPECT_EQ(seq, kUnknownSeq);
   EXPECT_THAT(ReasonFor(R"({"seq":3})", &seq), StartsWith("missing_field: type"));
   EXPECT_THAT(ReasonFor(R"({"type":"jump","seq":3})", &seq), StartsWith("unknown_type: 'jump'"));
@@ -165,6 +166,50 @@ TEST(Protocol, ClientMessagesAreDecodedStrictly) {
   EXPECT_THAT(ReasonFor(R"({"type":"move_to","seq":6,"x":1e400,"y":0,"max_speed":0.3})"),
               StartsWith("malformed:"));
   EXPECT_EQ(ReasonFor(R"({"type":"heartbeat","seq":0})"), "");
+}
+
+// Where a general JSON reader (nlohmann-json's DOM) would accept a line, or read it otherwise,
+// the protocol decides (docs/robot-protocol.md, "Transport and framing").
+TEST(Protocol, WhatJsonLeavesOpenIsRefusedOrReadExactly) {
+  std::int64_t seq = 0;
+  EXPECT_THAT(ReasonFor(R"({"type":"stop","seq":1,"seq":2})", &seq),
+              StartsWith("malformed: duplicate key 'seq'"));
+  EXPECT_EQ(seq, kUnknownSeq);  // which seq would it be?
+  EXPECT_THAT(ReasonFor(R"({"type":"head","seq":3,"pan":NaN,"tilt":0})"), StartsWith("malformed: column"));
+  EXPECT_THAT(ReasonFor(R"({"type":"head","seq":3,"pan":Infinity,"tilt":0})"), StartsWith("malformed: column"));
+  EXPECT_THAT(ReasonFor(R"({"type":"head","seq":3,"pan":[0],"tilt":0})"),
+              StartsWith("malformed: key 'pan': nested"));
+  EXPECT_THAT(ReasonFor(R"({"type":"stop","seq":4} {"type":"stop","seq":5})"), StartsWith("malformed: column"));
+  EXPECT_THAT(ReasonFor("{\"type\":\"hello\",\"protocol\":\"mimic-robot\",\"version\":1,\"client\":\"\xff\"}"),
+              StartsWith("malformed: column"));
+  // Integers: exact up to int64, beyond it not an integer; 1.0 and 1e0 are not integers either.
+  ASSERT_EQ(ReasonFor(R"({"type":"stop","seq":9007199254740993})", &seq), "");
+  EXPECT_EQ(seq, 9007199254740993LL);
+  ASSERT_EQ(ReasonFor(R"({"type":"stop","seq":9223372036854775807})", &seq), "");
+  EXPECT_EQ(seq, std::numeric_limits<std::int64_t>::max());
+  EXPECT_THAT(ReasonFor(R"({"type":"stop","seq":9223372036854775808})", &seq),
+              StartsWith("wrong_type: seq must be an integer"));
+  EXPECT_THAT(ReasonFor(R"({"type":"stop","seq":1.0})"), StartsWith("wrong_type: seq must be an integer"));
+  EXPECT_THAT(ReasonFor(R"({"type":"stop","seq":1e0})"), StartsWith("wrong_type: seq must be an integer"));
+  // An integer where a number is meant is that number.
+  ClientMessage m;
+  std::string reason;
+  ASSERT_TRUE(DecodeClientMessage(R"({"type":"move_to","seq":6,"x":2,"y":-1,"max_speed":1e-1})", &m, &reason))
+      << reason;
+  EXPECT_EQ(m.command.x_m, 2.0);
+  EXPECT_EQ(m.command.y_m, -1.0);
+  EXPECT_EQ(m.command.max_speed_mps, 0.1);
+}
+
+TEST(Protocol, ANackForInvalidUtf8IsItselfValidJson) {
+  std::string reason;
+  ClientMessage m;
+  ASSERT_FALSE(DecodeClientMessage("\xff\xfe", &m, &reason));
+  RobotMessage nack;
+  std::string error;
+  ASSERT_TRUE(DecodeRobotMessage(EncodeNack(m.seq, reason), &nack, &error)) << error;
+  EXPECT_EQ(nack.type, MessageType::kNack);
+  EXPECT_THAT(nack.reason, StartsWith("malformed: column 1"));
 }
 
 TEST(Protocol, RobotMessagesAreDecodedStrictly) {

@@ -172,8 +172,8 @@ TEST_F(RobotServerTest, MalformedAndOutOfRangeCommandsGetNacksAndItStaysUp) {
        R"({"type":"nack","seq":12,"reason":"unknown_type: 'dance')"},
       {R"({"type":"stop","seq":-3})", R"({"type":"nack","seq":-1,"reason":"out_of_range: seq)"},
       {R"({"type":"heartbeat","seq":null})",
-       R"({"type":"nack","seq":-1,"reason":"malformed: column 27: null)"},
-      {"", R"({"type":"nack","seq":-1,"reason":"malformed: column 1: empty message)"},
+       R"({"type":"nack","seq":-1,"reason":"malformed: key 'seq': null is not allowed)"},
+      {"", R"({"type":"nack","seq":-1,"reason":"malformed: column 1: syntax error)"},
       {"\xff\xfe", R"({"type":"nack","seq":-1,"reason":"malformed)"},
       {std::string(2000, 'x'), R"({"type":"nack","seq":-1,"reason":"line_too_long)"},
   };
