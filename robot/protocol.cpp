@@ -174,14 +174,14 @@ bool ReadProtocol(FieldReader* fields) {
   return true;
 }
 
-// A message's first fields: its type, and the protocol's name and version in a hello.
-JsonObject Message(MessageType type) {
-  JsonObject m = JsonObject::object();
-  m[kType] = MessageTypeName(type);
+// A message: its type, the protocol's name and version in a hello, then `fields` in order.
+JsonObject Message(MessageType type, const JsonObject& fields) {
+  JsonObject m = {{kType, MessageTypeName(type)}};
   if (type == MessageType::kHello) {
     m[kProtocol] = kProtocolName;
     m[kVersion] = kProtocolVersion;
   }
+  for (const auto& field : fields.items()) m[field.key()] = field.value();
   return m;
 }
 
@@ -257,39 +257,27 @@ std::string MessageTypeName(MessageType type) {
 }
 
 std::string EncodeClientHello(const ClientHello& hello) {
-  JsonObject m = Message(MessageType::kHello);
-  m[kClient] = hello.client;
-  return LineOf(m);
+  return LineOf(Message(MessageType::kHello, {{kClient, hello.client}}));
 }
 
-bool EncodeCommand(std::int64_t seq, const RobotCommand& command, std::string* line) {
-  JsonObject m;
-  switch (command.kind) {
+bool EncodeCommand(std::int64_t seq, const RobotCommand& c, std::string* line) {
+  switch (c.kind) {
     case CommandKind::kMove:
-      m = Message(MessageType::kMoveTo);
-      m[kSeq] = seq;
-      m[kX] = command.x_m;
-      m[kY] = command.y_m;
-      m[kMaxSpeed] = command.max_speed_mps;
-      break;
+      return WriteJsonLine(Message(MessageType::kMoveTo, {{kSeq, seq},
+                                                          {kX, c.x_m},
+                                                          {kY, c.y_m},
+                                                          {kMaxSpeed, c.max_speed_mps}}),
+                           line);
     case CommandKind::kHead:
-      m = Message(MessageType::kHead);
-      m[kSeq] = seq;
-      m[kPan] = command.pan_rad;
-      m[kTilt] = command.tilt_rad;
-      break;
-    case CommandKind::kStop:
-      m = Message(MessageType::kStop);
-      m[kSeq] = seq;
-      break;
+      return WriteJsonLine(
+          Message(MessageType::kHead, {{kSeq, seq}, {kPan, c.pan_rad}, {kTilt, c.tilt_rad}}), line);
+    case CommandKind::kStop: return WriteJsonLine(Message(MessageType::kStop, {{kSeq, seq}}), line);
   }
-  return WriteJsonLine(m, line);
+  return false;
 }
 
 std::string EncodeHeartbeat(std::int64_t seq) {
-  JsonObject m = Message(MessageType::kHeartbeat);
-  m[kSeq] = seq;
-  return LineOf(m);
+  return LineOf(Message(MessageType::kHeartbeat, {{kSeq, seq}}));
 }
 
 bool DecodeRobotMessage(std::string_view line, RobotMessage* message, std::string* error) {
@@ -337,45 +325,36 @@ bool DecodeClientMessage(std::string_view line, ClientMessage* message, std::str
 
 bool EncodeRobotHello(const RobotHello& hello, std::string* line) {
   const CommandLimits& l = hello.limits;
-  JsonObject m = Message(MessageType::kHello);
-  m[kRobot] = hello.robot;
-  m[kMaxTarget] = l.max_target_abs_m;
-  m[kMaxSpeed] = l.max_speed_mps;
-  m[kPanMin] = l.pan_min_rad;
-  m[kPanMax] = l.pan_max_rad;
-  m[kTiltMin] = l.tilt_min_rad;
-  m[kTiltMax] = l.tilt_max_rad;
-  m[kHeartbeatTimeout] = hello.heartbeat_timeout_s;
-  m[kStatePeriod] = hello.state_period_s;
-  return WriteJsonLine(m, line);
+  return WriteJsonLine(Message(MessageType::kHello, {{kRobot, hello.robot},
+                                                     {kMaxTarget, l.max_target_abs_m},
+                                                     {kMaxSpeed, l.max_speed_mps},
+                                                     {kPanMin, l.pan_min_rad},
+                                                     {kPanMax, l.pan_max_rad},
+                                                     {kTiltMin, l.tilt_min_rad},
+                                                     {kTiltMax, l.tilt_max_rad},
+                                                     {kHeartbeatTimeout, hello.heartbeat_timeout_s},
+                                                     {kStatePeriod, hello.state_period_s}}),
+                       line);
 }
 
-std::string EncodeAck(std::int64_t seq) {
-  JsonObject m = Message(MessageType::kAck);
-  m[kSeq] = seq;
-  return LineOf(m);
-}
+std::string EncodeAck(std::int64_t seq) { return LineOf(Message(MessageType::kAck, {{kSeq, seq}})); }
 
 std::string EncodeNack(std::int64_t seq, const std::string& reason) {
-  JsonObject m = Message(MessageType::kNack);
-  m[kSeq] = seq;
-  m[kReason] = reason;
-  return LineOf(m);
+  return LineOf(Message(MessageType::kNack, {{kSeq, seq}, {kReason, reason}}));
 }
 
 bool EncodeState(const RobotStateMessage& s, std::string* line) {
-  JsonObject m = Message(MessageType::kState);
-  m[kTime] = s.t_ns;
-  m[kX] = s.x_m;
-  m[kY] = s.y_m;
-  m[kYaw] = s.yaw_rad;
-  m[kSpeed] = s.v_mps;
-  m[kOmega] = s.omega_radps;
-  m[kPan] = s.pan_rad;
-  m[kTilt] = s.tilt_rad;
-  m[kMoving] = s.moving;
-  m[kMode] = s.mode;
-  return WriteJsonLine(m, line);
+  return WriteJsonLine(Message(MessageType::kState, {{kTime, s.t_ns},
+                                                     {kX, s.x_m},
+                                                     {kY, s.y_m},
+                                                     {kYaw, s.yaw_rad},
+                                                     {kSpeed, s.v_mps},
+                                                     {kOmega, s.omega_radps},
+                                                     {kPan, s.pan_rad},
+                                                     {kTilt, s.tilt_rad},
+                                                     {kMoving, s.moving},
+                                                     {kMode, s.mode}}),
+                       line);
 }
 
 }  // namespace mimic::robot
