@@ -5,7 +5,7 @@
 file(GLOB MIMIC_TOOLS_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
 add_library(mimic_tools_common ${MIMIC_TOOLS_COMMON_SOURCES})
 target_link_libraries(mimic_tools_common PUBLIC mimic::core mimic::frontend mimic::backend
-  mimic::robot gflags glog::glog)
+  mimic::robot gflags glog::glog nlohmann_json::nlohmann_json)
 
 set(MIMIC_TOOL_LIBRARIES "")
 file(GLOB MIMIC_TOOL_MAINS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/main.cpp)

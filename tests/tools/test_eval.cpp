@@ -20,6 +20,7 @@
 #include "core/trajectory.h"
 #include "tests/test_data.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/json_file.h"
 #include "tools/common/run_folder.h"
 #include "tools/eval/absolute_error.h"
 #include "core/chi_square.h"
@@ -570,6 +571,20 @@ TEST_F(SyntheticRunTest, WritesTheWholeReport) {
   text << md.rdbuf();
   EXPECT_THAT(text.str(), HasSubstr("Table II"));
   EXPECT_THAT(text.str(), HasSubstr("| 50 | 2 |"));
+  // report.json, read back by a JSON reader: the figures checked above against their truth.
+  std::ifstream json_file((fs::path(out) / "report.json").string());
+  const Json json = Json::parse(json_file);
+  EXPECT_EQ(json["tool"], "mimic_eval");
+  EXPECT_NEAR(json["timing"]["fit"]["intercept_ms"].get<double>(), 30.0, 1e-9);
+  EXPECT_NEAR(json["timing"]["fit"]["slope_ms_per_feature"].get<double>(), 0.5, 1e-9);
+  EXPECT_EQ(json["timing"]["bins"][0]["frames"], 3);
+  EXPECT_NEAR(json["timing"]["bins"][0]["total_ms"]["mean"].get<double>(), 32.0, 1e-12);
+  EXPECT_NEAR(json["consistency"]["position_fraction_inside"].get<double>(), 2.0 / kFrames, 1e-12);
+  EXPECT_EQ(json["consistency"]["per_frame"]["t_s"].size(), static_cast<std::size_t>(kFrames));
+  EXPECT_EQ(json["consistency"]["per_frame"]["t_s"][0], 0);
+  EXPECT_EQ(json["known_objects"][2]["match"], ObjectMatchName(ObjectMatch::kNone));
+  EXPECT_FALSE(json["known_objects"][2].contains("feature_id"));  // only for a match
+  EXPECT_EQ(json["alignment"]["R_RE"], Json::parse("[[1, 0, 0], [0, 1, 0], [0, 0, 1]]"));  // none
   // Writing again replaces the report; nothing is left beside it.
   WriteReport(report, out);
   std::size_t entries = 0;

@@ -21,6 +21,7 @@
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
+#include "tools/common/json_file.h"
 #include "tools/common/run_folder.h"
 #include "tools/eval/evaluation.h"
 #include "tools/refine/command_line.h"
@@ -206,6 +207,15 @@ ShortRunFigures RefineShortPaperMarkersRun() {
     return figures;
   }
   EXPECT_EQ(smoothed.map_accuracy->error_m.count, filter.map_accuracy->error_m.count);
+  // report.json, read back by a JSON reader, holds the figures mimic_eval computes on each side.
+  std::ifstream json_file((fs::path(report.flags.out_dir) / kReportJsonFile).string());
+  const Json json = Json::parse(json_file);
+  EXPECT_EQ(json["frames"], report.result.frames);
+  EXPECT_EQ(json["focal_scale"]["estimate"].get<double>(), report.result.solve.focal_scale);
+  EXPECT_EQ(json["before"]["map_error_m"]["rmse"].get<double>(), filter.map_accuracy->error_m.rmse);
+  EXPECT_EQ(json["after"]["map_error_m"]["rmse"].get<double>(), smoothed.map_accuracy->error_m.rmse);
+  EXPECT_EQ(json["after"]["ate_translation_m"]["rmse"].get<double>(), smoothed.trajectory->ape.translation.rmse);
+  EXPECT_EQ(json["inputs"]["scenario"], kScenario);
   figures.filter_map_m = filter.map_accuracy->error_m.rmse;
   figures.refined_map_m = smoothed.map_accuracy->error_m.rmse;
   figures.filter_ate_m = filter.trajectory->ape.translation.rmse;

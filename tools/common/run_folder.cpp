@@ -3,14 +3,15 @@
 #include "robot/command_log.h"
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <utility>
 
 #include "core/error.h"
 #include "core/number_format.h"
 #include "core/text_table.h"
+#include "tools/common/json_file.h"
 #include "tools/common/smoother_csv.h"
 
 namespace mimic::tools {
@@ -153,28 +154,6 @@ std::vector<std::string> SplitHeader(const std::string& line) {
 bool EndsWith(const std::string& text, const std::string& suffix) {
   return text.size() > suffix.size() &&
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string JsonEscape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof(buffer), "\\u%04x", static_cast<unsigned>(c));
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
 }
 
 }  // namespace
@@ -422,21 +401,10 @@ void WriteTracksCsv(const std::string& path, const std::vector<TrackObservation>
 // ---- summary.json ---------------------------------------------------------------------------
 
 void WriteSummaryJson(const std::string& path, const RunSummary& summary) {
-  core::AtomicFileWriter writer(path);
-  std::ofstream& out = writer.stream();
-  out << "{";
-  bool first = true;
-  for (const auto& [key, value] : summary.text) {
-    out << (first ? "\n" : ",\n") << "  \"" << JsonEscape(key) << "\": \"" << JsonEscape(value) << '"';
-    first = false;
-  }
-  for (const auto& [key, value] : summary.numbers) {
-    out << (first ? "\n" : ",\n") << "  \"" << JsonEscape(key)
-        << "\": " << (std::isfinite(value) ? core::FormatExact(value) : "null");
-    first = false;
-  }
-  out << "\n}\n";
-  writer.Commit();
+  Json document = Json::object();
+  for (const auto& [key, value] : summary.text) document[key] = value;
+  for (const auto& [key, value] : summary.numbers) document[key] = value;
+  WriteJsonFile(path, std::move(document));
 }
 
 // ---- the folder -----------------------------------------------------------------------------

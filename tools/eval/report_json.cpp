@@ -1,8 +1,7 @@
-#include <fstream>
+#include <utility>
+#include <vector>
 
-#include "core/error.h"
-#include "core/text_table.h"
-#include "tools/eval/json_writer.h"
+#include "tools/common/json_file.h"
 #include "tools/eval/report_files.h"
 #include "tools/eval/statistics_json.h"
 
@@ -10,9 +9,7 @@ namespace mimic::tools::eval {
 
 namespace {
 
-void WriteVector(JsonWriter& json, const std::string& key, const Eigen::VectorXd& v) {
-  json.NumberArray(key, std::vector<double>(v.data(), v.data() + v.size()));
-}
+Json Vector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 std::vector<double> RelativeSeconds(const core::Trajectory& poses) {
   std::vector<double> t_s;
@@ -22,260 +19,177 @@ std::vector<double> RelativeSeconds(const core::Trajectory& poses) {
   return t_s;
 }
 
-void WriteInputsAndOptions(JsonWriter& json, const EvalReport& report) {
+void AddInputsAndOptions(const EvalReport& report, Json* json) {
   const EvalOptions& o = report.options;
-  json.Key("inputs");
-  json.BeginObject();
+  Json& inputs = (*json)["inputs"] = Json::object();
   if (report.options.run_mode()) {
-    json.Field("run", o.run_dir);
-    json.Field("dataset", o.dataset_dir);
-    json.Field("ground_truth_frame",
-               o.ground_truth_frame == GroundTruthFrame::kBody ? "body" : "interface");
-    if (!o.scenario_file.empty()) json.Field("scenario", o.scenario_file);
+    inputs["run"] = o.run_dir;
+    inputs["dataset"] = o.dataset_dir;
+    inputs["ground_truth_frame"] = o.ground_truth_frame == GroundTruthFrame::kBody ? "body" : "interface";
+    if (!o.scenario_file.empty()) inputs["scenario"] = o.scenario_file;
   } else {
-    json.Field("estimate", o.estimate_file);
-    json.Field("reference", o.reference_file);
+    inputs["estimate"] = o.estimate_file;
+    inputs["reference"] = o.reference_file;
   }
-  json.EndObject();
-  json.Key("options");
-  json.BeginObject();
-  json.Field("alignment", core::AlignmentMethodName(report.alignment));
-  WriteVector(json, "up", o.up);
-  json.Field("max_time_difference_s", core::NanosecondsToSeconds(o.association.max_difference_ns));
-  json.Field("estimate_time_offset_s", core::NanosecondsToSeconds(o.association.estimate_offset_ns));
-  json.NumberArray("rpe_distances_m", o.rpe_distances_m);
-  json.NumberArray("rpe_time_deltas_s", o.rpe_time_deltas_s);
-  json.Field("marker_max_time_difference_s", core::NanosecondsToSeconds(o.marker_max_difference_ns));
-  json.Field("nees_confidence", o.consistency.confidence);
-  json.Field("object_match_distance_m", o.objects.max_match_distance_m);
-  json.Field("timing_bin_features", o.timing.bin_width_features);
-  json.EndObject();
-  json.Key("alignment");
-  json.BeginObject();
-  json.Field("method", core::AlignmentMethodName(report.alignment));
-  json.Field("scale", report.S_RE.scale);
-  json.Key("R_RE");
-  json.BeginArray();
-  for (int row = 0; row < 3; ++row) {
-    json.BeginArray();
-    for (int col = 0; col < 3; ++col) json.Number(report.S_RE.R_RE(row, col));
-    json.EndArray();
-  }
-  json.EndArray();
-  WriteVector(json, "t_RE_m", report.S_RE.t_RE);
-  json.EndObject();
+  (*json)["options"] = {
+      {"alignment", core::AlignmentMethodName(report.alignment)},
+      {"up", Vector(o.up)},
+      {"max_time_difference_s", core::NanosecondsToSeconds(o.association.max_difference_ns)},
+      {"estimate_time_offset_s", core::NanosecondsToSeconds(o.association.estimate_offset_ns)},
+      {"rpe_distances_m", o.rpe_distances_m},
+      {"rpe_time_deltas_s", o.rpe_time_deltas_s},
+      {"marker_max_time_difference_s", core::NanosecondsToSeconds(o.marker_max_difference_ns)},
+      {"nees_confidence", o.consistency.confidence},
+      {"object_match_distance_m", o.objects.max_match_distance_m},
+      {"timing_bin_features", o.timing.bin_width_features}};
+  Json R_RE = Json::array();
+  for (int row = 0; row < 3; ++row) R_RE.push_back(Vector(report.S_RE.R_RE.row(row).transpose()));
+  (*json)["alignment"] = {{"method", core::AlignmentMethodName(report.alignment)},
+                          {"scale", report.S_RE.scale},
+                          {"R_RE", R_RE},
+                          {"t_RE_m", Vector(report.S_RE.t_RE)}};
 }
 
-void WriteTrajectory(JsonWriter& json, const TrajectorySection& t) {
-  json.Key("trajectory");
-  json.BeginObject();
-  json.Key("reference");
-  json.BeginObject();
-  json.Field("source", t.reference_source);
-  json.Field("format", t.reference_format);
-  json.Field("poses", t.reference_poses);
-  json.EndObject();
-  json.Key("estimate");
-  json.BeginObject();
-  json.Field("source", t.estimate_source);
-  json.Field("format", t.estimate_format);
-  json.Field("poses", t.estimate_poses);
-  json.EndObject();
-  json.Key("association");
-  json.BeginObject();
-  json.Field("by", t.associated_by_index ? "index" : "timestamp");
-  json.Field("pairs", t.pairs);
-  json.EndObject();
-  json.Key("ape");
-  json.BeginObject();
-  WriteStatistics(json, "translation_m", t.ape.translation);
-  WriteStatistics(json, "rotation_deg", t.ape.rotation);
-  json.Key("per_pair");
-  json.BeginObject();
-  if (!t.associated_by_index) json.NumberArray("t_s", RelativeSeconds(t.ape.reference));
-  json.NumberArray("translation_m", t.ape.translation_m);
-  json.NumberArray("rotation_deg", t.ape.rotation_deg);
-  json.EndObject();
-  json.EndObject();
-  json.Key("rpe");
-  json.BeginArray();
-  for (const RelativeError& rpe : t.rpe) {
-    json.BeginObject();
-    json.Field("delta", rpe.delta);
-    json.Field("unit", DeltaUnitName(rpe.unit));
-    json.Field("pairs", rpe.pairs.size());
-    WriteStatistics(json, "translation_m", rpe.translation);
-    WriteStatistics(json, "rotation_deg", rpe.rotation);
-    json.EndObject();
+Json TrajectoryJson(const TrajectorySection& t) {
+  Json per_pair = Json::object();
+  if (!t.associated_by_index) per_pair["t_s"] = RelativeSeconds(t.ape.reference);
+  per_pair["translation_m"] = t.ape.translation_m;
+  per_pair["rotation_deg"] = t.ape.rotation_deg;
+  Json rpe = Json::array();
+  for (const RelativeError& r : t.rpe) {
+    rpe.push_back({{"delta", r.delta},
+                   {"unit", DeltaUnitName(r.unit)},
+                   {"pairs", r.pairs.size()},
+                   {"translation_m", StatisticsJson(r.translation)},
+                   {"rotation_deg", StatisticsJson(r.rotation)}});
   }
-  json.EndArray();
-  json.EndObject();
+  return {
+      {"reference",
+       {{"source", t.reference_source}, {"format", t.reference_format}, {"poses", t.reference_poses}}},
+      {"estimate",
+       {{"source", t.estimate_source}, {"format", t.estimate_format}, {"poses", t.estimate_poses}}},
+      {"association", {{"by", t.associated_by_index ? "index" : "timestamp"}, {"pairs", t.pairs}}},
+      {"ape",
+       {{"translation_m", StatisticsJson(t.ape.translation)},
+        {"rotation_deg", StatisticsJson(t.ape.rotation)},
+        {"per_pair", per_pair}}},
+      {"rpe", rpe}};
 }
 
-void WriteMarkers(JsonWriter& json, const MarkerTable& table) {
-  json.Key("markers");
-  json.BeginObject();
-  json.Key("rows");
-  json.BeginArray();
+Json MarkersJson(const MarkerTable& table) {
+  Json rows = Json::array();
   for (const MarkerRow& row : table.rows) {
-    json.BeginObject();
-    json.Field("t_ns", row.t_ns);
-    json.Field("marker_id", row.marker_id);
-    json.Field("has_estimate", row.has_estimate);
-    json.Field("frame", static_cast<std::int64_t>(row.frame));
-    WriteVector(json, "true_xz_m", row.true_xz_m);
+    Json r = {{"t_ns", row.t_ns},
+              {"marker_id", row.marker_id},
+              {"has_estimate", row.has_estimate},
+              {"frame", static_cast<std::int64_t>(row.frame)},
+              {"true_xz_m", Vector(row.true_xz_m)}};
     if (row.has_estimate) {
-      WriteVector(json, "estimated_xz_m", row.estimated_xz_m);
-      WriteVector(json, "error_xz_m", row.error_xz_m);
-      json.Field("horizontal_error_m", row.horizontal_error_m);
+      r["estimated_xz_m"] = Vector(row.estimated_xz_m);
+      r["error_xz_m"] = Vector(row.error_xz_m);
+      r["horizontal_error_m"] = row.horizontal_error_m;
     }
-    json.EndObject();
+    rows.push_back(r);
   }
-  json.EndArray();
-  WriteStatistics(json, "horizontal_error_m", table.horizontal_error);
-  json.EndObject();
+  return {{"rows", rows}, {"horizontal_error_m", StatisticsJson(table.horizontal_error)}};
 }
 
-void WriteKnownObjects(JsonWriter& json, const std::vector<KnownObjectRow>& rows) {
-  json.Key("known_objects");
-  json.BeginArray();
+Json KnownObjectsJson(const std::vector<KnownObjectRow>& rows) {
+  Json objects = Json::array();
   for (const KnownObjectRow& row : rows) {
-    json.BeginObject();
-    json.Field("name", row.name);
-    WriteVector(json, "true_W_m", row.p_true_W_m);
-    json.Field("match", ObjectMatchName(row.match));
+    Json o = {{"name", row.name}, {"true_W_m", Vector(row.p_true_W_m)}, {"match", ObjectMatchName(row.match)}};
     if (row.match != ObjectMatch::kNone) {
-      json.Field("feature_id", row.feature_id);
-      json.Field("promoted_frame", row.promoted_frame);
-      WriteVector(json, "at_promotion_W_m", row.p_at_promotion_W_m);
-      json.Field("error_at_promotion_m", row.error_at_promotion_m);
-      WriteVector(json, "final_W_m", row.p_final_W_m);
-      json.Field("error_final_m", row.error_final_m);
-      json.Field("final_sigma_m", row.final_sigma_m);
+      o["feature_id"] = row.feature_id;
+      o["promoted_frame"] = row.promoted_frame;
+      o["at_promotion_W_m"] = Vector(row.p_at_promotion_W_m);
+      o["error_at_promotion_m"] = row.error_at_promotion_m;
+      o["final_W_m"] = Vector(row.p_final_W_m);
+      o["error_final_m"] = row.error_final_m;
+      o["final_sigma_m"] = row.final_sigma_m;
     }
-    json.EndObject();
+    objects.push_back(o);
   }
-  json.EndArray();
+  return objects;
 }
 
-void WriteMapAccuracy(JsonWriter& json, const MapAccuracy& map) {
-  json.Key("map_accuracy");
-  json.BeginObject();
-  json.Field("scenario", map.scenario_file);
-  json.Field("features", map.features);
-  json.Field("known_excluded", map.known_excluded);
-  json.Field("no_pixel", map.no_pixel);
-  json.Field("no_ground_truth", map.no_ground_truth);
-  json.Field("no_hit", map.no_hit);
-  json.Field("at_surface_boundary", map.at_surface_boundary);
-  WriteStatistics(json, "error_m", map.error_m);
-  json.Key("per_feature");
-  json.BeginArray();
+Json MapAccuracyJson(const MapAccuracy& map) {
+  Json per_feature = Json::array();
   for (const MapPointError& point : map.points) {
-    json.BeginObject();
-    json.Field("feature_id", point.feature_id);
-    json.Field("first_frame", point.first_frame);
-    WriteVector(json, "first_uv_px", point.first_uv_px);
-    json.Field("surface", point.surface);
-    json.Field("at_surface_boundary", point.at_surface_boundary);
-    WriteVector(json, "true_W_m", point.p_true_W_m);
-    WriteVector(json, "estimated_W_m", point.p_estimated_W_m);
-    json.Field("error_m", point.error_m);
-    json.EndObject();
+    per_feature.push_back({{"feature_id", point.feature_id},
+                           {"first_frame", point.first_frame},
+                           {"first_uv_px", Vector(point.first_uv_px)},
+                           {"surface", point.surface},
+                           {"at_surface_boundary", point.at_surface_boundary},
+                           {"true_W_m", Vector(point.p_true_W_m)},
+                           {"estimated_W_m", Vector(point.p_estimated_W_m)},
+                           {"error_m", point.error_m}});
   }
-  json.EndArray();
-  json.EndObject();
+  return {{"scenario", map.scenario_file},
+          {"features", map.features},
+          {"known_excluded", map.known_excluded},
+          {"no_pixel", map.no_pixel},
+          {"no_ground_truth", map.no_ground_truth},
+          {"no_hit", map.no_hit},
+          {"at_surface_boundary", map.at_surface_boundary},
+          {"error_m", StatisticsJson(map.error_m)},
+          {"per_feature", per_feature}};
 }
 
-void WriteConsistency(JsonWriter& json, const ConsistencyResult& c) {
-  json.Key("consistency");
-  json.BeginObject();
-  json.Field("dof", c.bounds.dof);
-  json.Field("confidence", c.bounds.confidence);
-  json.Field("lower_bound", c.bounds.lower);
-  json.Field("upper_bound", c.bounds.upper);
-  json.Field("covariance_rows", c.rows);
-  json.Field("frames", c.samples.size());
-  json.Field("skipped_unmatched", c.skipped_unmatched);
-  json.Field("skipped_singular", c.skipped_singular);
-  WriteStatistics(json, "position_nees", c.position);
-  WriteStatistics(json, "orientation_nees", c.orientation);
-  json.Field("position_fraction_inside", c.position_fraction_inside);
-  json.Field("orientation_fraction_inside", c.orientation_fraction_inside);
+Json ConsistencyJson(const ConsistencyResult& c) {
   std::vector<double> t_s, position, orientation;
   for (const NeesSample& s : c.samples) {
     t_s.push_back(core::NanosecondsToSeconds(s.t_ns - c.samples.front().t_ns));
     position.push_back(s.position);
     orientation.push_back(s.orientation);
   }
-  json.Key("per_frame");
-  json.BeginObject();
-  json.NumberArray("t_s", t_s);
-  json.NumberArray("position", position);
-  json.NumberArray("orientation", orientation);
-  json.EndObject();
-  json.EndObject();
+  return {{"dof", c.bounds.dof},
+          {"confidence", c.bounds.confidence},
+          {"lower_bound", c.bounds.lower},
+          {"upper_bound", c.bounds.upper},
+          {"covariance_rows", c.rows},
+          {"frames", c.samples.size()},
+          {"skipped_unmatched", c.skipped_unmatched},
+          {"skipped_singular", c.skipped_singular},
+          {"position_nees", StatisticsJson(c.position)},
+          {"orientation_nees", StatisticsJson(c.orientation)},
+          {"position_fraction_inside", c.position_fraction_inside},
+          {"orientation_fraction_inside", c.orientation_fraction_inside},
+          {"per_frame", {{"t_s", t_s}, {"position", position}, {"orientation", orientation}}}};
 }
 
-void WriteTiming(JsonWriter& json, const TimingTable& t) {
-  json.Key("timing");
-  json.BeginObject();
-  WriteStatistics(json, "total_ms", t.total_ms);
-  json.Key("stages");
-  json.BeginArray();
+Json TimingJson(const TimingTable& t) {
+  Json stages = Json::array();
   for (std::size_t s = 0; s < t.stage_names.size(); ++s) {
-    json.BeginObject();
-    json.Field("name", t.stage_names[s]);
-    json.Field("mean_ms", t.mean_stage_ms[s]);
-    json.EndObject();
+    stages.push_back({{"name", t.stage_names[s]}, {"mean_ms", t.mean_stage_ms[s]}});
   }
-  json.EndArray();
-  json.Key("fit");
-  if (t.has_fit) {
-    json.BeginObject();
-    json.Field("intercept_ms", t.fit_intercept_ms);
-    json.Field("slope_ms_per_feature", t.fit_slope_ms_per_feature);
-    json.EndObject();
-  } else {
-    json.Null();
-  }
-  json.Key("bins");
-  json.BeginArray();
+  Json bins = Json::array();
   for (const TimingBin& bin : t.bins) {
-    json.BeginObject();
-    json.Field("min_features", bin.min_features);
-    json.Field("max_features", bin.max_features);
-    json.Field("frames", bin.frames);
-    json.Field("mean_features", bin.mean_features);
-    WriteStatistics(json, "total_ms", bin.total_ms);
-    json.Field("rate_hz", bin.rate_hz);
-    json.EndObject();
+    bins.push_back({{"min_features", bin.min_features},
+                    {"max_features", bin.max_features},
+                    {"frames", bin.frames},
+                    {"mean_features", bin.mean_features},
+                    {"total_ms", StatisticsJson(bin.total_ms)},
+                    {"rate_hz", bin.rate_hz}});
   }
-  json.EndArray();
-  json.EndObject();
+  const Json fit = t.has_fit ? Json{{"intercept_ms", t.fit_intercept_ms},
+                                    {"slope_ms_per_feature", t.fit_slope_ms_per_feature}}
+                             : Json(nullptr);
+  return {{"total_ms", StatisticsJson(t.total_ms)}, {"stages", stages}, {"fit", fit}, {"bins", bins}};
 }
 
 }  // namespace
 
 void WriteReportJson(const EvalReport& report, const std::string& path) {
-  core::AtomicFileWriter writer(path);
-  JsonWriter json(writer.stream());
-  json.BeginObject();
-  json.Field("tool", "mimic_eval");
-  json.Field("mode", report.mode);
-  WriteInputsAndOptions(json, report);
-  if (report.trajectory) WriteTrajectory(json, *report.trajectory);
-  if (report.markers) WriteMarkers(json, *report.markers);
-  if (report.known_objects) WriteKnownObjects(json, *report.known_objects);
-  if (report.map_accuracy) WriteMapAccuracy(json, *report.map_accuracy);
-  if (report.consistency) WriteConsistency(json, *report.consistency);
-  if (report.timing) WriteTiming(json, *report.timing);
-  json.Key("notes");
-  json.BeginArray();
-  for (const std::string& note : report.notes) json.String(note);
-  json.EndArray();
-  json.EndObject();
-  writer.Commit();
+  Json json = {{"tool", "mimic_eval"}, {"mode", report.mode}};
+  AddInputsAndOptions(report, &json);
+  if (report.trajectory) json["trajectory"] = TrajectoryJson(*report.trajectory);
+  if (report.markers) json["markers"] = MarkersJson(*report.markers);
+  if (report.known_objects) json["known_objects"] = KnownObjectsJson(*report.known_objects);
+  if (report.map_accuracy) json["map_accuracy"] = MapAccuracyJson(*report.map_accuracy);
+  if (report.consistency) json["consistency"] = ConsistencyJson(*report.consistency);
+  if (report.timing) json["timing"] = TimingJson(*report.timing);
+  json["notes"] = report.notes;
+  WriteJsonFile(path, std::move(json));
 }
 
 }  // namespace mimic::tools::eval

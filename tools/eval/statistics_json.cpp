@@ -2,17 +2,9 @@
 
 namespace mimic::tools::eval {
 
-void WriteStatistics(JsonWriter& json, const std::string& key, const ErrorStatistics& s) {
-  json.Key(key);
-  json.BeginObject();
-  json.Field("count", s.count);
-  json.Field("rmse", s.rmse);
-  json.Field("mean", s.mean);
-  json.Field("median", s.median);
-  json.Field("std", s.std);
-  json.Field("min", s.min);
-  json.Field("max", s.max);
-  json.EndObject();
+Json StatisticsJson(const ErrorStatistics& s) {
+  return {{"count", s.count}, {"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median},
+          {"std", s.std},     {"min", s.min},   {"max", s.max}};
 }
 
 }  // namespace mimic::tools::eval

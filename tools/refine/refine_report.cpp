@@ -4,10 +4,11 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <utility>
 
 #include "core/number_format.h"
 #include "core/text_table.h"
-#include "tools/eval/json_writer.h"
+#include "tools/common/json_file.h"
 #include "tools/eval/statistics.h"
 #include "tools/eval/statistics_json.h"
 
@@ -53,33 +54,27 @@ int CountFeatures(const RefineResult& result, bool known, bool refined) {
   return n;
 }
 
-void WriteChi2(eval::JsonWriter& json, const std::string& key,
-               const backend::smoother::ResidualStatistics& s) {
-  json.Key(key);
-  json.BeginObject();
-  json.Field("reprojection_chi2", s.reprojection_chi2);
-  json.Field("reprojection_residuals", s.reprojection_residuals);
-  json.Field("orientation_chi2", s.orientation_chi2);
-  json.Field("orientation_residuals", s.orientation_residuals);
-  json.Field("accel_chi2", s.accel_chi2);
-  json.Field("accel_residuals", s.accel_residuals);
-  json.Field("gyro_chi2", s.gyro_chi2);
-  json.Field("gyro_residuals", s.gyro_residuals);
-  json.EndObject();
+Json Chi2Json(const backend::smoother::ResidualStatistics& s) {
+  return {{"reprojection_chi2", s.reprojection_chi2},
+          {"reprojection_residuals", s.reprojection_residuals},
+          {"orientation_chi2", s.orientation_chi2},
+          {"orientation_residuals", s.orientation_residuals},
+          {"accel_chi2", s.accel_chi2},
+          {"accel_residuals", s.accel_residuals},
+          {"gyro_chi2", s.gyro_chi2},
+          {"gyro_residuals", s.gyro_residuals}};
 }
 
 // One side (before or after) of the trajectory and map comparison.
-void WriteSide(eval::JsonWriter& json, const std::string& key, const eval::EvalReport& side) {
-  json.Key(key);
-  json.BeginObject();
-  json.Field("poses", static_cast<std::size_t>(side.estimate_aligned.size()));
+Json SideJson(const eval::EvalReport& side) {
+  Json json = {{"poses", side.estimate_aligned.size()}};
   if (side.trajectory) {
-    json.Field("pairs", side.trajectory->pairs);
-    eval::WriteStatistics(json, "ate_translation_m", side.trajectory->ape.translation);
-    eval::WriteStatistics(json, "ate_rotation_deg", side.trajectory->ape.rotation);
+    json["pairs"] = side.trajectory->pairs;
+    json["ate_translation_m"] = eval::StatisticsJson(side.trajectory->ape.translation);
+    json["ate_rotation_deg"] = eval::StatisticsJson(side.trajectory->ape.rotation);
   }
-  if (side.map_accuracy) eval::WriteStatistics(json, "map_error_m", side.map_accuracy->error_m);
-  json.EndObject();
+  if (side.map_accuracy) json["map_error_m"] = eval::StatisticsJson(side.map_accuracy->error_m);
+  return json;
 }
 
 }  // namespace
@@ -106,64 +101,48 @@ void WriteDisplacementCsv(const RefineReport& report, const std::string& path) {
 void WriteReportJson(const RefineReport& report, const std::string& path) {
   const RefineResult& r = report.result;
   const RefineFlags& flags = report.flags;
-  core::AtomicFileWriter writer(path);
-  eval::JsonWriter json(writer.stream());
-  json.BeginObject();
-  json.Key("inputs");
-  json.BeginObject();
-  json.Field("run", flags.run_dir);
-  json.Field("dataset", flags.dataset_dir);
-  json.Field("config", flags.config_file);
-  json.Field("scenario", flags.scenario_file);
-  json.EndObject();
-  json.Field("frames", r.frames);
-  json.Field("keyframes", r.keyframes);
-  json.Field("every_frame_a_keyframe", r.every_frame);
-  json.Field("matched_observations", r.matched_observations);
-  json.Field("residual_blocks", r.residual_blocks);
-  json.Field("pose_covariance", r.pose_covariance_from_run ? "run" : "none");
-  json.Field("orientation_source", r.orientation_source);
-  json.Key("alignment");
-  json.BeginObject();
-  json.Field("readings", r.alignment_readings);
-  json.NumberArray("q_WO_wxyz", {r.q_WO.w(), r.q_WO.x(), r.q_WO.y(), r.q_WO.z()});
   const Eigen::Vector3d& d = r.solve.alignment_correction_rad;
-  json.NumberArray("correction_rad", {d.x(), d.y(), d.z()});
-  json.EndObject();
-  json.Key("focal_scale");  // f = s f̂, the calibration's f̂ (smoother.sigma_focal_scale)
-  json.BeginObject();
-  json.Field("estimate", r.solve.focal_scale);
-  if (r.solve.focal_scale_sigma) json.Field("sigma", *r.solve.focal_scale_sigma);
-  json.EndObject();
-  json.Key("solver");
-  json.BeginObject();
-  json.Field("iterations", r.solve.iterations);
-  json.Field("initial_cost", r.solve.initial_cost);
-  json.Field("final_cost", r.solve.final_cost);
-  json.Field("termination", r.solve.termination);
-  json.Field("usable", r.solve.usable);
-  json.Field("solve_time_s", r.solve.solve_time_s);
-  json.EndObject();
-  WriteChi2(json, "chi2_before", r.solve.before);
-  WriteChi2(json, "chi2_after", r.solve.after);
-  json.Field("refine_time_s", report.refine_time_s);
-  json.Key("features");
-  json.BeginObject();
-  json.Field("count", r.features.size());
-  json.Field("refined", CountFeatures(r, false, true));
-  json.Field("not_refined", CountFeatures(r, false, false));
-  json.Field("known", CountFeatures(r, true, false));
-  eval::WriteStatistics(json, "displacement_m", eval::Summarize(RefinedDisplacements(r)));
-  json.EndObject();
-  WriteSide(json, "before", report.before);
-  WriteSide(json, "after", report.after);
-  json.Key("notes");
-  json.BeginArray();
-  for (const std::string& note : report.notes) json.String(note);
-  json.EndArray();
-  json.EndObject();
-  writer.stream() << '\n';
-  writer.Commit();
+  // f = s f̂, the calibration's f̂ (smoother.sigma_focal_scale)
+  Json focal_scale = {{"estimate", r.solve.focal_scale}};
+  if (r.solve.focal_scale_sigma) focal_scale["sigma"] = *r.solve.focal_scale_sigma;
+  Json json = {
+      {"inputs",
+       {{"run", flags.run_dir},
+        {"dataset", flags.dataset_dir},
+        {"config", flags.config_file},
+        {"scenario", flags.scenario_file}}},
+      {"frames", r.frames},
+      {"keyframes", r.keyframes},
+      {"every_frame_a_keyframe", r.every_frame},
+      {"matched_observations", r.matched_observations},
+      {"residual_blocks", r.residual_blocks},
+      {"pose_covariance", r.pose_covariance_from_run ? "run" : "none"},
+      {"orientation_source", r.orientation_source},
+      {"alignment",
+       {{"readings", r.alignment_readings},
+        {"q_WO_wxyz", {r.q_WO.w(), r.q_WO.x(), r.q_WO.y(), r.q_WO.z()}},
+        {"correction_rad", {d.x(), d.y(), d.z()}}}},
+      {"focal_scale", focal_scale},
+      {"solver",
+       {{"iterations", r.solve.iterations},
+        {"initial_cost", r.solve.initial_cost},
+        {"final_cost", r.solve.final_cost},
+        {"termination", r.solve.termination},
+        {"usable", r.solve.usable},
+        {"solve_time_s", r.solve.solve_time_s}}},
+      {"chi2_before", Chi2Json(r.solve.before)},
+      {"chi2_after", Chi2Json(r.solve.after)},
+      {"refine_time_s", report.refine_time_s},
+      {"features",
+       {{"count", r.features.size()},
+        {"refined", CountFeatures(r, false, true)},
+        {"not_refined", CountFeatures(r, false, false)},
+        {"known", CountFeatures(r, true, false)},
+        {"displacement_m", eval::StatisticsJson(eval::Summarize(RefinedDisplacements(r)))}}},
+      {"before", SideJson(report.before)},
+      {"after", SideJson(report.after)},
+      {"notes", report.notes}};
+  WriteJsonFile(path, std::move(json));
 }
 
 void WriteReportMarkdown(const RefineReport& report, const std::string& path) {
