@@ -182,13 +182,9 @@ TEST(ToolFlags, MalformedAndNonFiniteValuesExitTwoNamingTheFlag) {
       {"robot_sim", {"--duration_s", "nan"}, "flag --duration_s: 'nan' is not a finite number"},
       {"imu_send", {"--speed=inf"}, "flag --speed: 'inf' is not a finite number"},
       {"eval", {"--timing_bin_features", "five"}, "flag --timing_bin_features: 'five'"},
-      {"eval", {"--out"}, "flag --out is missing its value"},
       {"refine", {"--run"}, "flag --run is missing its value"},
       {"robot_path", {"--plot"}, "flag --plot is missing its value"},
       {"teleop", {"--progress_every", "x"}, "flag --progress_every: 'x' is not a valid int32"},
-      {"teleop", {"--camera_latency_s", "-nan"}, "flag --camera_latency_s: '-nan' is not a finite"},
-      {"teleop", {"--realtime=maybe"}, "flag --realtime: 'maybe' is not a valid bool"},
-      {"teleop", {"--robot"}, "flag --robot is missing its value"},
   };
   for (const Case& c : cases) {
     const ToolRun run = RunTool(c.tool, c.args);
@@ -198,7 +194,8 @@ TEST(ToolFlags, MalformedAndNonFiniteValuesExitTwoNamingTheFlag) {
 }
 
 // The flags reach TeleopOptions: each refusal below is CheckTeleopOptions' or the translation's,
-// so the flag must have been read.
+// so the flag must have been read (CheckTeleopOptions itself is tested on TeleopOptions in
+// test_teleop_loop.cpp and test_teleop_live.cpp; the value checks above, on CheckFlags).
 TEST(ToolFlags, TeleopTranslatesItsFlagsIntoItsOptions) {
   const std::vector<std::string> base = {"--config", "configs/paper.yaml", "--out", "/nonexistent/run"};
   auto with = [&](std::vector<std::string> extra) {
@@ -216,14 +213,11 @@ TEST(ToolFlags, TeleopTranslatesItsFlagsIntoItsOptions) {
       // The default value, given explicitly with --dataset, is still refused.
       {{"--dataset", "d", "--live_timestamps", "arrival"}, "--live_timestamps: only with"},
       {{"--dataset", "d", "--imu_latency_s", "0"}, "--imu_latency_s: only with"},
-      {{"--camera", "0", "--camera_latency_s", "-0.5"}, "--camera_latency_s: '-0.5' is not a latency"},
       {{"--dataset", "d", "--progress_every", "-1"}, "--progress_every: -1"},
       {{"--dataset", "d", "--robot", "tcp://127.0.0.1:0"}, "--robot tcp://127.0.0.1:0"},
       {{"--dataset", "d", "--headless"}, "--headless: needs --view_out"},
       {{"--dataset", "d", "--camera_yaml", "f"}, "--camera_yaml: only with --camera"},
-      {{"--imu", "udp://127.0.0.1:0"}, "--imu: needs --camera"},
       {{"--camera", "0", "--realtime"}, "--realtime: only with --dataset"},
-      {{"--dataset", "d", "--view", "--headless", "--view_out", "v"}, "--view and --headless"},
   };
   for (const Case& c : cases) {
     const ToolRun run = with(c.extra);
