@@ -14,12 +14,14 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/child_process.h"
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
+#include "tools/common/json_file.h"
 #include "tools/common/run_folder.h"
 #include "tools/eval/evaluation.h"
 #include "tools/refine/command_line.h"
@@ -58,25 +60,23 @@ int RunRefine(const test::ScopedTempDir& dir, const std::vector<std::string>& ar
   return status;
 }
 
-TEST(RefineCommandLine, NamesTheMissingOrUnknownFlag) {
-  auto parse = [](std::vector<std::string> args) {
-    args.insert(args.begin(), "mimic_refine");
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    return ParseCommandLine(static_cast<int>(argv.size()), argv.data());
-  };
-  EXPECT_THAT(parse({"--dataset", "d", "--out", "o"}).error, HasSubstr("--run"));
-  EXPECT_THAT(parse({"--run", "r", "--out", "o"}).error, HasSubstr("--dataset"));
-  EXPECT_THAT(parse({"--run", "r", "--dataset", "d"}).error, HasSubstr("--out"));
-  EXPECT_THAT(parse({"--run", "r", "--dataset", "d", "--out", "o", "--bogus", "1"}).error,
-              HasSubstr("--bogus"));
-  EXPECT_THAT(parse({"--run", "r", "--dataset", "d", "--out"}).error, HasSubstr("--out"));
-  EXPECT_THAT(parse({"--run=", "--dataset", "d", "--out", "o"}).error, HasSubstr("--run"));
-  const CommandLine ok = parse({"--run=r", "--dataset", "d", "--out", "o", "--scenario", "s"});
-  EXPECT_EQ(ok.error, "");
-  EXPECT_EQ(ok.flags.run_dir, "r");
-  EXPECT_EQ(ok.flags.config_file, kDefaultConfig);
-  EXPECT_EQ(ok.flags.scenario_file, "s");
+TEST(RefineCommandLine, NamesTheMissingFlag) {
+  RefineFlags ok;
+  ok.run_dir = "r";
+  ok.dataset_dir = "d";
+  ok.out_dir = "o";
+  EXPECT_EQ(CheckRefineFlags(ok), "");
+  EXPECT_EQ(ok.config_file, kDefaultConfig);
+  const std::pair<std::string RefineFlags::*, const char*> required[] = {
+      {&RefineFlags::run_dir, "--run"},
+      {&RefineFlags::dataset_dir, "--dataset"},
+      {&RefineFlags::out_dir, "--out"},
+      {&RefineFlags::config_file, "--config"}};
+  for (const auto& [field, flag] : required) {
+    RefineFlags missing = ok;
+    (missing.*field).clear();
+    EXPECT_EQ(CheckRefineFlags(missing), std::string(flag) + " is required (see --help)");
+  }
 }
 
 TEST(RefineTool, BadFlagsAndMissingFilesExitTwoNamingThemAndWriteNothing) {
@@ -207,6 +207,15 @@ ShortRunFigures RefineShortPaperMarkersRun() {
     return figures;
   }
   EXPECT_EQ(smoothed.map_accuracy->error_m.count, filter.map_accuracy->error_m.count);
+  // report.json, read back by a JSON reader, holds the figures mimic_eval computes on each side.
+  std::ifstream json_file((fs::path(report.flags.out_dir) / kReportJsonFile).string());
+  const Json json = Json::parse(json_file);
+  EXPECT_EQ(json["frames"], report.result.frames);
+  EXPECT_EQ(json["focal_scale"]["estimate"].get<double>(), report.result.solve.focal_scale);
+  EXPECT_EQ(json["before"]["map_error_m"]["rmse"].get<double>(), filter.map_accuracy->error_m.rmse);
+  EXPECT_EQ(json["after"]["map_error_m"]["rmse"].get<double>(), smoothed.map_accuracy->error_m.rmse);
+  EXPECT_EQ(json["after"]["ate_translation_m"]["rmse"].get<double>(), smoothed.trajectory->ape.translation.rmse);
+  EXPECT_EQ(json["inputs"]["scenario"], kScenario);
   figures.filter_map_m = filter.map_accuracy->error_m.rmse;
   figures.refined_map_m = smoothed.map_accuracy->error_m.rmse;
   figures.filter_ate_m = filter.trajectory->ape.translation.rmse;
