@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "backend/accel_measurement.h"
+#include "backend/bootstrap_check.h"
 #include "backend/ekf_predict.h"
 #include "backend/ekf_update.h"
 #include "backend/feature_initialization.h"
@@ -86,6 +87,7 @@ Estimator::Estimator(const FilterOptions& filter, const frontend::FrontendOption
       frontend_(frontend),
       camera_(camera),
       q_IS_(q_IS.normalized()),
+      probation_(filter.bootstrap),
       detector_(frontend.detection) {
   // With the accelerometer measuring a, the model's jerk noise need not smooth it.
   if (filter_.sensors.use_accelerometer) {
@@ -239,6 +241,8 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
     templates.push_back({known.name, known.p_W_m, (*known_patches_)[i]});
   }
   const KnownFeatureBootstrapOptions& bootstrap = filter_.bootstrap;
+  // Without vision nothing can see the known features: the start is taken as assumed.
+  const bool verify = bootstrap.verify && filter_.sensors.use_vision;
   if (filter_.sensors.use_vision && bootstrap.use_pnp && !templates.empty()) {
     ++bootstrap_attempts_;
     const KnownFeatureBootstrap pnp = BootstrapFromKnownFeatures(
@@ -268,6 +272,9 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
                 << pnp.pose.max_reprojection_error_px << " px, sigma_p "
                 << std::sqrt(pnp.pose.P_pose.topLeftCorner<3, 3>().trace()) << " m, sigma_theta "
                 << std::sqrt(pnp.pose.P_pose.bottomRightCorner<3, 3>().trace()) << " rad";
+    } else if (verify) {
+      WaitFor("the PnP on the known features' patches failed (" + pnp.pose.failure + ")");
+      return false;
     } else if (bootstrap.wait_for_pnp && bootstrap_attempts_ < bootstrap.max_wait_frames) {
       LOG(WARNING) << "bootstrap: PnP failed on frame " << frame_index_ << " ("
                    << pnp.pose.failure << "); trying the next frame";
@@ -277,12 +284,50 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
                    << pnp.pose.failure << "); starting from the assumed pose filter.initial_*";
     }
   }
+  // Where the known features without a patch file are cut (none where they do not project
+  // into the frame from the start pose): found before the state exists, since with
+  // verification their corners decide whether it may.
+  const int patch_size_px = frontend_.detection.patch_size_px;
+  const double margin_px = patch_size_px / 2 + 1;  // the whole patch and its gradient inside
+  std::vector<std::optional<KnownFeatureCut>> cuts(filter_.known_features.size());
+  std::vector<std::string> cut_names;
+  std::vector<Eigen::Vector3d> cut_p_W_m;
+  std::vector<Eigen::Vector2d> cut_corners_px;
+  for (size_t i = 0; i < filter_.known_features.size() && filter_.sensors.use_vision; ++i) {
+    const KnownFeature& known = filter_.known_features[i];
+    if (!known.patch_file.empty()) continue;
+    cut_names.push_back(known.name);
+    cut_p_W_m.push_back(known.p_W_m);
+    cut_corners_px.push_back(Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    const auto projection =
+        ProjectWorldPoint(camera_, x0.p_WI_m, core::QuatToWxyz(x0.q_WI), known.p_W_m);
+    if (!projection || !camera_.IsInImage(projection->uv_px, margin_px)) continue;
+    // Sub-pixel cut, centred on the corner the feature is when the image puts it clearly
+    // elsewhere than its projection, on the projection otherwise.
+    cuts[i] = CutKnownFeature(frame.image, projection->uv_px, filter_.bootstrap, patch_size_px,
+                              frontend_.detection.min_eigenvalue_grey2);
+    cut_corners_px.back() = cuts[i]->corner_uv_px;
+  }
+  if (verify && !start_pose_from_pnp_) {
+    const AssumedStartCheck check = CheckAssumedStart(camera_, cut_names, cut_p_W_m, cut_corners_px,
+                                                      x0.p_WI_m, x0.q_WI, bootstrap);
+    if (!check.verified) {
+      WaitFor(check.missing);
+      return false;
+    }
+    LOG(INFO) << "bootstrap: the assumed start verified on frame " << frame_index_ << ": "
+              << check.found << " known features found as corners, their PnP pose "
+              << check.position_disagreement_m << " m and " << check.orientation_disagreement_rad
+              << " rad from it, max reprojection " << check.pnp->max_reprojection_error_px << " px";
+  }
+
   state_ = std::make_unique<EkfState>(x0, P0);
   t_state_ns_ = frame.t_ns;
   if (latest_orientation_) Align(*latest_orientation_);
+  bootstrap_missing_.clear();
+  stage_ = verify ? BootstrapStage::kProbation : BootstrapStage::kVerified;
+  if (verify) probation_.Start(frame.t_ns);
 
-  const int patch_size_px = frontend_.detection.patch_size_px;
-  const double margin_px = patch_size_px / 2 + 1;  // the whole patch and its gradient inside
   int with_patch = 0;
   for (size_t i = 0; i < filter_.known_features.size(); ++i) {
     const KnownFeature& known = filter_.known_features[i];
@@ -290,17 +335,12 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
     if (!known.patch_file.empty()) {
       if (patch.empty()) continue;  // unusable file, warned about when loading
     } else if (filter_.sensors.use_vision) {
-      const auto projection =
-          ProjectWorldPoint(camera_, x0.p_WI_m, core::QuatToWxyz(x0.q_WI), known.p_W_m);
-      if (!projection || !camera_.IsInImage(projection->uv_px, margin_px)) {
+      if (!cuts[i]) {
         LOG(WARNING) << "known feature " << known.name
                      << " does not project into the first frame from the initial pose; left out";
         continue;
       }
-      // Sub-pixel cut, centred on the corner the feature is when the image puts it clearly
-      // elsewhere than its projection, on the projection otherwise.
-      const KnownFeatureCut cut = CutKnownFeature(frame.image, projection->uv_px, filter_.bootstrap,
-                                                  patch_size_px, frontend_.detection.min_eigenvalue_grey2);
+      const KnownFeatureCut& cut = *cuts[i];
       if (cut.at_corner) {
         LOG(WARNING) << "known feature " << known.name << ": the image's corner is "
                      << cut.corner_offset_px << " px from its projection (the calibration or the "
@@ -341,11 +381,8 @@ FrameResult Estimator::ProcessFrame(const core::CameraFrame& frame) {
   FrameResult result;
   result.t_ns = frame.t_ns;
   if (!state_ && !Bootstrap(frame)) {
-    // Waiting for a frame where the PnP bootstrap succeeds: no state, the assumed pose.
-    result.p_WI_m = filter_.initial_p_WI_m;
-    result.q_WI = filter_.initial_q_WI.normalized();
     ++frame_index_;
-    return result;
+    return WaitingResult(frame.t_ns);
   }
   result.bootstrapped = true;
 
@@ -377,8 +414,70 @@ FrameResult Estimator::ProcessFrame(const core::CameraFrame& frame) {
   if (!result.health.ok()) {
     LOG(ERROR) << "frame " << frame_index_ << ": filter unhealthy: " << result.health.message;
   }
+  if (stage_ == BootstrapStage::kProbation && !JudgeProbation(result)) {
+    ++frame_index_;
+    FrameResult waiting = WaitingResult(frame.t_ns);
+    waiting.bootstrap_withdrawn = true;
+    return waiting;
+  }
+  result.bootstrap_stage = stage_;
   ++frame_index_;
   return result;
+}
+
+FrameResult Estimator::WaitingResult(core::Timestamp_ns t_ns) const {
+  // No state: the assumed pose stands in, and the frame says what the start still lacks.
+  FrameResult result;
+  result.t_ns = t_ns;
+  result.p_WI_m = filter_.initial_p_WI_m;
+  result.q_WI = filter_.initial_q_WI.normalized();
+  result.bootstrap_stage = BootstrapStage::kWaiting;
+  result.bootstrap_missing = bootstrap_missing_;
+  return result;
+}
+
+void Estimator::WaitFor(const std::string& missing) {
+  // Logged when it changes, not on every frame of a long wait.
+  if (missing != bootstrap_missing_) {
+    LOG(INFO) << "bootstrap: waiting for the known features on frame " << frame_index_ << ": "
+              << missing;
+  }
+  bootstrap_missing_ = missing;
+}
+
+bool Estimator::JudgeProbation(const FrameResult& result) {
+  int known_matched = 0;
+  for (const FeatureReport& f : result.features) {
+    known_matched += f.known && f.status == FeatureTrackStatus::kMeasured ? 1 : 0;
+  }
+  switch (probation_.Judge(result.t_ns, known_matched)) {
+    case BootstrapProbation::Verdict::kHolding: return true;
+    case BootstrapProbation::Verdict::kPassed:
+      stage_ = BootstrapStage::kVerified;
+      LOG(INFO) << "bootstrap verified on frame " << frame_index_ << ": the known features kept "
+                << "matching for " << filter_.bootstrap.probation_s << " s";
+      return true;
+    case BootstrapProbation::Verdict::kWithdrawn: break;
+  }
+  ++withdrawals_;
+  LOG(WARNING) << "frame " << frame_index_ << ": bootstrap withdrawn, " << probation_.withdrawal_reason()
+               << "; waiting for the known features again";
+  // Everything the start gave is forgotten: the state, the map, R^WO.
+  state_.reset();
+  map_.clear();
+  patches_ = frontend::PatchStore();
+  aligned_ = false;
+  alignment_end_ns_ = 0;
+  alignment_sum_wxyz_.setZero();
+  alignment_.reset();
+  q_WO_ = Eigen::Quaterniond::Identity();
+  start_pose_from_pnp_ = false;
+  bootstrap_attempts_ = 0;
+  innovations_ = InnovationTally{};
+  t_state_ns_ = 0;
+  stage_ = BootstrapStage::kWaiting;
+  bootstrap_missing_ = "bootstrap withdrawn: " + probation_.withdrawal_reason();
+  return false;
 }
 
 void Estimator::SelectFeatures(FrameWork* work) const {

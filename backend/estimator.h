@@ -19,6 +19,14 @@
 // start pose and the latest orientation sample. Samples before the bootstrap only keep the
 // latest orientation reading.
 //
+// A verified start (bootstrap.verify; docs/filter.md "A verified start", backend/bootstrap_check.h):
+// no state is made until the PnP succeeds or, without patch files, the known features' corners
+// are found where the assumed pose puts them and their PnP pose agrees with it; each frame
+// until then is a waiting result (bootstrap_missing says what lacks; the fall-backs to the
+// assumed pose above apply only without verification). For bootstrap.probation_s after it the
+// known features must keep matching, else the bootstrap is withdrawn (state, map and R^WO
+// forgotten) and the estimator waits again.
+//
 // Not thread-safe; one instance per run.
 
 #include <Eigen/Core>
@@ -31,6 +39,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "backend/bootstrap_check.h"
 #include "backend/ekf_state.h"
 #include "backend/filter_options.h"
 #include "backend/frame_result.h"
@@ -92,13 +101,24 @@ class Estimator {
   std::optional<Eigen::Quaterniond> settled_q_WO() const;
   // Updates the filter rejected (a non-positive-definite S, non-finite input), all sensors.
   int rejected_updates() const { return rejected_updates_; }
+  // Where the start stands (docs/filter.md, "A verified start"), and how often a bootstrap was
+  // withdrawn in its probation.
+  BootstrapStage bootstrap_stage() const { return stage_; }
+  int bootstrap_withdrawals() const { return withdrawals_; }
 
  private:
   struct MapEntry;
   struct FrameWork;
 
-  // False when the PnP failed and the options say to wait for a later frame (no state yet).
+  // False while the start waits (no state yet): the PnP failed and the options say to wait,
+  // or the start could not be verified (bootstrap.verify).
   bool Bootstrap(const core::CameraFrame& frame);
+  // The result of a frame without a state (the assumed pose, and what the start lacks).
+  FrameResult WaitingResult(core::Timestamp_ns t_ns) const;
+  // Records (and logs, when it changed) why the start waits.
+  void WaitFor(const std::string& missing);
+  // Judges a probation frame; false when it withdrew the bootstrap (no state any more).
+  bool JudgeProbation(const FrameResult& result);
   // The known features' patch files, read once (an empty Mat where there is none or it is
   // unusable), aligned with filter_.known_features.
   void LoadKnownPatches();
@@ -155,6 +175,10 @@ class Estimator {
   std::optional<std::vector<cv::Mat>> known_patches_;  // LoadKnownPatches
   int bootstrap_attempts_ = 0;  // frames on which the PnP bootstrap was tried
   bool start_pose_from_pnp_ = false;
+  BootstrapStage stage_ = BootstrapStage::kWaiting;
+  BootstrapProbation probation_;
+  std::string bootstrap_missing_;  // why the start waits (WaitFor)
+  int withdrawals_ = 0;
   frontend::PatchStore patches_;
   frontend::FeatureDetector detector_;
   int next_feature_id_ = 0;

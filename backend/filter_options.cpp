@@ -68,11 +68,25 @@ KnownFeatureBootstrapOptions LoadBootstrap(const core::ConfigNode& node) {
   o.corner_search_radius_px =
       node.GetDouble("corner_search_radius_px", o.corner_search_radius_px, Range::AtLeast(0.0));
   o.corner_tolerance_px = node.GetDouble("corner_tolerance_px", o.corner_tolerance_px, Range::AtLeast(0.0));
+  o.verify = node.GetBool("verify", o.verify);
+  o.min_verified_features =
+      node.GetInt("min_verified_features", o.min_verified_features, Range::AtLeast(4));
+  o.max_position_disagreement_m = node.GetDouble(
+      "max_position_disagreement_m", o.max_position_disagreement_m, Range::Positive());
+  o.max_orientation_disagreement_rad = node.GetDouble(
+      "max_orientation_disagreement_rad", o.max_orientation_disagreement_rad, Range::Positive());
+  o.probation_s = node.GetDouble("probation_s", o.probation_s, Range::AtLeast(0.0));
+  o.probation_min_known_matched =
+      node.GetInt("probation_min_known_matched", o.probation_min_known_matched, Range::AtLeast(1));
   if (o.corner_search_radius_px > 0.0 && !(o.corner_tolerance_px < o.corner_search_radius_px)) {
     std::ostringstream message;
     message << "must be below corner_search_radius_px (" << o.corner_search_radius_px
             << "), or no corner is ever cut at";
     node.Fail("corner_tolerance_px", message.str());
+  }
+  if (o.verify && !(o.corner_search_radius_px > 0.0)) {
+    node.Fail("corner_search_radius_px",
+              "must be above 0 with verify: true (the known features' corners are found within it)");
   }
   return o;
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "backend/state_health.h"
@@ -61,9 +62,21 @@ struct InnovationTally {
   void Add(const InnovationTally& other);
 };
 
+// Where the estimator stands with its start (docs/filter.md, "A verified start").
+enum class BootstrapStage {
+  kWaiting,    // no state: the known features are not (or no longer) in view as required
+  kProbation,  // tracking, within the first bootstrap.probation_s after the bootstrap
+  kVerified,   // tracking, the probation passed (or there is none: bootstrap.verify false)
+};
+
 struct FrameResult {
   core::Timestamp_ns t_ns = 0;
   bool bootstrapped = false;  // false: no state yet (the pose below is the assumed start)
+  BootstrapStage bootstrap_stage = BootstrapStage::kWaiting;
+  // While waiting: what is missing (known features not found, the PnP's failure, or why this
+  // frame withdrew the bootstrap); empty otherwise.
+  std::string bootstrap_missing;
+  bool bootstrap_withdrawn = false;  // this frame withdrew the bootstrap (and now waits)
   Eigen::Vector3d p_WI_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_WI = Eigen::Quaterniond::Identity();
   Eigen::Matrix3d P_p_W_m2 = Eigen::Matrix3d::Zero();

@@ -302,6 +302,7 @@ KnownFeatureCut CutKnownFeature(const cv::Mat& image, const Eigen::Vector2d& pro
   const double offset_px = (*corner - projection_uv_px).norm();
   if (offset_px > options.corner_search_radius_px) return cut;
   cut.corner_offset_px = offset_px;
+  cut.corner_uv_px = *corner;
   if (offset_px > options.corner_tolerance_px) {
     cut.uv_px = *corner;
     cut.at_corner = true;

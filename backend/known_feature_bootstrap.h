@@ -68,6 +68,23 @@ struct KnownFeatureBootstrapOptions {
   // calibration and the pose are, is kept. 0: always at the projection. [px]
   double corner_search_radius_px = 6.0;
   double corner_tolerance_px = 1.0;
+  // Not in the paper: a start is verified before it counts (backend/bootstrap_check.h,
+  // docs/filter.md "A verified start"). Until then the estimator waits (no state): with patch
+  // files the PnP must succeed (wait_for_pnp and max_wait_frames then do not apply: there is
+  // no fall-back to the assumed pose); without them, at least min_verified_features known
+  // features must have their corner found (within corner_search_radius_px of their
+  // projection from the assumed pose) and the pose those corners give (PnP, within
+  // max_reprojection_error_px) must lie within max_position_disagreement_m [m] and
+  // max_orientation_disagreement_rad [rad] of the assumed one. After the bootstrap, every
+  // frame of the first probation_s [s] must match at least probation_min_known_matched known
+  // features, or the bootstrap is withdrawn and the estimator waits again. false: the start
+  // is taken as it comes (the fall-backs above), with no probation.
+  bool verify = true;
+  int min_verified_features = 4;
+  double max_position_disagreement_m = 0.25;
+  double max_orientation_disagreement_rad = 0.1;
+  double probation_s = 1.0;
+  int probation_min_known_matched = 3;
 };
 
 // Where the patch of a known feature without a patch file is cut in the first frame.
@@ -78,6 +95,8 @@ struct KnownFeatureCut {
   // search radius (none converged, it scored below the threshold or lay at the image border,
   // the projection was not finite or outside the image, or the radius is 0).
   double corner_offset_px = std::numeric_limits<double>::quiet_NaN();
+  // The corner itself, where it was found within the search radius; NaN otherwise.
+  Eigen::Vector2d corner_uv_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 // The corner is frontend::RefineScoredCorner's over window_px, started at the rounded
