@@ -20,7 +20,7 @@ bool IsFaultReason(DecisionReason r) { return IsStopReason(r) && r != DecisionRe
 // True for the fault reasons that only the estimator's verdict gives (HealthFault's values).
 bool IsHealthFaultReason(DecisionReason r) {
   return r == DecisionReason::kTrackingLost || r == DecisionReason::kFilterUnhealthy ||
-         r == DecisionReason::kInconsistent;
+         r == DecisionReason::kInconsistent || r == DecisionReason::kWaitingForKnownFeatures;
 }
 
 // Replays the rows with the policy's state, collecting what does not fit.
@@ -88,7 +88,14 @@ class Checker {
     // The shutdown stop is the caller's, whatever the last verdict was.
     if (d.reason == DecisionReason::kShutdown) return;
     const std::optional<DecisionReason> required = HealthFault(d.health);
-    if (required && d.reason != *required) {
+    // A bootstrap on probation holds every move and head, and only it does.
+    const bool on_probation = d.health == EstimateHealth::kVerifyingBootstrap;
+    if (on_probation && d.reason != DecisionReason::kBootstrapHold) {
+      Violation("health verifying_bootstrap requires reason bootstrap_hold, not " +
+                DecisionReasonName(d.reason));
+    } else if (!on_probation && d.reason == DecisionReason::kBootstrapHold) {
+      Violation("reason bootstrap_hold under health " + EstimateHealthName(d.health));
+    } else if (required && d.reason != *required) {
       Violation("health " + EstimateHealthName(d.health) + " requires reason " +
                 DecisionReasonName(*required) + ", not " + DecisionReasonName(d.reason));
     } else if (!required && IsHealthFaultReason(d.reason)) {
@@ -134,8 +141,17 @@ class Checker {
     return FormatExact(core::NanosecondsToSeconds(t_ns_ - *last_sent_ns)) + " s";
   }
 
+  // A row held for the bootstrap's probation: suppressed, and no fault goes on (true when the
+  // row was one).
+  bool HoldRow(const CommandDecision& d) {
+    if (d.reason != DecisionReason::kBootstrapHold) return false;
+    if (d.sent) Violation("a " + CommandKindName(d.command.kind) + " sent during bootstrap_hold");
+    in_fault_ = false;
+    return true;
+  }
+
   void Move(const CommandDecision& d) {
-    if (FaultRow(d)) return;
+    if (FaultRow(d) || HoldRow(d)) return;
     in_fault_ = false;
     const bool rate_ok = RateAllows(last_move_sent_ns_, move_period_ns_);
     const Eigen::Vector2d target(d.command.x_m, d.command.y_m);
@@ -213,7 +229,7 @@ class Checker {
   }
 
   void Head(const CommandDecision& d) {
-    if (FaultRow(d)) return;
+    if (FaultRow(d) || HoldRow(d)) return;
     in_fault_ = false;
     const bool rate_ok = RateAllows(last_head_sent_ns_, head_period_ns_);
     if (d.has_values) {

@@ -5,8 +5,10 @@
 // - timestamps never go backwards (except rows with reason time_backwards, which must);
 // - sent moves and heads are finite and inside the limits (workspace, head range), and every
 //   move carries max_speed_mps, times doubtful_speed_scale when its health is doubtful;
-// - a health that calls for a stop (tracking_lost, filter_unhealthy, inconsistent) gives its
-//   reason to every row it covers, and those reasons appear under no other health;
+// - a health that calls for a stop (tracking_lost, filter_unhealthy, inconsistent,
+//   waiting_for_known_features) gives its reason to every row it covers, and those reasons
+//   appear under no other health; verifying_bootstrap holds every move and head (reason
+//   bootstrap_hold, nothing sent), and bootstrap_hold appears under no other health;
 // - moves are sent at least move_period_s apart, heads head_period_s apart (to within
 //   kRateTolerance_ns);
 // - a sent move crossed the threshold its reason names, relative to the last target sent (the

@@ -55,6 +55,8 @@ constexpr EnumName<DecisionReason> kReasonNames[] = {
     {DecisionReason::kBelowThreshold, "below_threshold"},
     {DecisionReason::kTimeBackwards, "time_backwards"},
     {DecisionReason::kLinkRejected, "link_rejected"},
+    {DecisionReason::kWaitingForKnownFeatures, "waiting_for_known_features"},
+    {DecisionReason::kBootstrapHold, "bootstrap_hold"},
 };
 
 constexpr EnumName<EstimateHealth> kHealthNames[] = {
@@ -63,6 +65,8 @@ constexpr EnumName<EstimateHealth> kHealthNames[] = {
     {EstimateHealth::kFilterUnhealthy, "filter_unhealthy"},
     {EstimateHealth::kDoubtful, "doubtful"},
     {EstimateHealth::kInconsistent, "inconsistent"},
+    {EstimateHealth::kWaitingForKnownFeatures, "waiting_for_known_features"},
+    {EstimateHealth::kVerifyingBootstrap, "verifying_bootstrap"},
 };
 
 bool PoseIsFinite(const PoseInput& pose) {
@@ -107,6 +111,7 @@ bool IsStopReason(DecisionReason reason) {
     case DecisionReason::kTrackingLost:
     case DecisionReason::kFilterUnhealthy:
     case DecisionReason::kInconsistent:
+    case DecisionReason::kWaitingForKnownFeatures:
     case DecisionReason::kNonFinitePose:
     case DecisionReason::kOutsideWorkspace:
     case DecisionReason::kShutdown: return true;
@@ -118,7 +123,9 @@ std::optional<DecisionReason> HealthFault(EstimateHealth health) {
   // No default: a new verdict must be placed here, on one side or the other.
   switch (health) {
     case EstimateHealth::kTracking:
-    case EstimateHealth::kDoubtful: return std::nullopt;
+    case EstimateHealth::kDoubtful:
+    case EstimateHealth::kVerifyingBootstrap: return std::nullopt;
+    case EstimateHealth::kWaitingForKnownFeatures: return DecisionReason::kWaitingForKnownFeatures;
     case EstimateHealth::kTrackingLost: return DecisionReason::kTrackingLost;
     case EstimateHealth::kFilterUnhealthy: return DecisionReason::kFilterUnhealthy;
     case EstimateHealth::kInconsistent: return DecisionReason::kInconsistent;
@@ -221,6 +228,13 @@ void CommandPolicy::DecideRules(const PoseInput& pose, std::vector<CommandDecisi
     return;
   }
   in_fault_ = false;
+  if (pose.health == EstimateHealth::kVerifyingBootstrap) {
+    // A start on probation may still be a spurious one: nothing moves the robot until the
+    // estimator has verified it (a withdrawal then only stops a robot that stood still).
+    decisions->push_back(Suppressed(t, CommandKind::kMove, DecisionReason::kBootstrapHold));
+    decisions->push_back(Suppressed(t, CommandKind::kHead, DecisionReason::kBootstrapHold));
+    return;
+  }
   decisions->push_back(DecideMove(t, target_WE_m, pose.health));
   decisions->push_back(DecideHead(t, pose.q_WI));
 }

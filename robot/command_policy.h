@@ -28,6 +28,11 @@ enum class EstimateHealth {
   // its own re-estimate):
   kDoubtful,      // the estimate may be off: moves are still sent, slower (doubtful_speed_scale)
   kInconsistent,  // the filter is inconsistent: the robot is stopped, as for kFilterUnhealthy
+  // The start (docs/filter.md, "A verified start"):
+  kWaitingForKnownFeatures,  // no estimate yet: the known features are not in view as required
+                             // (or a bootstrap was withdrawn); the robot is stopped
+  kVerifyingBootstrap,       // tracking, but the bootstrap's probation has not passed yet: no
+                             // move or head command (bootstrap_hold), no stop either
 };
 
 std::string EstimateHealthName(EstimateHealth health);  // "tracking", "doubtful", ...
@@ -56,22 +61,25 @@ enum class DecisionReason {
   kNonFinitePose,     // the pose holds a NaN or infinity, or a zero quaternion
   kOutsideWorkspace,  // the move target lies beyond max_target_abs_m
   kShutdown,          // the policy was shut down (a stop, then nothing)
+  kWaitingForKnownFeatures,  // no estimate yet (health waiting_for_known_features)
   // Why a move or head command was suppressed.
   kRateLimit,       // less than move_period_s (head_period_s) since the last one sent
   kBelowThreshold,  // move: not moved enough along either axis since the last target
   kTimeBackwards,   // the pose is older than one already decided on
   kLinkRejected,    // the policy sent it, the link refused it (policy and robot limits
                     // disagree: a configuration error, which the check reports)
+  kBootstrapHold,   // the bootstrap is not verified yet (health verifying_bootstrap)
 };
 
 std::string DecisionReasonName(DecisionReason reason);  // "moved_longitudinal", ...
 bool ParseDecisionReason(const std::string& name, DecisionReason* reason);
 // True for the reasons that stop the robot: tracking lost, filter unhealthy, inconsistent,
-// non-finite pose, outside the workspace, shutdown.
+// waiting for the known features, non-finite pose, outside the workspace, shutdown.
 bool IsStopReason(DecisionReason reason);
 
-// The stop reason the estimator's verdict calls for: tracking_lost, filter_unhealthy or
-// inconsistent; none for a usable (tracking or doubtful) estimate. The policy and the check of
+// The stop reason the estimator's verdict calls for: tracking_lost, filter_unhealthy,
+// inconsistent or waiting_for_known_features; none for a usable (tracking, doubtful) estimate
+// or one on probation (verifying_bootstrap, which holds moves and heads without a stop). The policy and the check of
 // commands.csv both judge the verdict by it.
 std::optional<DecisionReason> HealthFault(EstimateHealth health);
 // The speed every move carries under `health`: max_speed_mps, times doubtful_speed_scale while
@@ -81,7 +89,7 @@ double MoveSpeed_mps(EstimateHealth health, const PolicyOptions& options);
 struct CommandDecision {
   core::Timestamp_ns t_ns = 0;  // of the pose that caused it
   // The command's kind, and its values when has_values (a stop has none; nor has a move or
-  // head decision suppressed because the pose itself was unusable).
+  // head decision suppressed because the pose itself was unusable or not yet verified).
   RobotCommand command;
   bool has_values = false;
   bool sent = false;  // handed to the robot link (true) or suppressed (false)

@@ -283,6 +283,10 @@ std::optional<HealthLine> HealthStatusLine(robot::EstimateHealth health) {
     case robot::EstimateHealth::kTrackingLost: return HealthLine{"LOST: robot stopped", view_colors::kFault};
     case robot::EstimateHealth::kFilterUnhealthy:
       return HealthLine{"UNHEALTHY: robot stopped", view_colors::kFault};
+    case robot::EstimateHealth::kWaitingForKnownFeatures:
+      return HealthLine{"WAITING for the known features: robot stopped", view_colors::kFault};
+    case robot::EstimateHealth::kVerifyingBootstrap:
+      return HealthLine{"VERIFYING the start: robot held", view_colors::kDoubtful};
   }
   return std::nullopt;
 }
@@ -307,7 +311,12 @@ void OperatorViewRenderer::DrawText(const backend::FrameResult& result,
     std::snprintf(line, sizeof(line), "robot (x %.2f, z %.2f) m", p_W_robot_m->x(), p_W_robot_m->z());
     lines.emplace_back(line, view_colors::kRobot);
   }
-  if (!result.bootstrapped) lines.emplace_back("not bootstrapped", view_colors::kFault);
+  if (!result.bootstrapped) {
+    // What the start still lacks, so the operator can bring the known features into view.
+    lines.emplace_back(result.bootstrap_missing.empty() ? std::string("not bootstrapped")
+                                                        : result.bootstrap_missing,
+                       view_colors::kFault);
+  }
   if (!result.health.ok()) lines.emplace_back("unhealthy: " + result.health.message, view_colors::kFault);
   if (const std::optional<HealthLine> h = HealthStatusLine(health)) lines.emplace_back(h->text, h->color);
   int y = map_rect_.y + map_rect_.height - kTextMargin_px - pitch * static_cast<int>(lines.size() - 1);

@@ -441,6 +441,16 @@ RunFolder RunTeleop(const TeleopOptions& options, const std::atomic<bool>* stop,
        {"heads_sent", static_cast<double>(result.heads_sent)},
        {"stops_sent", static_cast<double>(result.stops_sent)},
        {"decisions_suppressed", static_cast<double>(result.suppressed)}};
+  // ---- The verified start (issue 22; docs/teleop.md, "summary.json"). ----
+  n.emplace_back("waiting_frames", static_cast<double>(result.waiting_frames));
+  n.emplace_back("bootstrap_withdrawals", static_cast<double>(result.bootstrap_withdrawals));
+  n.emplace_back("bootstrap_frame", static_cast<double>(result.first_tracked_frame.value_or(-1)));
+  n.emplace_back("bootstrap_verified_frame", static_cast<double>(result.first_verified_frame.value_or(-1)));
+  run.summary.text.emplace_back("bootstrap_waiting_for", result.first_verified_frame ? "" : result.last_bootstrap_missing);
+  for (auto& [key, value] : run.summary.text) {
+    if (key == "bootstrap" && !result.first_tracked_frame) value = "none (the known features were never verified in view)";
+  }
+  // ---- End of the verified start. ----
   if (input.paced) n.emplace_back("realtime_max_lateness_ms", 1e-6 * input.paced->max_lateness_ns());
   if (smoother) AddSmootherStats(*smoother, result, &run);
   if (input.live) AddLiveStats(*input.live, &run);
@@ -478,6 +488,15 @@ std::string OutcomeLine(const TeleopOutcome& o, const RunFolder& run) {
        << " unhealthy, " << o.lost_frames << " lost frames; " << o.rejected_updates
        << " rejected updates; sent " << o.moves_sent << " move, " << o.heads_sent << " head, "
        << o.stops_sent << " stop (" << o.suppressed << " suppressed)";
+  // The verified start (issue 22): a run that never started says so, and why.
+  if (o.first_verified_frame) {
+    line << "; start verified at frame " << *o.first_verified_frame << " (" << o.waiting_frames
+         << " frames waited, " << o.bootstrap_withdrawals << " withdrawn)";
+  } else {
+    line << "; NOT STARTED: the known features were never verified in view, the robot was only "
+         << "stopped (" << o.waiting_frames << " frames waited, " << o.bootstrap_withdrawals
+         << " withdrawn; last: " << o.last_bootstrap_missing << ")";
+  }
   const robot::LatencySummary& q = o.frame_to_queued;
   line << "; frame->queued " << q.mean_ms << " ms mean, " << q.p99_ms << " p99, " << q.max_ms
        << " max (" << q.count << ")";

@@ -97,6 +97,8 @@ const char* HealthName(robot::EstimateHealth health) {
     case robot::EstimateHealth::kFilterUnhealthy: return "UNHEALTHY";
     case robot::EstimateHealth::kDoubtful: return "DOUBTFUL";
     case robot::EstimateHealth::kInconsistent: return "INCONSISTENT";
+    case robot::EstimateHealth::kWaitingForKnownFeatures: return "WAITING";
+    case robot::EstimateHealth::kVerifyingBootstrap: return "VERIFYING";
   }
   return "?";
 }
@@ -110,6 +112,7 @@ void LogProgress(const TeleopLoopOptions& options, int frames, const backend::Fr
        << HealthName(health) << "  map " << r.features_in_map << " (+" << r.features_initializing
        << ")  measured " << r.features_measured << "  " << std::setprecision(2) << total_ms
        << " ms";
+  if (!r.bootstrap_missing.empty()) line << " (" << r.bootstrap_missing << ")";
   const std::optional<robot::RobotState> state = link.LatestState();
   line << "  robot " << (link.connected() ? "connected" : "not connected");
   if (state) {
@@ -163,16 +166,19 @@ robot::EstimateHealth HealthOf(const backend::FrameResult& result, int unmatched
                                const TeleopLoopOptions& options,
                                backend::smoother::ConsistencyLevel consistency) {
   if (!result.health.ok()) return robot::EstimateHealth::kFilterUnhealthy;
-  if (!result.bootstrapped) return robot::EstimateHealth::kTrackingLost;
+  if (!result.bootstrapped) return robot::EstimateHealth::kWaitingForKnownFeatures;
   if (options.lost_after_unmatched_frames > 0 &&
       unmatched_frames_in_a_row >= options.lost_after_unmatched_frames) {
     return robot::EstimateHealth::kTrackingLost;
   }
-  switch (consistency) {
-    case backend::smoother::ConsistencyLevel::kInconsistent: return robot::EstimateHealth::kInconsistent;
-    case backend::smoother::ConsistencyLevel::kDoubtful: return robot::EstimateHealth::kDoubtful;
-    case backend::smoother::ConsistencyLevel::kConsistent: break;
+  if (consistency == backend::smoother::ConsistencyLevel::kInconsistent) {
+    return robot::EstimateHealth::kInconsistent;
   }
+  // A start on probation holds the robot (issue 22) before a doubt could slow it.
+  if (result.bootstrap_stage == backend::BootstrapStage::kProbation) {
+    return robot::EstimateHealth::kVerifyingBootstrap;
+  }
+  if (consistency == backend::smoother::ConsistencyLevel::kDoubtful) return robot::EstimateHealth::kDoubtful;
   return robot::EstimateHealth::kTracking;
 }
 
@@ -252,6 +258,14 @@ TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource
       outcome.frame_ms_max = std::max(outcome.frame_ms_max, total_ms);
       if (!frame->health.ok()) ++outcome.unhealthy_frames;
       if (health == robot::EstimateHealth::kTrackingLost) ++outcome.lost_frames;
+      // The verified start (issue 22): frames waited for the known features, withdrawals.
+      if (health == robot::EstimateHealth::kWaitingForKnownFeatures) ++outcome.waiting_frames;
+      if (frame->bootstrap_withdrawn) ++outcome.bootstrap_withdrawals;
+      if (frame->bootstrapped && !outcome.first_tracked_frame) outcome.first_tracked_frame = outcome.frames;
+      if (frame->bootstrap_stage == backend::BootstrapStage::kVerified && !outcome.first_verified_frame) {
+        outcome.first_verified_frame = outcome.frames;
+      }
+      if (!frame->bootstrap_missing.empty()) outcome.last_bootstrap_missing = frame->bootstrap_missing;
       if (health == robot::EstimateHealth::kDoubtful) ++outcome.doubtful_frames;
       if (health == robot::EstimateHealth::kInconsistent) {
         ++outcome.inconsistent_frames;

@@ -56,7 +56,16 @@ struct TeleopOutcome {
   LoopEnd ended = LoopEnd::kEndOfData;
   int frames = 0;
   int unhealthy_frames = 0;  // the filter's health check failed
-  int lost_frames = 0;       // tracking lost (not bootstrapped, or no match for too long)
+  int lost_frames = 0;       // tracking lost (no match for too long)
+  // The verified start (docs/filter.md, "A verified start"): frames without a state, waiting
+  // for the known features; bootstraps withdrawn in their probation; the first frame tracked
+  // (a bootstrap) and the first with the bootstrap verified (none: never); the last reason
+  // the start waited for.
+  int waiting_frames = 0;
+  int bootstrap_withdrawals = 0;
+  std::optional<int> first_tracked_frame;
+  std::optional<int> first_verified_frame;
+  std::string last_bootstrap_missing;
   int doubtful_frames = 0;      // the consistency monitor doubted the estimate (slower moves)
   int inconsistent_frames = 0;  // ... found the filter inconsistent (robot stopped)
   // The first frame the robot's health was inconsistent at: when the verdict reached the
@@ -94,8 +103,10 @@ TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource
                             backend::smoother::BackgroundSmoother* smoother = nullptr);
 
 // The estimator's verdict on a frame as the policy sees it. `unmatched_frames_in_a_row`
-// includes this frame. The filter's own checks and lost tracking come first; then the
-// consistency monitor's verdict (consistent when there is no smoother).
+// includes this frame. The filter's own checks, no state (waiting for the known features) and
+// lost tracking come first; then an inconsistent verdict of the consistency monitor, a
+// bootstrap on probation (verifying), a doubtful verdict (consistent when there is no
+// smoother).
 robot::EstimateHealth HealthOf(const backend::FrameResult& result, int unmatched_frames_in_a_row,
                                const TeleopLoopOptions& options,
                                backend::smoother::ConsistencyLevel consistency =
