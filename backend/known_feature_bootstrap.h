@@ -82,7 +82,7 @@ struct KnownFeatureBootstrapOptions {
   bool verify = true;
   int min_verified_features = 4;
   double max_position_disagreement_m = 0.25;
-  double max_orientation_disagreement_rad = 0.1;
+  double max_orientation_disagreement_rad = 0.005;
   double probation_s = 1.0;
   int probation_min_known_matched = 3;
 };

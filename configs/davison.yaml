@@ -82,7 +82,11 @@ filter:
     max_reprojection_error_px: 2.0  # px; reject the pose when a match reprojects farther off
     sigma_pixel_px: 1.0             # px; the start pose covariance sigma^2 (J^T J)^-1
     wait_for_pnp: true              # a blurred first frame, retry on the next ones ...
-    max_wait_frames: 30             # ... for at most 1 s, then the assumed pose
+    max_wait_frames: 30             # ... for at most 1 s, then the assumed pose (only with
+                                    # verify: false; verified, the start waits for the PnP)
+    verify: true                    # the start counts once the PnP succeeds and the corners then
+    probation_s: 1.0                # s; keep matching, at least ... in every frame of this time
+    probation_min_known_matched: 3  # ... 3 of the 4 corners (docs/filter.md "A verified start")
   initial_p_WI_m: [0.0, 0.0, -0.6]  # m; SceneLib's start: 0.6 m in front of the rectangle ...
   initial_q_WI_wxyz: [1.0, 0.0, 0.0, 0.0]  # ... looking along +z (I = W in orientation)
   initial_sigma_position_m: 0.02    # m; SceneLib's position variance 0.0004 m^2 (used only when

@@ -147,6 +147,25 @@ filter:
                                     # (a 5 % focal error: 3.8 px). Within the tolerance the offset
                                     # is the corner finder's own error (0.1-0.15 px on rendered
                                     # corners). Radius 0: always at the projection
+    # Not in the paper: a start that is verified before it counts (docs/filter.md "A verified
+    # start"). Until then the estimator tracks nothing and the robot gets stop only (health
+    # waiting_for_known_features): the start waits until min_verified_features known features
+    # have their corner found within corner_search_radius_px of their projection from the
+    # assumed pose (with patch files instead: until the PnP succeeds; wait_for_pnp and
+    # max_wait_frames then do not apply) and the pose those corners give (PnP, reprojecting
+    # within max_reprojection_error_px) agrees with the assumed one. Then, for probation_s,
+    # every frame must match probation_min_known_matched known features, else the bootstrap is
+    # withdrawn and the start waits again; moves and heads are held meanwhile (health
+    # verifying_bootstrap, reason bootstrap_hold).
+    verify: true                    # false takes the start as it comes (the fall-backs above), no probation
+    min_verified_features: 4        # known features whose corner must be found (>= 4, for the PnP)
+    max_position_disagreement_m: 0.25   # m; the found corners' PnP position vs initial_p_WI_m (a 5 %
+                                    # focal error moves it about 0.1 m along the optical axis)
+    max_orientation_disagreement_rad: 0.005  # rad; ... their orientation vs initial_q_WI_wxyz (the
+                                    # corners give it to about 0.001 rad; a start taken mid-turn,
+                                    # 0.016 rad off, raised turned_away's ATE by 27 %)
+    probation_s: 1.0                # s; the known features must keep matching this long after it
+    probation_min_known_matched: 3  # known features matched in every frame of the probation
   # The four corners of the screen (paper Sec. IV.A): 1.22 m wide, 0.91 m high, 2.0 m ahead
   # of the origin, its centre at the interface's start height. x^W is to the user's left.
   known_features:
