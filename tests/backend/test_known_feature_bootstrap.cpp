@@ -336,6 +336,25 @@ TEST(DavisonBootstrap, EstimatorStartsFromThePnpPoseOrWaitsOrAssumes) {
       config.filter.bootstrap, config.frontend.matching);
   ASSERT_TRUE(pnp.pose.ok);
 
+  // Verified (the default): no state until the PnP succeeds, however long the wait.
+  {
+    Estimator verified(config.filter, config.frontend, *camera, config.filter.q_IS);
+    core::CameraFrame grey_k = grey;
+    for (int k = 0; k < config.filter.bootstrap.max_wait_frames + 5; ++k) {
+      grey_k.t_ns = k * 33333333;
+      const FrameResult r = verified.ProcessFrame(grey_k);
+      ASSERT_FALSE(r.bootstrapped) << "frame " << k;
+      EXPECT_THAT(r.bootstrap_missing, HasSubstr("PnP on the known features' patches failed"));
+    }
+    core::CameraFrame frame = frame0;
+    frame.t_ns = grey_k.t_ns + 33333333;
+    const FrameResult r = verified.ProcessFrame(frame);
+    ASSERT_TRUE(r.bootstrapped);
+    EXPECT_EQ(r.bootstrap_stage, BootstrapStage::kProbation);
+    EXPECT_TRUE(verified.start_pose_from_pnp());
+  }
+  // Unverified: the fall-backs of wait_for_pnp and max_wait_frames.
+  config.filter.bootstrap.verify = false;
   config.filter.bootstrap.wait_for_pnp = true;
   config.filter.bootstrap.max_wait_frames = 2;
   {
@@ -396,6 +415,12 @@ TEST(BootstrapOptions, PaperFileHoldsTheDefaults) {
   EXPECT_EQ(paper.bootstrap.max_wait_frames, d.max_wait_frames);
   EXPECT_EQ(paper.bootstrap.corner_search_radius_px, d.corner_search_radius_px);
   EXPECT_EQ(paper.bootstrap.corner_tolerance_px, d.corner_tolerance_px);
+  EXPECT_EQ(paper.bootstrap.verify, d.verify);
+  EXPECT_EQ(paper.bootstrap.min_verified_features, d.min_verified_features);
+  EXPECT_EQ(paper.bootstrap.max_position_disagreement_m, d.max_position_disagreement_m);
+  EXPECT_EQ(paper.bootstrap.max_orientation_disagreement_rad, d.max_orientation_disagreement_rad);
+  EXPECT_EQ(paper.bootstrap.probation_s, d.probation_s);
+  EXPECT_EQ(paper.bootstrap.probation_min_known_matched, d.probation_min_known_matched);
   // The paper's screen corners have no patch files: the assumed start pose is used.
   for (const KnownFeature& f : paper.known_features) EXPECT_TRUE(f.patch_file.empty()) << f.name;
 }
@@ -422,7 +447,19 @@ TEST(BootstrapOptions, RejectsBadValuesByKey) {
   // A tolerance at or above the radius would never cut at a corner.
   EXPECT_THAT(error("    corner_search_radius_px: 3\n    corner_tolerance_px: 3\n"),
               HasSubstr("filter.bootstrap.corner_tolerance_px"));
-  EXPECT_EQ(error("    corner_search_radius_px: 0\n    corner_tolerance_px: 3\n"), "");
+  EXPECT_EQ(error("    corner_search_radius_px: 0\n    corner_tolerance_px: 3\n    verify: false\n"), "");
+  // A verified start finds the corners within the search radius: 0 would never start.
+  EXPECT_THAT(error("    corner_search_radius_px: 0\n    corner_tolerance_px: 3\n"),
+              HasSubstr("filter.bootstrap.corner_search_radius_px"));
+  EXPECT_THAT(error("    verify: 1\n"), HasSubstr("filter.bootstrap.verify"));
+  EXPECT_THAT(error("    min_verified_features: 3\n"), HasSubstr("filter.bootstrap.min_verified_features"));
+  EXPECT_THAT(error("    max_position_disagreement_m: 0\n"),
+              HasSubstr("filter.bootstrap.max_position_disagreement_m"));
+  EXPECT_THAT(error("    max_orientation_disagreement_rad: -1\n"),
+              HasSubstr("filter.bootstrap.max_orientation_disagreement_rad"));
+  EXPECT_THAT(error("    probation_s: -1\n"), HasSubstr("filter.bootstrap.probation_s"));
+  EXPECT_THAT(error("    probation_min_known_matched: 0\n"),
+              HasSubstr("filter.bootstrap.probation_min_known_matched"));
 }
 
 // A dark quadrant {x >= c_u, y >= c_v} on a bright ground, each pixel the area average over

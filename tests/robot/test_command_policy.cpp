@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -11,6 +12,7 @@
 #include <utility>
 
 #include "core/rotation.h"
+#include "robot/command_check.h"
 #include "robot/command_policy.h"
 
 namespace mimic::robot {
@@ -335,6 +337,75 @@ TEST_F(PolicyTest, ResumingFromInconsistentIntoDoubtGoesAtTheScaledSpeed) {
   EXPECT_DOUBLE_EQ(resumed.command.max_speed_mps, 0.15);
 }
 
+TEST_F(PolicyTest, WaitingForTheKnownFeaturesStopsTheRobot) {
+  ExpectOneStopNothingWhileItLastsThenResume(EstimateHealth::kWaitingForKnownFeatures,
+                                             DecisionReason::kWaitingForKnownFeatures);
+}
+
+// Issue 22: from the start, no move and no head command before the bootstrap is verified and
+// its probation has passed. Waiting: one stop, then nothing; on probation: nothing and no
+// stop, however far the (possibly spurious) estimate moves; verified: the head at once and the
+// first move (the resume after the waiting stop). The check of commands.csv agrees.
+TEST(PolicyBootstrap, NothingButAStopUntilTheBootstrapIsVerifiedAndHeld) {
+  const PolicyOptions options;
+  CommandPolicy policy(options);
+  std::vector<CommandDecision> all;
+  int frame = 0;
+  const auto decide = [&](const Eigen::Vector3d& p_WI_m, EstimateHealth health) {
+    const std::vector<CommandDecision> d =
+        policy.Decide(Pose(FrameTime(frame++), p_WI_m, Looking(0.3, 0.1), health));
+    all.insert(all.end(), d.begin(), d.end());
+    return d;
+  };
+  for (int i = 0; i < 90; ++i) {  // 3 s waiting
+    const std::vector<CommandDecision> d = decide(At(0, 0), EstimateHealth::kWaitingForKnownFeatures);
+    for (const CommandDecision& c : d) {
+      EXPECT_EQ(c.sent, i == 0 && c.command.kind == CommandKind::kStop) << "frame " << i;
+      EXPECT_EQ(c.reason, DecisionReason::kWaitingForKnownFeatures);
+    }
+  }
+  for (int i = 0; i < 30; ++i) {  // 1 s of probation, the estimate running off by 0.6 m
+    const std::vector<CommandDecision> d =
+        decide(At(0.02 * i, 0.02 * i), EstimateHealth::kVerifyingBootstrap);
+    ASSERT_EQ(d.size(), 2u) << "no stop on probation";
+    for (const CommandDecision& c : d) {
+      EXPECT_FALSE(c.sent) << "frame " << i;
+      EXPECT_EQ(c.reason, DecisionReason::kBootstrapHold);
+    }
+  }
+  const std::vector<CommandDecision> verified = decide(At(0.0, 0.1), EstimateHealth::kTracking);
+  ASSERT_EQ(verified.size(), 2u);
+  EXPECT_TRUE(verified[0].sent);
+  EXPECT_EQ(verified[0].reason, DecisionReason::kResumeAfterStop);
+  EXPECT_TRUE(verified[1].sent);
+  EXPECT_EQ(verified[1].reason, DecisionReason::kHeadPeriod);
+  EXPECT_THAT(CheckCommands(all, options), ::testing::IsEmpty());
+
+  // A bootstrap withdrawn in its probation: a stop again, then nothing.
+  CommandPolicy withdrawn(options);
+  withdrawn.Decide(Pose(FrameTime(0), At(0, 0), Looking(0, 0), EstimateHealth::kVerifyingBootstrap));
+  const std::vector<CommandDecision> again =
+      withdrawn.Decide(Pose(FrameTime(1), At(0, 0), Looking(0, 0), EstimateHealth::kWaitingForKnownFeatures));
+  ASSERT_EQ(again.size(), 3u);
+  EXPECT_EQ(again[0].command.kind, CommandKind::kStop);
+  EXPECT_TRUE(again[0].sent);
+  EXPECT_EQ(again[0].reason, DecisionReason::kWaitingForKnownFeatures);
+
+  // The check refuses a head sent on probation, and a hold under any other health.
+  std::vector<CommandDecision> forged = all;
+  const auto hold = std::find_if(forged.begin(), forged.end(), [](const CommandDecision& d) {
+    return d.reason == DecisionReason::kBootstrapHold && d.command.kind == CommandKind::kHead;
+  });
+  ASSERT_NE(hold, forged.end());
+  hold->sent = true;
+  EXPECT_THAT(CheckCommands(forged, options),
+              ::testing::Contains(::testing::HasSubstr("a head sent during bootstrap_hold")));
+  forged = all;
+  forged.back().health = EstimateHealth::kVerifyingBootstrap;
+  EXPECT_THAT(CheckCommands(forged, options),
+              ::testing::Contains(::testing::HasSubstr("verifying_bootstrap requires reason bootstrap_hold")));
+}
+
 TEST_F(PolicyTest, ANonFinitePoseGivesNoCommandOnlyAStop) {
   const PoseInput bad_poses[] = {
       Pose(0, Eigen::Vector3d(kNaN, 0, 1)),
@@ -421,7 +492,7 @@ TEST(PolicyProperty, NothingSentIsEverNonFiniteOrOutOfRange) {
 }
 
 TEST(PolicyReasons, NamesRoundTrip) {
-  for (int i = 0; i <= static_cast<int>(DecisionReason::kLinkRejected); ++i) {
+  for (int i = 0; i <= static_cast<int>(DecisionReason::kBootstrapHold); ++i) {
     const auto reason = static_cast<DecisionReason>(i);
     DecisionReason back = DecisionReason::kRateLimit;
     ASSERT_TRUE(ParseDecisionReason(DecisionReasonName(reason), &back)) << i;
@@ -440,6 +511,8 @@ TEST(PolicyReasons, HealthNamesRoundTripAndOnlyTheBadOnesStop) {
       {EstimateHealth::kFilterUnhealthy, "filter_unhealthy"},
       {EstimateHealth::kDoubtful, "doubtful"},
       {EstimateHealth::kInconsistent, "inconsistent"},
+      {EstimateHealth::kWaitingForKnownFeatures, "waiting_for_known_features"},
+      {EstimateHealth::kVerifyingBootstrap, "verifying_bootstrap"},
   };
   for (const auto& [health, name] : names) {
     EXPECT_EQ(EstimateHealthName(health), name);
@@ -454,6 +527,10 @@ TEST(PolicyReasons, HealthNamesRoundTripAndOnlyTheBadOnesStop) {
   EXPECT_EQ(HealthFault(EstimateHealth::kTrackingLost), DecisionReason::kTrackingLost);
   EXPECT_EQ(HealthFault(EstimateHealth::kFilterUnhealthy), DecisionReason::kFilterUnhealthy);
   EXPECT_EQ(HealthFault(EstimateHealth::kInconsistent), DecisionReason::kInconsistent);
+  EXPECT_EQ(HealthFault(EstimateHealth::kWaitingForKnownFeatures), DecisionReason::kWaitingForKnownFeatures);
+  EXPECT_EQ(HealthFault(EstimateHealth::kVerifyingBootstrap), std::nullopt);  // a hold, no stop
+  EXPECT_TRUE(IsStopReason(DecisionReason::kWaitingForKnownFeatures));
+  EXPECT_FALSE(IsStopReason(DecisionReason::kBootstrapHold));
 }
 
 }  // namespace

@@ -180,9 +180,19 @@ TEST(TeleopLoop, TheEstimatorsVerdictsMapOntoThePolicysFaults) {
   r.health.status = backend::HealthStatus::kNonFiniteCovariance;
   EXPECT_EQ(HealthOf(r, 0, options), robot::EstimateHealth::kFilterUnhealthy);
   r.health.status = backend::HealthStatus::kOk;
-  r.bootstrapped = false;
-  EXPECT_EQ(HealthOf(r, 0, options), robot::EstimateHealth::kTrackingLost);
+  r.bootstrapped = false;  // waiting for the known features: no state (issue 22)
+  EXPECT_EQ(HealthOf(r, 0, options), robot::EstimateHealth::kWaitingForKnownFeatures);
   r.bootstrapped = true;
+  r.bootstrap_stage = backend::BootstrapStage::kProbation;  // not verified yet: held
+  EXPECT_EQ(HealthOf(r, 0, options), robot::EstimateHealth::kVerifyingBootstrap);
+  EXPECT_EQ(HealthOf(r, 0, options, backend::smoother::ConsistencyLevel::kDoubtful),
+            robot::EstimateHealth::kVerifyingBootstrap);
+  EXPECT_EQ(HealthOf(r, 0, options, backend::smoother::ConsistencyLevel::kInconsistent),
+            robot::EstimateHealth::kInconsistent);
+  EXPECT_EQ(HealthOf(r, options.lost_after_unmatched_frames, options),
+            robot::EstimateHealth::kTrackingLost);
+  r.bootstrap_stage = backend::BootstrapStage::kVerified;
+  EXPECT_EQ(HealthOf(r, 0, options), robot::EstimateHealth::kTracking);
   options.lost_after_unmatched_frames = 0;  // inertial only: never "lost" for want of matches
   EXPECT_EQ(HealthOf(r, 1000, options), robot::EstimateHealth::kTracking);
 }
