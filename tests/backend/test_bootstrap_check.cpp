@@ -186,9 +186,10 @@ TEST_F(VerifiedStart, CornersWhosePnpDisagreesWithTheAssumedPoseWait) {
   const Pose slightly{Eigen::Vector3d(0.0, 0.0, 0.2), core::QuatFromRotationVector(Eigen::Vector3d(0.003, 0.0, 0.0))};
   check = Check(ProjectionsFrom(slightly));
   EXPECT_TRUE(check.verified) << check.missing;
-  // Four corners no rigid screen explains (one 4 px off): the PnP itself fails.
+  // Four corners no rigid screen explains (one 15 px off): the PnP itself fails (with 4 points
+  // its 2 residual degrees of freedom leave some of the offset unexplained).
   std::vector<Eigen::Vector2d> bent = ProjectionsFrom(assumed_);
-  bent[1] += Eigen::Vector2d(4.0, 0.0);
+  bent[1] += Eigen::Vector2d(15.0, 0.0);
   check = Check(bent);
   EXPECT_FALSE(check.verified);
   EXPECT_THAT(check.missing, HasSubstr("give no pose"));
@@ -197,18 +198,20 @@ TEST_F(VerifiedStart, CornersWhosePnpDisagreesWithTheAssumedPoseWait) {
 TEST(BootstrapProbation, PassesWhenEveryFrameMatchesEnoughElseWithdraws) {
   KnownFeatureBootstrapOptions options;  // 1 s, 3 known features per frame
   BootstrapProbation probation(options);
+  // Frame k at round(k / 30 s), as the datasets stamp them.
+  const auto frame_ns = [](int k) { return core::SecondsToNanoseconds(k / 30.0); };
   probation.Start(0);
   using V = BootstrapProbation::Verdict;
-  EXPECT_EQ(probation.Judge(0, 4), V::kHolding);
-  EXPECT_EQ(probation.Judge(15 * kFramePeriod_ns, 3), V::kHolding);
-  EXPECT_EQ(probation.Judge(29 * kFramePeriod_ns, 4), V::kHolding);
-  EXPECT_EQ(probation.Judge(30 * kFramePeriod_ns + 1, 4), V::kPassed);  // 1 s after the start
+  EXPECT_EQ(probation.Judge(frame_ns(0), 4), V::kHolding);
+  EXPECT_EQ(probation.Judge(frame_ns(15), 3), V::kHolding);
+  EXPECT_EQ(probation.Judge(frame_ns(29), 4), V::kHolding);
+  EXPECT_EQ(probation.Judge(frame_ns(30), 4), V::kPassed);  // 1 s after the start
   EXPECT_TRUE(probation.passed());
-  EXPECT_EQ(probation.Judge(31 * kFramePeriod_ns, 0), V::kPassed);  // verified: no longer judged
+  EXPECT_EQ(probation.Judge(frame_ns(31), 0), V::kPassed);  // verified: no longer judged
 
-  probation.Start(100 * kFramePeriod_ns);
-  EXPECT_EQ(probation.Judge(100 * kFramePeriod_ns, 4), V::kHolding);
-  EXPECT_EQ(probation.Judge(112 * kFramePeriod_ns, 2), V::kWithdrawn);
+  probation.Start(frame_ns(100));
+  EXPECT_EQ(probation.Judge(frame_ns(100), 4), V::kHolding);
+  EXPECT_EQ(probation.Judge(frame_ns(112), 2), V::kWithdrawn);
   EXPECT_FALSE(probation.passed());
   EXPECT_THAT(probation.withdrawal_reason(), HasSubstr("2 known features matched (3 needed) 0.4 s after"));
 }

@@ -55,6 +55,26 @@ TEST(SimulateScenarios, EachStartsAtTheOriginFacingTheScreenWithThePapersScreen)
   }
 }
 
+// Issue 22: turned_away is faults_clean 5 s later, after 3 s facing the back wall and a 2 s
+// turn to the screen; the same scene, so its run compares with faults_clean's.
+TEST(SimulateScenarios, TurnedAwayIsFaultsCleanFiveSecondsLaterAfterATurn) {
+  const Scenario away = LoadScenario(PathOf("turned_away"));
+  const Scenario clean = LoadScenario(PathOf("faults_clean"));
+  const MotionModel away_motion(away.motion), clean_motion(clean.motion);
+  const InterfaceState start = away_motion.StateAt(0.0);
+  EXPECT_LT((start.p_WI_m - Eigen::Vector3d(0.4, 0.0, 0.0)).norm(), 1e-12);  // the right shoulder, turned
+  EXPECT_LT(start.R_WI(2, 2), -1.0 + 1e-12) << "facing -z^W, away from the screen";
+  EXPECT_LT(away_motion.StateAt(3.0).R_WI(2, 2), -1.0 + 1e-12);
+  for (double t_s = 0.0; t_s <= clean.duration_s; t_s += 0.25) {
+    const InterfaceState a = away_motion.StateAt(t_s + 5.0);
+    const InterfaceState c = clean_motion.StateAt(t_s);
+    EXPECT_LT((a.p_WI_m - c.p_WI_m).norm(), 1e-9) << t_s;
+    EXPECT_TRUE(a.R_WI.isApprox(c.R_WI, 1e-9)) << t_s;
+  }
+  EXPECT_DOUBLE_EQ(away.duration_s, clean.duration_s + 5.0);
+  EXPECT_EQ(away.seed, clean.seed);  // the same textures
+}
+
 TEST(SimulateScenarios, PaperMarkersStandsOnTheMarkersOfTableII) {
   const Scenario s = LoadScenario(PathOf("paper_markers"));
   const MotionModel motion(s.motion);
