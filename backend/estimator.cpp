@@ -284,42 +284,9 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
                    << pnp.pose.failure << "); starting from the assumed pose filter.initial_*";
     }
   }
-  // Where the known features without a patch file are cut (none where they do not project
-  // into the frame from the start pose): found before the state exists, since with
-  // verification their corners decide whether it may.
-  const int patch_size_px = frontend_.detection.patch_size_px;
-  const double margin_px = patch_size_px / 2 + 1;  // the whole patch and its gradient inside
-  std::vector<std::optional<KnownFeatureCut>> cuts(filter_.known_features.size());
-  std::vector<std::string> cut_names;
-  std::vector<Eigen::Vector3d> cut_p_W_m;
-  std::vector<Eigen::Vector2d> cut_corners_px;
-  for (size_t i = 0; i < filter_.known_features.size() && filter_.sensors.use_vision; ++i) {
-    const KnownFeature& known = filter_.known_features[i];
-    if (!known.patch_file.empty()) continue;
-    cut_names.push_back(known.name);
-    cut_p_W_m.push_back(known.p_W_m);
-    cut_corners_px.push_back(Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
-    const auto projection =
-        ProjectWorldPoint(camera_, x0.p_WI_m, core::QuatToWxyz(x0.q_WI), known.p_W_m);
-    if (!projection || !camera_.IsInImage(projection->uv_px, margin_px)) continue;
-    // Sub-pixel cut, centred on the corner the feature is when the image puts it clearly
-    // elsewhere than its projection, on the projection otherwise.
-    cuts[i] = CutKnownFeature(frame.image, projection->uv_px, filter_.bootstrap, patch_size_px,
-                              frontend_.detection.min_eigenvalue_grey2);
-    cut_corners_px.back() = cuts[i]->corner_uv_px;
-  }
-  if (verify && !start_pose_from_pnp_) {
-    const AssumedStartCheck check = CheckAssumedStart(camera_, cut_names, cut_p_W_m, cut_corners_px,
-                                                      x0.p_WI_m, x0.q_WI, bootstrap);
-    if (!check.verified) {
-      WaitFor(check.missing);
-      return false;
-    }
-    LOG(INFO) << "bootstrap: the assumed start verified on frame " << frame_index_ << ": "
-              << check.found << " known features found as corners, their PnP pose "
-              << check.position_disagreement_m << " m and " << check.orientation_disagreement_rad
-              << " rad from it, max reprojection " << check.pnp->max_reprojection_error_px << " px";
-  }
+  // Found before the state exists: with verification their corners decide whether it may.
+  const std::vector<std::optional<KnownFeatureCut>> cuts = CutKnownFeatures(frame.image, x0);
+  if (verify && !start_pose_from_pnp_ && !AssumedStartVerified(cuts, x0)) return false;
 
   state_ = std::make_unique<EkfState>(x0, P0);
   t_state_ns_ = frame.t_ns;
@@ -328,6 +295,7 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
   stage_ = verify ? BootstrapStage::kProbation : BootstrapStage::kVerified;
   if (verify) probation_.Start(frame.t_ns);
 
+  const int patch_size_px = frontend_.detection.patch_size_px;
   int with_patch = 0;
   for (size_t i = 0; i < filter_.known_features.size(); ++i) {
     const KnownFeature& known = filter_.known_features[i];
@@ -374,6 +342,51 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
   if (filter_.sensors.use_vision && with_patch == 0) {
     LOG(WARNING) << "no known feature in view at bootstrap: vision has no scale reference";
   }
+  return true;
+}
+
+std::vector<std::optional<KnownFeatureCut>> Estimator::CutKnownFeatures(const cv::Mat& image,
+                                                                       const InterfaceState& x0) const {
+  const int patch_size_px = frontend_.detection.patch_size_px;
+  const double margin_px = patch_size_px / 2 + 1;  // the whole patch and its gradient inside
+  std::vector<std::optional<KnownFeatureCut>> cuts(filter_.known_features.size());
+  if (!filter_.sensors.use_vision) return cuts;
+  for (size_t i = 0; i < filter_.known_features.size(); ++i) {
+    const KnownFeature& known = filter_.known_features[i];
+    if (!known.patch_file.empty()) continue;
+    const auto projection = ProjectWorldPoint(camera_, x0.p_WI_m, core::QuatToWxyz(x0.q_WI), known.p_W_m);
+    if (!projection || !camera_.IsInImage(projection->uv_px, margin_px)) continue;
+    // Sub-pixel cut, centred on the corner the feature is when the image puts it clearly
+    // elsewhere than its projection, on the projection otherwise.
+    cuts[i] = CutKnownFeature(image, projection->uv_px, filter_.bootstrap, patch_size_px,
+                              frontend_.detection.min_eigenvalue_grey2);
+  }
+  return cuts;
+}
+
+bool Estimator::AssumedStartVerified(const std::vector<std::optional<KnownFeatureCut>>& cuts,
+                                     const InterfaceState& x0) {
+  std::vector<std::string> names;
+  std::vector<Eigen::Vector3d> p_W_m;
+  std::vector<Eigen::Vector2d> corners_px;  // NaN: not found, or not projecting into the frame
+  for (size_t i = 0; i < filter_.known_features.size(); ++i) {
+    const KnownFeature& known = filter_.known_features[i];
+    if (!known.patch_file.empty()) continue;
+    names.push_back(known.name);
+    p_W_m.push_back(known.p_W_m);
+    corners_px.push_back(cuts[i] ? cuts[i]->corner_uv_px
+                                 : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  }
+  const AssumedStartCheck check =
+      CheckAssumedStart(camera_, names, p_W_m, corners_px, x0.p_WI_m, x0.q_WI, filter_.bootstrap);
+  if (!check.verified) {
+    WaitFor(check.missing);
+    return false;
+  }
+  LOG(INFO) << "bootstrap: the assumed start verified on frame " << frame_index_ << ": "
+            << check.found << " known features found as corners, their PnP pose "
+            << check.position_disagreement_m << " m and " << check.orientation_disagreement_rad
+            << " rad from it, max reprojection " << check.pnp->max_reprojection_error_px << " px";
   return true;
 }
 

@@ -43,6 +43,7 @@
 #include "backend/ekf_state.h"
 #include "backend/filter_options.h"
 #include "backend/frame_result.h"
+#include "backend/interface_state.h"
 #include "backend/measurement_stack.h"
 #include "backend/orientation_tracker.h"
 #include "core/camera.h"
@@ -113,6 +114,15 @@ class Estimator {
   // False while the start waits (no state yet): the PnP failed and the options say to wait,
   // or the start could not be verified (bootstrap.verify).
   bool Bootstrap(const core::CameraFrame& frame);
+  // Where the known features without a patch file are cut in `image`, seen from the start
+  // pose x0 (aligned with filter_.known_features; none for those with a patch file, those that
+  // do not project into the frame, and without vision).
+  std::vector<std::optional<KnownFeatureCut>> CutKnownFeatures(const cv::Mat& image,
+                                                               const InterfaceState& x0) const;
+  // The check of the assumed start x0 by the cuts' corners (CheckAssumedStart); false (after
+  // WaitFor) when it fails.
+  bool AssumedStartVerified(const std::vector<std::optional<KnownFeatureCut>>& cuts,
+                            const InterfaceState& x0);
   // The result of a frame without a state (the assumed pose, and what the start lacks).
   FrameResult WaitingResult(core::Timestamp_ns t_ns) const;
   // Records (and logs, when it changed) why the start waits.
