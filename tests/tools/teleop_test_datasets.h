@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
+#include "core/dataset.h"
 #include "tools/common/run_folder.h"
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/simulation.h"
@@ -37,6 +39,17 @@ inline tools::simulate::Scenario ForwardWalk(double distance_m, double walk_s, d
   last.t_s = duration_s;
   s.motion.waypoints = {start, end, last};
   return s;
+}
+
+// The ground-truth pose of I at t (the nearest sample at or after t; the last one past the end).
+inline core::StampedPose GroundTruthPoseAt(const core::Dataset& dataset, core::Timestamp_ns t_ns) {
+  const auto& gt = dataset.ground_truth;
+  auto it = std::lower_bound(gt.begin(), gt.end(), t_ns,
+                             [](const core::EurocGroundTruthSample& s, core::Timestamp_ns t) {
+                               return s.pose.t_ns < t;
+                             });
+  if (it == gt.end()) --it;
+  return it->pose;
 }
 
 // A run's summary.json number by key (a test failure, and -1, when it has none).

@@ -49,16 +49,6 @@ simulate::Scenario ShortTurnedAway() {
   return s;
 }
 
-core::StampedPose TruthAt(const core::Dataset& dataset, core::Timestamp_ns t_ns) {
-  const auto& gt = dataset.ground_truth;
-  auto it = std::lower_bound(gt.begin(), gt.end(), t_ns,
-                             [](const core::EurocGroundTruthSample& s, core::Timestamp_ns t) {
-                               return s.pose.t_ns < t;
-                             });
-  if (it == gt.end()) --it;
-  return it->pose;
-}
-
 TEST(TeleopBootstrap, TurnedAwayNothingButAStopUntilTheScreenIsVerifiedThenTracking) {
   test::ScopedTempDir dir("teleop_bootstrap");
   const std::string dataset_dir = test::SimulateInto(ShortTurnedAway(), dir.Join("data"));
@@ -93,7 +83,7 @@ TEST(TeleopBootstrap, TurnedAwayNothingButAStopUntilTheScreenIsVerifiedThenTrack
   const core::Timestamp_ns bootstrap_ns = run.trajectory[bootstrap_frame].t_ns;
   EXPECT_NEAR(core::NanosecondsToSeconds(verified_ns - bootstrap_ns), config.filter.bootstrap.probation_s,
               1.0 / kFrameRate_hz);
-  const core::StampedPose truth_at_bootstrap = TruthAt(dataset, bootstrap_ns);
+  const core::StampedPose truth_at_bootstrap = test::GroundTruthPoseAt(dataset, bootstrap_ns);
   EXPECT_LT(truth_at_bootstrap.q_RB.angularDistance(Eigen::Quaterniond::Identity()),
             kMaxStartOrientationError_rad);
 
@@ -120,7 +110,8 @@ TEST(TeleopBootstrap, TurnedAwayNothingButAStopUntilTheScreenIsVerifiedThenTrack
   // From the bootstrap on, the estimate is the user's pose.
   for (size_t k = bootstrap_frame; k < run.trajectory.size(); ++k) {
     const core::StampedPose& estimate = run.trajectory[k];
-    EXPECT_LT((estimate.p_RB - TruthAt(dataset, estimate.t_ns).p_RB).norm(), kMaxPositionError_m)
+    EXPECT_LT((estimate.p_RB - test::GroundTruthPoseAt(dataset, estimate.t_ns).p_RB).norm(),
+              kMaxPositionError_m)
         << "frame " << k;
   }
 }

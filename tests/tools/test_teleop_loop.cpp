@@ -47,13 +47,7 @@ TeleopOptions OptionsFor(const std::string& dataset, const std::string& out) {
 
 // The ground truth position of I at t (the nearest sample).
 Eigen::Vector3d TruthAt(const core::Dataset& dataset, core::Timestamp_ns t_ns) {
-  const auto& gt = dataset.ground_truth;
-  auto it = std::lower_bound(gt.begin(), gt.end(), t_ns,
-                             [](const core::EurocGroundTruthSample& s, core::Timestamp_ns t) {
-                               return s.pose.t_ns < t;
-                             });
-  if (it == gt.end()) --it;
-  return it->pose.p_RB;
+  return test::GroundTruthPoseAt(dataset, t_ns).p_RB;
 }
 
 TEST(TeleopReplay, EveryCommandOnAShortPaperRobotObeysThePolicyAndFollowsTheUser) {
