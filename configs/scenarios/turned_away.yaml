@@ -3,7 +3,8 @@
 # stands turned away from the screen (yaw 180 deg, facing the back wall) for the first 3 s and
 # turns to it over 3-5 s (the orientation sensor sees the turn); from 5 s on the motion is
 # faults_clean's, 5 s later (the interface at the origin facing the screen, standing to 8 s,
-# then looking left, right, down at the box). The filter's assumed start (the origin facing the
+# then looking left, right, down at the box), except that once the user walks (from 17.6 s) the
+# gait's sway and roll, which run on absolute time at 0.9 Hz, are 4.5 cycles later: mirrored. The filter's assumed start (the origin facing the
 # screen) holds only from 5 s: a verified bootstrap waits until the screen's corners are where
 # it puts them, and nothing is sent to the robot before; its ATE is compared with faults_clean's
 # (docs/filter.md, "A verified start").

@@ -451,7 +451,7 @@ TEST(BootstrapOptions, RejectsBadValuesByKey) {
   // A verified start finds the corners within the search radius: 0 would never start.
   EXPECT_THAT(error("    corner_search_radius_px: 0\n    corner_tolerance_px: 3\n"),
               HasSubstr("filter.bootstrap.corner_search_radius_px"));
-  EXPECT_THAT(error("    verify: 1\n"), HasSubstr("filter.bootstrap.verify"));
+  EXPECT_THAT(error("    verify: 2\n"), HasSubstr("filter.bootstrap.verify"));
   EXPECT_THAT(error("    min_verified_features: 3\n"), HasSubstr("filter.bootstrap.min_verified_features"));
   EXPECT_THAT(error("    max_position_disagreement_m: 0\n"),
               HasSubstr("filter.bootstrap.max_position_disagreement_m"));

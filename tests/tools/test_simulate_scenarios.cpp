@@ -65,11 +65,22 @@ TEST(SimulateScenarios, TurnedAwayIsFaultsCleanFiveSecondsLaterAfterATurn) {
   EXPECT_LT((start.p_WI_m - Eigen::Vector3d(0.4, 0.0, 0.0)).norm(), 1e-12);  // the right shoulder, turned
   EXPECT_LT(start.R_WI(2, 2), -1.0 + 1e-12) << "facing -z^W, away from the screen";
   EXPECT_LT(away_motion.StateAt(3.0).R_WI(2, 2), -1.0 + 1e-12);
+  // Exactly faults_clean's motion while standing and looking around (to 12.6 s there); once it
+  // walks, the gait's sideways sway (0.9 Hz, a function of absolute time) is 4.5 cycles later,
+  // mirrored (as is the roll that goes with it): each at most twice its amplitude off.
+  const double walk_start_s = 12.6;
+  const double max_sway_offset_m = 2.0 * clean.motion.gait.sway_amplitude_m;
+  const double max_roll_offset_rad = 2.0 * clean.motion.gait.roll_amplitude_rad;
   for (double t_s = 0.0; t_s <= clean.duration_s; t_s += 0.25) {
     const InterfaceState a = away_motion.StateAt(t_s + 5.0);
     const InterfaceState c = clean_motion.StateAt(t_s);
-    EXPECT_LT((a.p_WI_m - c.p_WI_m).norm(), 1e-9) << t_s;
-    EXPECT_TRUE(a.R_WI.isApprox(c.R_WI, 1e-9)) << t_s;
+    if (t_s <= walk_start_s) {
+      EXPECT_LT((a.p_WI_m - c.p_WI_m).norm(), 1e-9) << t_s;
+      EXPECT_TRUE(a.R_WI.isApprox(c.R_WI, 1e-9)) << t_s;
+    } else {
+      EXPECT_LT((a.p_WI_m - c.p_WI_m).norm(), max_sway_offset_m + 1e-9) << t_s;
+      EXPECT_LT(Eigen::AngleAxisd(a.R_WI * c.R_WI.transpose()).angle(), max_roll_offset_rad + 1e-9) << t_s;
+    }
   }
   EXPECT_DOUBLE_EQ(away.duration_s, clean.duration_s + 5.0);
   EXPECT_EQ(away.seed, clean.seed);  // the same textures
