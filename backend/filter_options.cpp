@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
+#include <string>
 
 namespace mimic::backend {
 
@@ -83,6 +84,11 @@ KnownFeatureBootstrapOptions LoadBootstrap(const core::ConfigNode& node) {
     message << "must be below corner_search_radius_px (" << o.corner_search_radius_px
             << "), or no corner is ever cut at";
     node.Fail("corner_tolerance_px", message.str());
+  }
+  if (o.probation_min_known_matched > o.min_verified_features) {
+    node.Fail("probation_min_known_matched",
+              "must not exceed min_verified_features (" + std::to_string(o.min_verified_features) +
+                  "): a start verified on that many could never pass its probation");
   }
   if (o.verify && !(o.corner_search_radius_px > 0.0)) {
     node.Fail("corner_search_radius_px",

@@ -460,6 +460,8 @@ TEST(BootstrapOptions, RejectsBadValuesByKey) {
   EXPECT_THAT(error("    probation_s: -1\n"), HasSubstr("filter.bootstrap.probation_s"));
   EXPECT_THAT(error("    probation_min_known_matched: 0\n"),
               HasSubstr("filter.bootstrap.probation_min_known_matched"));
+  EXPECT_THAT(error("    probation_min_known_matched: 5\n"),
+              HasSubstr("must not exceed min_verified_features (4)"));
 }
 
 // A dark quadrant {x >= c_u, y >= c_v} on a bright ground, each pixel the area average over

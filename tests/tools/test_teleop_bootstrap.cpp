@@ -28,6 +28,7 @@ constexpr char kScenario[] = "configs/scenarios/turned_away.yaml";
 // kTurnEnd_s, standing facing it until kDuration_s (past the 1 s probation).
 constexpr double kTurnStart_s = 1.0, kTurnEnd_s = 2.5, kDuration_s = 4.5;
 constexpr double kFrameRate_hz = 30.0;
+constexpr int kMaxBlurSubframes = 4;
 // The estimate after the bootstrap against the truth (faults_clean's ATE max is 0.032 m).
 constexpr double kMaxPositionError_m = 0.05;
 // The truth's orientation at the bootstrap frame: within the check's 0.005 rad of the assumed
@@ -46,6 +47,9 @@ simulate::Scenario ShortTurnedAway() {
   simulate::WaypointOptions end = facing;
   end.t_s = kDuration_s;
   s.motion.waypoints = {away, still, facing, end};
+  // The fast turn would blur over up to 32 sub-frames; 4 keep the render short, and the
+  // bootstrap happens once the turn has stopped.
+  s.render.blur_max_subframes = kMaxBlurSubframes;
   return s;
 }
 
