@@ -63,6 +63,22 @@ void AddFrameNumbers(const TeleopOutcome& o, const RunFolder& run, Numbers* n) {
         {"decisions_suppressed", static_cast<double>(o.suppressed)}};
 }
 
+// The verified start (issue 22; docs/teleop.md, "summary.json").
+void AddBootstrapSummary(const TeleopOutcome& o, RunFolder* run) {
+  Numbers& n = run->summary.numbers;
+  n.emplace_back("waiting_frames", static_cast<double>(o.waiting_frames));
+  n.emplace_back("bootstrap_withdrawals", static_cast<double>(o.bootstrap_withdrawals));
+  n.emplace_back("bootstrap_frame", static_cast<double>(o.first_tracked_frame.value_or(-1)));
+  n.emplace_back("bootstrap_verified_frame", static_cast<double>(o.first_verified_frame.value_or(-1)));
+  run->summary.text.emplace_back("bootstrap_waiting_for",
+                                 o.first_verified_frame ? "" : o.last_bootstrap_missing);
+  for (auto& [key, value] : run->summary.text) {
+    if (key == "bootstrap" && !o.first_tracked_frame) {
+      value = "none (the known features were never verified in view)";
+    }
+  }
+}
+
 void AddSmootherNumbers(const SummaryInputs& in, const TeleopOutcome& outcome, RunFolder* run) {
   const backend::smoother::BackgroundSmootherStats& stats = *in.smoother;
   Numbers& n = run->summary.numbers;
@@ -146,6 +162,7 @@ void BuildRunSummary(const TeleopConfig& config, const TeleopOutcome& outcome,
   AddText(config, outcome, inputs, run);
   Numbers& n = run->summary.numbers;
   AddFrameNumbers(outcome, *run, &n);
+  AddBootstrapSummary(outcome, run);
   if (inputs.realtime_max_lateness_ms) n.emplace_back("realtime_max_lateness_ms", *inputs.realtime_max_lateness_ms);
   if (inputs.smoother) AddSmootherNumbers(inputs, outcome, run);
   AddLiveNumbers(inputs.live, &n);
@@ -163,6 +180,15 @@ std::string OutcomeLine(const TeleopOutcome& o, const RunFolder& run) {
        << " unhealthy, " << o.lost_frames << " lost frames; " << o.rejected_updates
        << " rejected updates; sent " << o.moves_sent << " move, " << o.heads_sent << " head, "
        << o.stops_sent << " stop (" << o.suppressed << " suppressed)";
+  // The verified start (issue 22): a run that never started says so, and why.
+  if (o.first_verified_frame) {
+    line << "; start verified at frame " << *o.first_verified_frame << " (" << o.waiting_frames
+         << " frames waited, " << o.bootstrap_withdrawals << " withdrawn)";
+  } else {
+    line << "; NOT STARTED: the known features were never verified in view, the robot was only "
+         << "stopped (" << o.waiting_frames << " frames waited, " << o.bootstrap_withdrawals
+         << " withdrawn; last: " << o.last_bootstrap_missing << ")";
+  }
   const robot::LatencySummary& q = o.frame_to_queued;
   line << "; frame->queued " << q.mean_ms << " ms mean, " << q.p99_ms << " p99, " << q.max_ms
        << " max (" << q.count << ")";
