@@ -139,12 +139,10 @@ void Estimator::Align(const core::OrientationSample& sample) {
     aligned_ = true;
     alignment_end_ns_ = sample.t_ns + static_cast<core::Timestamp_ns>(
                                           filter_.alignment_window_s / kSecondsPerNanosecond);
-    alignment_sum_wxyz_.setZero();
+    alignment_mean_ = core::RotationMean();
   }
-  const Eigen::Vector4d wxyz = core::QuatToWxyz(q_WO_k);
-  alignment_sum_wxyz_ += alignment_sum_wxyz_.dot(wxyz) < 0.0 ? Eigen::Vector4d(-wxyz) : wxyz;
-  // The normalized sum is the chordal mean of the readings, accurate for small spreads.
-  q_WO_ = core::QuatFromWxyz(alignment_sum_wxyz_).normalized();
+  alignment_mean_.Add(q_WO_k);
+  q_WO_ = alignment_mean_.Mean();
 }
 
 void Estimator::StartAlignmentEstimate() {

@@ -37,6 +37,7 @@
 #include "backend/measurement_stack.h"
 #include "backend/orientation_tracker.h"
 #include "core/camera.h"
+#include "core/rotation_mean.h"
 #include "core/samples.h"
 #include "frontend/corner_detector.h"
 #include "frontend/depth_particles.h"
@@ -144,10 +145,10 @@ class Estimator {
   // R^OS at the latest inertial sample (the latest reading carried forward by the gyro).
   OrientationTracker q_OS_now_;
   // The alignment R^WO (Align): set at all once aligned_; still averaging until
-  // alignment_end_ns_ (the sum of the wxyz of its readings, each in the first one's hemisphere).
+  // alignment_end_ns_ (the mean of the readings' alignments, core/rotation_mean.h).
   bool aligned_ = false;
   core::Timestamp_ns alignment_end_ns_ = 0;
-  Eigen::Vector4d alignment_sum_wxyz_ = Eigen::Vector4d::Zero();
+  core::RotationMean alignment_mean_;
   // The correction δθ of R^WO = R(δθ) R̂^WO (q_WO_ is R̂^WO); null until the window ends.
   std::shared_ptr<SensorAlignment> alignment_;
 

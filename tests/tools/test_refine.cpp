@@ -1,6 +1,6 @@
 // mimic_refine (tools/refine, docs/refine.md): bad flags and a missing or incomplete run folder
 // are refused with exit 2 and a message naming the flag or file, leaving no output; the
-// alignment's chordal mean and the finite-difference velocities; and on a short simulated
+// finite-difference velocities; and on a short simulated
 // paper_markers run the refined map is closer to the scene's true points than the filter's,
 // and the refined trajectory no farther from the ground truth (both measured against ground
 // truth by mimic_eval's evaluation, not against an earlier output of mimic_refine).
@@ -25,7 +25,6 @@
 #include "tools/refine/command_line.h"
 #include "tools/refine/refine_output.h"
 #include "tools/refine/refine_run.h"
-#include "tools/refine/sensor_alignment.h"
 #include "tools/simulate/scenario.h"
 
 namespace mimic::tools::refine {
@@ -37,7 +36,6 @@ using ::testing::HasSubstr;
 constexpr char kScenario[] = "configs/scenarios/paper_markers.yaml";
 constexpr char kConfig[] = "configs/paper.yaml";
 constexpr double kToolTimeout_s = 30.0;
-constexpr double kRotationTolerance_rad = 1e-9;
 constexpr double kVelocityTolerance_mps = 1e-12;
 
 std::string ReadFile(const std::string& path) {
@@ -111,21 +109,6 @@ TEST(RefineTool, BadFlagsAndMissingFilesExitTwoNamingThemAndWriteNothing) {
   EXPECT_THAT(log, HasSubstr(file));
   EXPECT_EQ(ReadFile(file), "keep\n");
   EXPECT_FALSE(fs::exists(out));
-}
-
-TEST(SensorAlignment, ChordalMeanOfRotationsSymmetricAboutOneIsThatOne) {
-  const Eigen::Quaterniond mean(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()));
-  std::vector<Eigen::Quaterniond> rotations;
-  const std::vector<Eigen::Vector3d> axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                                             Eigen::Vector3d::UnitZ()};
-  for (const Eigen::Vector3d& axis : axes) {
-    for (const double angle_rad : {0.05, -0.05}) {
-      // q and −q are one rotation: the mean must not depend on the sign.
-      const Eigen::Quaterniond q = mean * Eigen::Quaterniond(Eigen::AngleAxisd(angle_rad, axis));
-      rotations.push_back(angle_rad > 0 ? q : Eigen::Quaterniond(-q.coeffs()));
-    }
-  }
-  EXPECT_LT(ChordalMean(rotations).angularDistance(mean), kRotationTolerance_rad);
 }
 
 TEST(FiniteDifferenceVelocities, CentralInsideAndOneSidedAtTheEnds) {

@@ -2,9 +2,9 @@
 // R̂^WO for replaying a recorded run: the run folder does not keep the filter's alignment of
 // the orientation sensor's reference O to W, so it is recomputed from the run itself. Each
 // orientation reading q^OS(t) with the run's q^WI(t) (interpolated at the reading's time)
-// gives one alignment q^WO = q^WI ⊗ q^IS ⊗ q^OS* (AlignSensorReference); their chordal mean
-// (the rotation nearest, in the Frobenius norm, to the mean of the rotation matrices) averages
-// out the filter's per-frame orientation error. The smoother still estimates a correction δθ.
+// gives one alignment q^WO = q^WI ⊗ q^IS ⊗ q^OS* (AlignSensorReference); their mean
+// (core/rotation_mean.h, the filter's own over its alignment window) averages out the filter's
+// per-frame orientation error. The smoother still estimates a correction δθ.
 
 #include <Eigen/Geometry>
 #include <optional>
@@ -24,9 +24,5 @@ struct SensorAlignment {
 std::optional<SensorAlignment> MeanSensorAlignment(
     const core::Trajectory& trajectory_WI, const std::vector<core::OrientationSample>& readings,
     const Eigen::Quaterniond& q_IS);
-
-// The rotation nearest to the mean of the rotation matrices (SVD projection onto SO(3)).
-// `rotations` must not be empty.
-Eigen::Quaterniond ChordalMean(const std::vector<Eigen::Quaterniond>& rotations);
 
 }  // namespace mimic::tools::refine
