@@ -421,6 +421,24 @@ std::optional<double> SmootherGraph::FocalScaleVariance() {
   return variance;
 }
 
+const char* SmootherGraph::ResidualKindName(ceres::ResidualBlockId id) const {
+  switch (kinds_.at(id)) {
+    case ResidualKind::kReprojection:
+      return "reprojection";
+    case ResidualKind::kOrientation:
+      return "orientation";
+    case ResidualKind::kAccel:
+      return "accelerometer";
+    case ResidualKind::kGyro:
+      return "gyroscope";
+    case ResidualKind::kPrior:
+      return "linear prior";
+    case ResidualKind::kPointPrior:
+      return "point prior";
+  }
+  return "unknown";
+}
+
 ResidualStatistics SmootherGraph::Statistics() {
   ResidualStatistics s;
   for (const auto& [id, kind] : kinds_) {

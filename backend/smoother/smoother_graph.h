@@ -94,6 +94,11 @@ class SmootherGraph {
   std::vector<int> HoldPointsBelowParallax(double min_angle_rad);
   ResidualStatistics Statistics();
   int num_residual_blocks() const { return problem_.NumResidualBlocks(); }
+  // The built problem and what each of its residual blocks is ("reprojection", "orientation",
+  // "accelerometer", "gyroscope", "linear prior": the start prior or what marginalization left,
+  // "point prior"), for checks over every residual (tests/problem_jacobian_check.h).
+  const ceres::Problem& problem() const { return problem_; }
+  const char* ResidualKindName(ceres::ResidualBlockId id) const;
 
  private:
   struct KeyframeNode;

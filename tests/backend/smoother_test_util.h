@@ -1,9 +1,11 @@
 #pragma once
 // Helpers shared by the smoother's residual tests (test_smoother_residuals.cpp,
-// test_smoother_gyro.cpp): random states, and the check of a cost function's Jacobians in the
-// tangent space against central differences.
+// test_smoother_gyro.cpp): random states, and the check of one cost function's Jacobians in the
+// tangent space against central differences (the generic check of a whole problem, on a problem
+// of that one residual).
 
 #include <ceres/cost_function.h>
+#include <ceres/problem.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -16,13 +18,14 @@
 #include "backend/smoother/rotation_manifold.h"
 #include "core/rotation.h"
 #include "tests/numeric_diff.h"
+#include "tests/problem_jacobian_check.h"
 
 namespace mimic::backend::smoother::test_util {
 
 using mimic::test::CentralDifferences;
 using mimic::test::RelativeError;
 
-inline constexpr double kJacobianTolerance = 1e-6;  // relative (Frobenius) error
+inline constexpr double kJacobianTolerance = 1e-6;  // relative (tests/problem_jacobian_check.h)
 inline constexpr double kStep = 1e-6;  // central-difference step (m, rad, quaternion units)
 inline constexpr double kDegToRad = M_PI / 180.0;
 // "Tens of degrees": rotation vectors drawn with each component in ±kLargeAngle.
@@ -63,49 +66,34 @@ inline Eigen::VectorXd EvaluateResidual(const ceres::CostFunction& cost,
   return r;
 }
 
-// Checks every block's Jacobian of `cost` in the tangent space: J_ambient · PlusJacobian
-// (WorldRotationManifold for the blocks flagged `rotation`, identity otherwise) against the
-// central differences of r(x_b ⊞ δ) with respect to δ at δ = 0.
+// Checks every block's Jacobian of `cost` at the blocks `x` in the tangent space
+// (WorldRotationManifold for the blocks flagged `rotation`, identity otherwise) by the generic
+// check over a problem holding just this residual (tests/problem_jacobian_check.h).
 inline void ExpectTangentJacobiansMatch(const ceres::CostFunction& cost,
                                         const std::vector<Eigen::VectorXd>& x,
                                         const std::vector<bool>& rotation,
                                         const std::string& what) {
   ASSERT_EQ(x.size(), cost.parameter_block_sizes().size()) << what;
   ASSERT_EQ(x.size(), rotation.size()) << what;
-  const int m = cost.num_residuals();
-  std::vector<const double*> parameters;
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(x.size());
-  std::vector<double*> jacobians;
-  for (size_t b = 0; b < x.size(); ++b) {
-    ASSERT_EQ(x[b].size(), cost.parameter_block_sizes()[b]) << what;
-    parameters.push_back(x[b].data());
-    J[b].resize(m, x[b].size());
-    jacobians.push_back(J[b].data());
-  }
-  Eigen::VectorXd r(m);
-  ASSERT_TRUE(cost.Evaluate(parameters.data(), r.data(), jacobians.data())) << what;
-
+  ceres::Problem::Options options;
+  options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(options);
   WorldRotationManifold manifold;
-  for (size_t b = 0; b < x.size(); ++b) {
-    Eigen::MatrixXd J_tangent;
-    if (rotation[b]) {
-      Eigen::Matrix<double, 4, 3, Eigen::RowMajor> plus_jacobian;
-      manifold.PlusJacobian(x[b].data(), plus_jacobian.data());
-      J_tangent = J[b] * plus_jacobian;
-    } else {
-      J_tangent = J[b];
-    }
-    const int tangent = rotation[b] ? 3 : static_cast<int>(x[b].size());
-    const auto perturbed = [&](const Eigen::VectorXd& delta) {
-      std::vector<Eigen::VectorXd> y = x;
-      y[b] = rotation[b] ? ManifoldPlus(x[b], delta) : Eigen::VectorXd(x[b] + delta);
-      return EvaluateResidual(cost, y);
-    };
-    const Eigen::MatrixXd numeric =
-        CentralDifferences(perturbed, Eigen::VectorXd::Zero(tangent), kStep);
-    EXPECT_LT(RelativeError(J_tangent, numeric), kJacobianTolerance)
-        << what << ", block " << b << "\nanalytic\n" << J_tangent << "\nnumeric\n" << numeric;
+  std::vector<Eigen::VectorXd> values = x;
+  std::vector<double*> blocks;
+  for (size_t b = 0; b < values.size(); ++b) {
+    ASSERT_EQ(values[b].size(), cost.parameter_block_sizes()[b]) << what;
+    blocks.push_back(values[b].data());
+    problem.AddParameterBlock(blocks.back(), static_cast<int>(values[b].size()),
+                              rotation[b] ? &manifold : nullptr);
   }
+  // The problem does not own the cost and never modifies it (the check only evaluates).
+  problem.AddResidualBlock(const_cast<ceres::CostFunction*>(&cost), nullptr, blocks);
+  const mimic::test::ProblemJacobianCheck check = mimic::test::CheckProblemJacobians(
+      problem, [&](ceres::ResidualBlockId) { return what; }, kStep, kJacobianTolerance);
+  for (const std::string& failure : check.failures) ADD_FAILURE() << failure;
+  EXPECT_EQ(check.jacobian_blocks, static_cast<int>(x.size())) << what;
 }
 
 }  // namespace mimic::backend::smoother::test_util
