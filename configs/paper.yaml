@@ -2,7 +2,11 @@
 # mimic: the parameters of the paper (Development of a Vision-Based Interface for Instructing
 # Robot Motion, reference/paper.txt) and of MonoSLAM where the paper relies on it.
 # Every key is optional: an absent key takes the default written here, which is also the
-# default in the code. Misspelt keys are rejected. Units are in the key names:
+# default in the code (the options structs): tests/tools/test_app_config.cpp fails on any key
+# whose value here differs from the code's default, any default missing here and any key here
+# without one (README "Configuration"); change both together. The known features' name and
+# p_W_m have no default (required); camera: is left out (the dataset's calibration is used).
+# Misspelt keys are rejected. Units are in the key names:
 # _m metres, _mps metres/second, _mps2 m/s^2, _mps3 m/s^3, _rad radians, _radps rad/s,
 # _radps2 rad/s^2, _px pixels, _s seconds.
 #

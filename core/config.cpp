@@ -22,6 +22,7 @@ struct ConfigLayer {
 struct ConfigState {
   std::vector<ConfigLayer> layers;  // layers[0] is the opened file
   std::set<std::string> used;  // dotted key paths that a getter has read
+  std::map<std::string, ConfigKeyUse> keys;  // what the getters were given and found
 };
 
 namespace {
@@ -144,7 +145,24 @@ bool ConfigNode::Has(const std::string& key) const {
   for (const cv::FileNode& node : nodes_) {
     if (node.isMap() && !node[key].isNone()) return true;
   }
+  state_->keys.try_emplace(KeyPath(key));  // asked about, absent
   return false;
+}
+
+template <typename T>
+T ConfigNode::Default(const std::string& key, const T& default_value) const {
+  ConfigKeyUse& use = state_->keys[KeyPath(key)];
+  use.read = true;
+  use.default_value = default_value;
+  return default_value;
+}
+
+template <typename T>
+T ConfigNode::Found(const std::string& key, const T& value) const {
+  ConfigKeyUse& use = state_->keys[KeyPath(key)];
+  use.read = true;
+  use.file_value = value;
+  return value;
 }
 
 cv::FileNode ConfigNode::Child(const std::string& key, bool mark_used) const {
@@ -227,16 +245,18 @@ Eigen::VectorXd ConfigNode::ReadVector(const std::string& key, const cv::FileNod
 }
 
 double ConfigNode::GetDouble(const std::string& key, double default_value, Range range) const {
+  Default(key, default_value);
   const cv::FileNode child = Child(key);
   if (child.isNone()) return default_value;
-  return ReadNumber(key, child, range);
+  return RequireDouble(key, range);
 }
 
 double ConfigNode::RequireDouble(const std::string& key, Range range) const {
-  return ReadNumber(key, RequireChild(key), range);
+  return Found(key, ReadNumber(key, RequireChild(key), range));
 }
 
 int ConfigNode::GetInt(const std::string& key, int default_value, Range range) const {
+  Default(key, default_value);
   const cv::FileNode child = Child(key);
   if (child.isNone()) return default_value;
   return RequireInt(key, range);
@@ -245,26 +265,28 @@ int ConfigNode::GetInt(const std::string& key, int default_value, Range range) c
 int ConfigNode::RequireInt(const std::string& key, Range range) const {
   const cv::FileNode child = RequireChild(key);
   if (!child.isInt()) Fail(key, "expected an integer, got " + TypeName(child));
-  return static_cast<int>(ReadNumber(key, child, range));
+  return Found(key, static_cast<int>(ReadNumber(key, child, range)));
 }
 
 bool ConfigNode::GetBool(const std::string& key, bool default_value) const {
+  Default(key, default_value);
   const cv::FileNode child = Child(key);
   if (child.isNone()) return default_value;
   // cv::FileStorage reads YAML's true/false as strings; accept those and 0/1.
   if (child.isString()) {
     const std::string text = ScalarText(child);
-    if (text == "true") return true;
-    if (text == "false") return false;
+    if (text == "true") return Found(key, true);
+    if (text == "false") return Found(key, false);
   } else if (child.isInt()) {
     const int value = static_cast<int>(child);
-    if (value == 0 || value == 1) return value == 1;
+    if (value == 0 || value == 1) return Found(key, value == 1);
   }
   Fail(key, "expected true or false, got " + TypeName(child));
 }
 
 std::string ConfigNode::GetString(const std::string& key, const std::string& default_value,
                                   const std::vector<std::string>& allowed) const {
+  Default(key, default_value);
   if (Child(key, /*mark_used=*/false).isNone()) return default_value;
   return RequireString(key, allowed);
 }
@@ -277,18 +299,27 @@ std::string ConfigNode::RequireString(const std::string& key,
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
     Fail(key, "value '" + value + "' is not one of " + JoinAllowed(allowed));
   }
-  return value;
+  return Found(key, value);
 }
+
+namespace {
+
+std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+}  // namespace
 
 Eigen::VectorXd ConfigNode::GetVector(const std::string& key,
                                       const Eigen::VectorXd& default_value, Range range) const {
+  Default(key, ToStd(default_value));
   const cv::FileNode child = Child(key);
   if (child.isNone()) return default_value;
-  return ReadVector(key, child, static_cast<int>(default_value.size()), range);
+  return RequireVector(key, static_cast<int>(default_value.size()), range);
 }
 
 Eigen::VectorXd ConfigNode::RequireVector(const std::string& key, int size, Range range) const {
-  return ReadVector(key, RequireChild(key), size, range);
+  const Eigen::VectorXd value = ReadVector(key, RequireChild(key), size, range);
+  Found(key, ToStd(value));
+  return value;
 }
 
 Eigen::MatrixXd ConfigNode::RequireMatrix(const std::string& key, int rows, int cols) const {
@@ -306,6 +337,7 @@ Eigen::MatrixXd ConfigNode::RequireMatrix(const std::string& key, int rows, int 
     data = matrix.RequireChild("data");
   }
   const Eigen::VectorXd flat = ReadVector(key, data, rows * cols, Range{});
+  Found(key, ToStd(flat));
   Eigen::MatrixXd out(rows, cols);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) out(r, c) = flat[r * cols + c];
@@ -368,6 +400,8 @@ ConfigNode ConfigFile::Root() const {
 }
 
 const std::string& ConfigFile::file() const { return state_->layers.front().file; }
+
+const std::map<std::string, ConfigKeyUse>& ConfigFile::Keys() const { return state_->keys; }
 
 void ConfigFile::CheckAllKeysUsed() const {
   const std::vector<ConfigLayer>& layers = state_->layers;

@@ -15,10 +15,13 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <map>
 #include <memory>
 #include <opencv2/core/persistence.hpp>
+#include <optional>
 #include <set>
 #include <string>
+#include <variant>
 #include <vector>
 
 
@@ -34,6 +37,20 @@ struct Range {
 };
 
 struct ConfigState;
+
+// A value as a getter returned it, typed by the getter (GetVector and the matrices: the numbers
+// in order).
+using ConfigValue = std::variant<bool, int, double, std::string, std::vector<double>>;
+
+// What the getters did with one key (ConfigFile::Keys): the default a Get* getter was given
+// (none when only Require* read it), and the value the file holds (none when it is absent).
+// `read` is false for a key that was only asked about (Has) and that no file holds: a section
+// or value the code can read, missing here.
+struct ConfigKeyUse {
+  bool read = false;
+  std::optional<ConfigValue> default_value;
+  std::optional<ConfigValue> file_value;
+};
 
 class ConfigNode {
  public:
@@ -84,6 +101,11 @@ class ConfigNode {
   std::vector<cv::FileNode> OnlyIn(int layer, const cv::FileNode& node) const;
   cv::FileNode RequireChild(const std::string& key) const;
   std::string KeyPath(const std::string& key) const;
+  // Record what a getter was given as the default, and what it found in the file (returned).
+  template <typename T>
+  T Default(const std::string& key, const T& default_value) const;
+  template <typename T>
+  T Found(const std::string& key, const T& value) const;
   double ReadNumber(const std::string& key, const cv::FileNode& node, Range range) const;
   Eigen::VectorXd ReadVector(const std::string& key, const cv::FileNode& node, int size,
                              Range range) const;
@@ -103,6 +125,11 @@ class ConfigFile {
 
   // Throws core::Error naming the first key that no getter has read.
   void CheckAllKeysUsed() const;
+
+  // Every key the loaders asked for so far, by dotted path ("filter.map.min_success_ratio",
+  // "filter.known_features[0].name"): for checking the code's defaults against a config file
+  // (tests/tools/test_app_config.cpp).
+  const std::map<std::string, ConfigKeyUse>& Keys() const;
 
  private:
   explicit ConfigFile(std::shared_ptr<ConfigState> state) : state_(std::move(state)) {}

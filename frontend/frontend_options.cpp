@@ -53,7 +53,7 @@ MatchingOptions LoadMatching(const core::ConfigNode& node) {
   o.warp_normal_azimuths = node.GetInt("warp_normal_azimuths", o.warp_normal_azimuths, Range::AtLeast(1));
   // Below 90°: every hypothesis must face the detecting camera.
   o.warp_normal_max_tilt_rad =
-      core::kRadiansPerDegree * node.GetDouble("warp_normal_max_tilt_deg", o.warp_normal_max_tilt_rad / core::kRadiansPerDegree,
+      core::kRadiansPerDegree * node.GetDouble("warp_normal_max_tilt_deg", MatchingOptions::kDefaultWarpNormalMaxTilt_deg,
                                                Range::Between(0.0, kMaxNormalTiltDeg));
   return o;
 }

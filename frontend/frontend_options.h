@@ -48,7 +48,10 @@ struct MatchingOptions {
   // MonoSLAM's assumption alone.
   int warp_normal_rings = 3;
   int warp_normal_azimuths = 8;
-  double warp_normal_max_tilt_rad = 60.0 * core::kRadiansPerDegree;
+  // The config's default in its own unit (degrees): converting the radians back would give
+  // 59.999999999999993, not paper.yaml's 60.0.
+  static constexpr double kDefaultWarpNormalMaxTilt_deg = 60.0;
+  double warp_normal_max_tilt_rad = kDefaultWarpNormalMaxTilt_deg * core::kRadiansPerDegree;
 };
 
 struct SelectionOptions {

@@ -1,11 +1,24 @@
-// configs/paper.yaml carries the paper's parameters, and the loader rejects what is wrong.
+// configs/paper.yaml carries the paper's parameters, restates every default of the code exactly
+// (one source of defaults: any difference fails), and the loader rejects what is wrong.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <fstream>
+#include <iomanip>
+#include <map>
+#include <opencv2/core/persistence.hpp>
+#include <regex>
 #include <sstream>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
+#include "core/config.h"
 #include "core/error.h"
 #include "tests/test_data.h"
 #include "tools/common/app_config.h"
@@ -66,28 +79,210 @@ TEST(PaperConfig, HoldsThePapersParameters) {
   EXPECT_EQ(config.robot.p_W_WE_m, Eigen::Vector3d(-1.5, -1.5, 0.0));
 }
 
-TEST(PaperConfig, DefaultsInCodeEqualThePaperFile) {
-  // An empty file gives the code's defaults; they must be the values paper.yaml documents,
-  // so that a missing key never changes behaviour.
+// ---- One source of defaults: the code's defaults are paper.yaml's values, key by key ------
+
+// Keys the code reads without a default, by design: each known feature's name and position
+// (a list paper.yaml gives in full; no default feature exists).
+bool IsRequiredByDesign(const std::string& key) {
+  static const std::regex kRequired(R"(filter\.known_features\[[0-9]+\]\.(name|p_W_m))");
+  return std::regex_match(key, kRequired);
+}
+// Keys the code reads when present that paper.yaml leaves out, by design: `camera` (absent,
+// the dataset's cam0/sensor.yaml is the calibration) and each known feature's `patch_file`
+// (absent, its patch is cut from the first frame; paper.yaml's screen corners have none,
+// configs/davison.yaml's features have one each).
+bool IsOptionalByDesign(const std::string& key) {
+  static const std::regex kPatchFile(R"(filter\.known_features\[[0-9]+\]\.patch_file)");
+  return key == "camera" || std::regex_match(key, kPatchFile);
+}
+
+// The text of every scalar or flat list written in a config file, by dotted key path (list
+// elements of maps, the known features, are left out: they have no defaults). Used for the
+// precision a number is written with.
+std::map<std::string, std::string> WrittenTexts(const std::string& path) {
+  std::map<std::string, std::string> texts;
+  std::ifstream in(path);
+  static const std::regex kLine(R"(^( *)([A-Za-z0-9_]+):\s*(.*)$)");
+  std::vector<std::pair<int, std::string>> sections;  // (indentation, name)
+  int list_indent = -1;  // inside a list of maps below this indentation
+  std::string line;
+  while (std::getline(in, line)) {
+    std::smatch m;
+    if (!std::regex_match(line, m, kLine)) {
+      const auto first = line.find_first_not_of(' ');
+      if (first != std::string::npos && line[first] == '-' && list_indent < 0) {
+        list_indent = static_cast<int>(first);
+      }
+      continue;
+    }
+    const int indent = static_cast<int>(m[1].length());
+    if (list_indent >= 0 && indent > list_indent) continue;
+    list_indent = -1;
+    while (!sections.empty() && sections.back().first >= indent) sections.pop_back();
+    std::string key;
+    for (const auto& section : sections) key += section.second + ".";
+    key += m[2].str();
+    std::string value = m[3].str();
+    const auto comment = value.find('#');
+    if (comment != std::string::npos) value.erase(comment);
+    value.erase(value.find_last_not_of(" \t") + 1);
+    if (value.empty()) {
+      sections.emplace_back(indent, m[2].str());
+    } else {
+      texts[key] = value;
+    }
+  }
+  return texts;
+}
+
+// Significant digits of a number as written ("1.0666667": 8, "1.0e-5": 2, "100": 3).
+int SignificantDigits(const std::string& text) {
+  const std::string mantissa = text.substr(0, text.find_first_of("eE"));
+  std::string digits;
+  for (char c : mantissa) {
+    if (std::isdigit(static_cast<unsigned char>(c))) digits += c;
+  }
+  const auto first = digits.find_first_not_of('0');
+  return first == std::string::npos ? 1 : static_cast<int>(digits.size() - first);
+}
+
+// A number written with at least this many significant digits is the rounding of a longer one
+// (1.0666667 for 32/30 s): the code's default equals it to the written precision. Shorter
+// texts are exact values and the default must equal them exactly.
+constexpr int kRoundedTextDigits = 7;
+
+bool NumbersAgree(double code, double paper, const std::string& text) {
+  if (code == paper) return true;
+  if (text.empty() || SignificantDigits(text) < kRoundedTextDigits) return false;
+  // Half a unit in the last written digit.
+  const double exponent = std::floor(std::log10(std::abs(paper)));
+  const double half_unit = 0.5 * std::pow(10.0, exponent - (SignificantDigits(text) - 1));
+  return std::abs(code - paper) <= half_unit;
+}
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::string inner = text;
+  inner.erase(std::remove_if(inner.begin(), inner.end(),
+                             [](char c) { return c == '[' || c == ']' || c == ' '; }),
+              inner.end());
+  std::stringstream s(inner);
+  std::string item;
+  while (std::getline(s, item, ',')) out.push_back(item);
+  return out;
+}
+
+std::string Describe(const core::ConfigValue& value) {
+  std::ostringstream out;
+  out << std::setprecision(17);
+  std::visit(
+      [&](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::vector<double>>) {
+          out << "[";
+          for (size_t i = 0; i < v.size(); ++i) out << (i ? ", " : "") << v[i];
+          out << "]";
+        } else if constexpr (std::is_same_v<T, bool>) {
+          out << (v ? "true" : "false");
+        } else {
+          out << v;
+        }
+      },
+      value);
+  return out.str();
+}
+
+// The code's default and paper.yaml's value are one value (the same getter type, equal).
+bool ValuesAgree(const core::ConfigValue& code, const core::ConfigValue& paper,
+                 const std::string& text) {
+  if (code.index() != paper.index()) return false;
+  if (const double* d = std::get_if<double>(&code)) {
+    return NumbersAgree(*d, std::get<double>(paper), text);
+  }
+  if (const auto* v = std::get_if<std::vector<double>>(&code)) {
+    const auto& p = std::get<std::vector<double>>(paper);
+    const std::vector<std::string> texts = SplitList(text);
+    if (v->size() != p.size()) return false;
+    for (size_t i = 0; i < v->size(); ++i) {
+      if (!NumbersAgree((*v)[i], p[i], i < texts.size() ? texts[i] : "")) return false;
+    }
+    return true;
+  }
+  return code == paper;
+}
+
+// Writes `node`'s maps (not its values) as empty sections: the loaders then run on every
+// section paper.yaml has, with no key given, and hand back the code's defaults.
+void WriteSkeleton(const cv::FileNode& node, int indent, std::ostream* out) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const cv::FileNode child = *it;
+    if (!child.isMap()) continue;
+    bool has_maps = false;
+    for (auto c = child.begin(); c != child.end(); ++c) has_maps = has_maps || (*c).isMap();
+    *out << std::string(indent, ' ') << child.name() << ":" << (has_maps ? "\n" : " {}\n");
+    if (has_maps) WriteSkeleton(child, indent + 2, out);
+  }
+}
+
+// Every key a loader reads with a default is in paper.yaml with that default as its value, and
+// every key paper.yaml holds is read with a default (or is required by design); a section the
+// code reads and paper.yaml lacks is a difference too. So a key missing from a config file
+// behaves as paper.yaml, and paper.yaml documents every default.
+TEST(PaperConfig, EveryDefaultInCodeIsThePaperFilesValue) {
   test::ScopedTempDir dir("app_config_defaults");
-  const std::string empty = dir.Join("empty.yaml");
-  std::ofstream(empty) << "%YAML:1.0\nfilter:\n  gravity_mps2: 9.81\n";
-  const AppConfig defaults = LoadAppConfig(empty);
-  const AppConfig paper = LoadAppConfig(kPaperConfig);
-  EXPECT_EQ(defaults.filter.process.sigma_jerk_mps3, paper.filter.process.sigma_jerk_mps3);
-  EXPECT_EQ(defaults.filter.measurement.sigma_orientation, paper.filter.measurement.sigma_orientation);
-  EXPECT_EQ(defaults.frontend.matching.max_normalized_ssd, paper.frontend.matching.max_normalized_ssd);
-  EXPECT_EQ(defaults.frontend.depth_init.max_std_over_mean, paper.frontend.depth_init.max_std_over_mean);
-  EXPECT_EQ(defaults.filter.map.min_success_ratio, paper.filter.map.min_success_ratio);
-  EXPECT_NEAR(defaults.robot.move_period_s, paper.robot.move_period_s, 1e-6);
-  EXPECT_EQ(defaults.robot.tilt_max_rad, paper.robot.tilt_max_rad);
-  EXPECT_EQ(defaults.ahrs.kp_per_s, paper.ahrs.kp_per_s);
-  EXPECT_EQ(defaults.ahrs.ki_per_s2, paper.ahrs.ki_per_s2);
-  EXPECT_EQ(defaults.ahrs.accel_trust_fraction, paper.ahrs.accel_trust_fraction);
-  EXPECT_EQ(defaults.smoother.start_prior.sigma_focal_scale,
-            paper.smoother.start_prior.sigma_focal_scale);
-  EXPECT_EQ(defaults.smoother.consistency.min_calibration_information,
-            paper.smoother.consistency.min_calibration_information);
+  const std::string skeleton = dir.Join("skeleton.yaml");
+  {
+    cv::FileStorage paper(kPaperConfig, cv::FileStorage::READ);
+    ASSERT_TRUE(paper.isOpened());
+    std::ofstream out(skeleton);
+    out << "%YAML:1.0\n";
+    WriteSkeleton(paper.root(), 0, &out);
+  }
+  const core::ConfigFile code_file = core::ConfigFile::Open(skeleton);
+  LoadAppConfig(code_file);
+  const core::ConfigFile paper_file = core::ConfigFile::Open(kPaperConfig);
+  LoadAppConfig(paper_file);
+  const std::map<std::string, core::ConfigKeyUse>& code = code_file.Keys();
+  const std::map<std::string, core::ConfigKeyUse>& paper = paper_file.Keys();
+  const std::map<std::string, std::string> texts = WrittenTexts(kPaperConfig);
+
+  int compared = 0;
+  for (const auto& [key, use] : code) {
+    if (!use.read) continue;  // asked about only (a section the skeleton has not)
+    EXPECT_FALSE(use.file_value) << key << ": the skeleton holds no values";
+    if (!use.default_value) {
+      EXPECT_TRUE(IsRequiredByDesign(key)) << key << ": read without a default";
+      continue;
+    }
+    const auto it = paper.find(key);
+    if (it == paper.end() || !it->second.file_value) {
+      ADD_FAILURE() << key << ": the code's default is " << Describe(*use.default_value)
+                    << ", but paper.yaml does not have the key";
+      continue;
+    }
+    const auto text = texts.find(key);
+    const std::string written = text == texts.end() ? "" : text->second;
+    EXPECT_TRUE(ValuesAgree(*use.default_value, *it->second.file_value, written))
+        << key << ": the code's default is " << Describe(*use.default_value)
+        << ", paper.yaml has " << Describe(*it->second.file_value) << " ('" << written << "')";
+    ++compared;
+  }
+  for (const auto& [key, use] : paper) {
+    if (!use.read) {
+      EXPECT_TRUE(IsOptionalByDesign(key))
+          << key << ": the code reads it when present, but paper.yaml does not have it";
+      continue;
+    }
+    if (IsRequiredByDesign(key) || IsOptionalByDesign(key)) continue;
+    const auto it = code.find(key);
+    EXPECT_TRUE(it != code.end() && it->second.default_value)
+        << key << ": in paper.yaml, but the code has no default for it";
+  }
+  // Every value paper.yaml writes was compared (its text was found for each key read).
+  int written_values = 0;
+  for (const auto& [key, text] : texts) written_values += code.count(key) ? 1 : 0;
+  EXPECT_EQ(compared, written_values);
+  EXPECT_GT(compared, 150);
 }
 
 TEST(PaperConfig, MisspeltKeyIsRejectedByName) {

@@ -2,11 +2,12 @@
 
 namespace mimic::tools {
 
-AppConfig LoadAppConfig(const std::string& path) {
-  const core::ConfigFile file = core::ConfigFile::Open(path);
+AppConfig LoadAppConfig(const std::string& path) { return LoadAppConfig(core::ConfigFile::Open(path)); }
+
+AppConfig LoadAppConfig(const core::ConfigFile& file) {
   const core::ConfigNode root = file.Root();
   AppConfig config;
-  config.file = path;
+  config.file = file.file();
   if (root.Has("camera")) config.camera = core::LoadCameraCalibration(root.Section("camera"));
   if (root.Has("frontend")) config.frontend = frontend::LoadFrontendOptions(root.Section("frontend"));
   if (root.Has("filter")) config.filter = backend::LoadFilterOptions(root.Section("filter"));

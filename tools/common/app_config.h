@@ -8,6 +8,7 @@
 
 #include "backend/filter_options.h"
 #include "backend/smoother/smoother_options.h"
+#include "core/config.h"
 #include "core/ahrs.h"
 #include "core/camera_calibration.h"
 #include "frontend/frontend_options.h"
@@ -39,5 +40,8 @@ struct AppConfig {
 
 // Throws core::Error naming the file and key on any problem.
 AppConfig LoadAppConfig(const std::string& path);
+// The same from an opened file, whose ConfigFile::Keys() then tell what every loader read (the
+// defaults check of tests/tools/test_app_config.cpp).
+AppConfig LoadAppConfig(const core::ConfigFile& file);
 
 }  // namespace mimic::tools
