@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "core/camera_calibration.h"
 #include "core/config.h"
@@ -38,6 +41,37 @@ TEST(Config, ReadsTypedValuesAndDefaults) {
   EXPECT_EQ(filter.GetVector("v", Eigen::Vector3d::Zero()), Eigen::Vector3d(1, 2.5, -3));
   EXPECT_DOUBLE_EQ(filter.GetDouble("absent", 4.25), 4.25);
   EXPECT_NO_THROW(file.CheckAllKeysUsed());
+}
+
+// ConfigFile::Keys: per key, the default its getter was given (typed as the getter) and the
+// value the file holds; a required key has no default, an absent one no value, and a key only
+// asked about (Has) and absent is listed as not read.
+TEST(Config, KeysRecordTheDefaultsAndTheFilesValues) {
+  test::ScopedTempDir dir("config_keys");
+  const std::string path =
+      WriteYaml(dir, "a.yaml", "s:\n  sigma: 2.5\n  count: 7\n  v: [1, 2]\n  name: abc\n");
+  const ConfigFile file = ConfigFile::Open(path);
+  const ConfigNode s = file.Root().Section("s");
+  s.GetDouble("sigma", 1.5);
+  s.GetInt("count", 3);
+  s.GetVector("v", Eigen::Vector2d(0.5, 0.25));
+  s.RequireString("name");
+  s.GetBool("flag", true);
+  EXPECT_FALSE(s.Has("section"));
+  const std::map<std::string, ConfigKeyUse>& keys = file.Keys();
+  ASSERT_EQ(keys.size(), 6u);
+  EXPECT_EQ(keys.at("s.sigma").default_value, ConfigValue(1.5));
+  EXPECT_EQ(keys.at("s.sigma").file_value, ConfigValue(2.5));
+  EXPECT_EQ(keys.at("s.count").default_value, ConfigValue(3));
+  EXPECT_EQ(keys.at("s.count").file_value, ConfigValue(7));
+  EXPECT_EQ(keys.at("s.v").default_value, ConfigValue(std::vector<double>{0.5, 0.25}));
+  EXPECT_EQ(keys.at("s.v").file_value, ConfigValue(std::vector<double>{1.0, 2.0}));
+  EXPECT_FALSE(keys.at("s.name").default_value);
+  EXPECT_EQ(keys.at("s.name").file_value, ConfigValue(std::string("abc")));
+  EXPECT_EQ(keys.at("s.flag").default_value, ConfigValue(true));
+  EXPECT_FALSE(keys.at("s.flag").file_value);
+  EXPECT_TRUE(keys.at("s.flag").read);
+  EXPECT_FALSE(keys.at("s.section").read);
 }
 
 TEST(Config, TrailingCommentsAreNotPartOfStrings) {
