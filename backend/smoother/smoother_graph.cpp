@@ -436,6 +436,24 @@ ResidualCounts SmootherGraph::CountResiduals() const {
   return c;
 }
 
+const char* SmootherGraph::ResidualKindName(ceres::ResidualBlockId id) const {
+  switch (kinds_.at(id)) {
+    case ResidualKind::kReprojection:
+      return "reprojection";
+    case ResidualKind::kOrientation:
+      return "orientation";
+    case ResidualKind::kAccel:
+      return "accelerometer";
+    case ResidualKind::kGyro:
+      return "gyroscope";
+    case ResidualKind::kPrior:
+      return "linear prior";
+    case ResidualKind::kPointPrior:
+      return "point prior";
+  }
+  return "unknown";
+}
+
 ResidualStatistics SmootherGraph::Statistics() {
   ResidualStatistics s;
   for (const auto& [id, kind] : kinds_) {

@@ -10,10 +10,13 @@ const std::vector<std::string>& ToolOwnedSections() {
 }
 
 AppConfig LoadAppConfig(const std::string& path, const ToolSections& tool) {
-  const core::ConfigFile file = core::ConfigFile::Open(path);
+  return LoadAppConfig(core::ConfigFile::Open(path), tool);
+}
+
+AppConfig LoadAppConfig(const core::ConfigFile& file, const ToolSections& tool) {
   const core::ConfigNode root = file.Root();
   AppConfig config;
-  config.file = path;
+  config.file = file.file();
   if (root.Has("camera")) config.camera = core::LoadCameraCalibration(root.Section("camera"));
   if (root.Has("frontend")) config.frontend = frontend::LoadFrontendOptions(root.Section("frontend"));
   if (root.Has("filter")) config.filter = backend::LoadFilterOptions(root.Section("filter"));

@@ -50,5 +50,8 @@ struct ToolSections {
 
 // Throws core::Error naming the file and key on any problem.
 AppConfig LoadAppConfig(const std::string& path, const ToolSections& tool = {});
+// The same from an opened file, whose ConfigFile::Keys() then tell what every loader read (the
+// defaults check of tests/tools/test_app_config.cpp).
+AppConfig LoadAppConfig(const core::ConfigFile& file, const ToolSections& tool = {});
 
 }  // namespace mimic::tools

@@ -46,17 +46,21 @@ robot::LinkOptions LinkOptionsFor(const std::string& address, robot::LinkOptions
 
 }  // namespace
 
+ToolSections TeleopSections(TeleopLoopOptions* loop, OperatorViewOptions* view) {
+  ToolSections own;
+  own.names = {"teleop", "view"};
+  own.read = [loop, view](const core::ConfigNode& root) {
+    if (root.Has("teleop")) *loop = LoadTeleopLoopOptions(root.Section("teleop"));
+    if (root.Has("view")) *view = LoadOperatorViewOptions(root.Section("view"));
+  };
+  return own;
+}
+
 TeleopConfig ResolveTeleopConfig(const TeleopOptions& flags) {
   TeleopConfig c;
   c.flags = flags;
   OperatorViewOptions view;
-  ToolSections own;
-  own.names = {"teleop", "view"};
-  own.read = [&](const core::ConfigNode& root) {
-    if (root.Has("teleop")) c.loop = LoadTeleopLoopOptions(root.Section("teleop"));
-    if (root.Has("view")) view = LoadOperatorViewOptions(root.Section("view"));
-  };
-  c.app = LoadAppConfig(flags.config_file, own);
+  c.app = LoadAppConfig(flags.config_file, TeleopSections(&c.loop, &view));
 
   backend::SensorSwitches& sensors = c.app.filter.sensors;
   sensors.use_orientation = sensors.use_orientation && flags.use_inertial;

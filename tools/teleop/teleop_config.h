@@ -31,6 +31,10 @@ struct TeleopConfig {
   bool need_orientation = false;
 };
 
+// mimic_teleop's own sections of the config (`teleop:` and `view:`), read into *loop and *view
+// (both must outlive the returned reader's use).
+ToolSections TeleopSections(TeleopLoopOptions* loop, OperatorViewOptions* view);
+
 // Loads `flags.config_file` and applies the flags. Throws core::Error naming the file and key,
 // or the flag, on bad input.
 TeleopConfig ResolveTeleopConfig(const TeleopOptions& flags);
