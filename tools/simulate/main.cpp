@@ -2,6 +2,7 @@
 // truth, in the layout of docs/design.md "Data on disk".
 //
 //   mimic_simulate --scenario configs/scenarios/paper_markers.yaml --out DIR [--seed N]
+//   mimic_simulate --random SEED --out DIR [--scenario FILE_WITH_RANDOM_SECTION]
 //
 // Exit status 0 on success; 2 on bad input (a flag, the scenario, an existing --out), with a
 // message naming the flag, file or key, and nothing written.
@@ -15,20 +16,32 @@
 
 #include "core/error.h"
 #include "tools/common/exit_codes.h"
+#include "tools/simulate/random_scenario.h"
 #include "tools/simulate/scenario.h"
 #include "tools/simulate/simulation.h"
 
 DEFINE_string(scenario, "", "scenario file (configs/scenarios/*.yaml)");
 DEFINE_string(out, "", "dataset folder to create (must not exist, or be empty)");
 DEFINE_int64(seed, -1, "random seed for textures and noise; -1: the scenario's `seed`");
+DEFINE_int64(random, -1,
+             "draw a random scenario with this seed (docs/simulator.md \"Random scenes\"): from the "
+             "built-in ranges, or from --scenario's `random:` section; DIR/scenario.yaml records it");
 DEFINE_bool(overwrite, false, "replace an existing dataset (a folder with mav0/) at --out");
 
 namespace {
 
 int Run() {
   using mimic::tools::kExitBadInput;
-  if (FLAGS_scenario.empty()) {
-    std::cerr << "--scenario: required (a file in configs/scenarios/)\n";
+  if (FLAGS_scenario.empty() && FLAGS_random < 0) {
+    std::cerr << "--scenario: required (a file in configs/scenarios/), unless --random SEED is given\n";
+    return kExitBadInput;
+  }
+  if (FLAGS_random < -1) {
+    std::cerr << "--random: must be >= 0, got " << FLAGS_random << "\n";
+    return kExitBadInput;
+  }
+  if (FLAGS_random >= 0 && FLAGS_seed >= 0) {
+    std::cerr << "--random and --seed: give one (--random SEED is the drawn scenario's seed)\n";
     return kExitBadInput;
   }
   if (FLAGS_out.empty()) {
@@ -40,9 +53,21 @@ int Run() {
     return kExitBadInput;
   }
   namespace sim = mimic::tools::simulate;
-  const sim::Scenario scenario = sim::LoadScenario(FLAGS_scenario);
+  const std::int64_t draw_seed = FLAGS_random >= 0 ? FLAGS_random : FLAGS_seed;
+  sim::Scenario scenario = FLAGS_scenario.empty()
+                               ? sim::DrawScenario(sim::RandomOptions{}, static_cast<std::uint64_t>(draw_seed),
+                                                   "--random")
+                               : sim::LoadScenario(FLAGS_scenario, draw_seed);
+  if (FLAGS_scenario.empty()) scenario.drawn = true;
+  if (FLAGS_random >= 0 && !scenario.drawn) {
+    std::cerr << "--scenario " << FLAGS_scenario
+              << ": has no `random:` section, which --random needs (or leave --scenario out for the "
+                 "built-in ranges)\n";
+    return kExitBadInput;
+  }
   const std::uint64_t seed = FLAGS_seed >= 0 ? static_cast<std::uint64_t>(FLAGS_seed) : scenario.seed;
-  LOG(INFO) << "simulating " << FLAGS_scenario << " (" << scenario.duration_s << " s, seed " << seed
+  const std::string source = FLAGS_scenario.empty() ? "the built-in ranges" : FLAGS_scenario;
+  LOG(INFO) << "simulating " << source << " (" << scenario.duration_s << " s, seed " << seed
             << ") into " << FLAGS_out;
   // The dataset has no metadata file to hold the injected faults, and its sensor.yaml files
   // record the nominal calibration on purpose, so the log is where a human sees them.
@@ -50,7 +75,11 @@ int Run() {
     LOG(WARNING) << "injecting calibration faults (the dataset records the nominal calibration): "
                  << sim::DescribeFaults(scenario.faults);
   }
-  const sim::SimulationSummary s = sim::Simulate(scenario, seed, FLAGS_out, FLAGS_overwrite);
+  const sim::SimulationSummary s =
+      scenario.drawn ? sim::SimulateWithScenarioFile(scenario, seed, FLAGS_out, FLAGS_overwrite,
+                                                     "A random scene: mimic_simulate drew it with seed " +
+                                                         std::to_string(seed) + " from " + source + ".")
+                     : sim::Simulate(scenario, seed, FLAGS_out, FLAGS_overwrite);
   LOG(INFO) << "wrote " << FLAGS_out << ": " << s.frames << " frames (" << s.blurred_frames
             << " motion-blurred, up to " << s.max_subframes << " sub-frames, image motion up to "
             << s.max_image_motion_px << " px), " << s.inertial_samples << " imu0, "
@@ -63,7 +92,9 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("mimic_simulate --scenario configs/scenarios/NAME.yaml --out DIR [--seed N]");
+  gflags::SetUsageMessage(
+      "mimic_simulate --scenario configs/scenarios/NAME.yaml --out DIR [--seed N]\n"
+      "       mimic_simulate --random SEED --out DIR [--scenario FILE_WITH_RANDOM_SECTION]");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);

@@ -23,6 +23,7 @@ enum class RandomStream : std::uint64_t {
   kImageNoise = 2,   // index: camera frame
   kInertial = 3,     // index: 0
   kOrientation = 4,  // index: 0
+  kRandomScenario = 5,  // a drawn scenario (random_scenario.h); index: RandomScenarioPart
 };
 
 // A well-mixed seed for (seed, stream, index), via SplitMix64 (Steele et al. 2014), so that

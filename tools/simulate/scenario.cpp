@@ -7,6 +7,7 @@
 #include "core/camera.h"
 #include "core/error.h"
 #include "tools/simulate/motion.h"
+#include "tools/simulate/random_scenario.h"
 #include "tools/simulate/sample_times.h"
 
 namespace mimic::tools::simulate {
@@ -104,12 +105,20 @@ void CheckMarkerEvents(const ConfigNode& root, const Scenario& s, const MotionMo
 
 }  // namespace
 
-Scenario LoadScenario(const std::string& path) {
+Scenario LoadScenario(const std::string& path, std::int64_t draw_seed) {
   const core::ConfigFile file = core::ConfigFile::Open(path);
   const ConfigNode root = file.Root();
   Scenario s;
   s.file = path;
   s.seed = static_cast<std::uint64_t>(root.GetInt("seed", static_cast<int>(s.seed), Range::AtLeast(0)));
+  if (root.Has("random")) {
+    RandomOptions options = LoadRandomOptions(root.Section("random"));
+    if (root.Has("camera")) options.camera = LoadCamera(root);
+    file.CheckAllKeysUsed();  // a drawn part written beside `random:` would be ignored
+    s = DrawScenario(options, draw_seed >= 0 ? static_cast<std::uint64_t>(draw_seed) : s.seed, path);
+    s.drawn = true;
+    return s;
+  }
   s.duration_s = root.RequireDouble("duration_s", Range::Between(0.0, kMaxDuration_s));
   s.gravity_mps2 = root.GetDouble("gravity_mps2", s.gravity_mps2, Range::Between(kMinGravity_mps2, kMaxGravity_mps2));
   s.camera = LoadCamera(root);

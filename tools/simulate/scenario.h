@@ -11,6 +11,7 @@
 #include "tools/simulate/fault_options.h"
 #include "tools/simulate/marker_options.h"
 #include "tools/simulate/motion_options.h"
+#include "tools/simulate/random_options.h"
 #include "tools/simulate/render_options.h"
 #include "tools/simulate/scene_options.h"
 #include "tools/simulate/sensor_options.h"
@@ -32,11 +33,19 @@ struct Scenario {
   MarkerOptions markers;
   // Calibration faults the dataset does not record (none by default).
   FaultOptions faults;
+  // True when the file held a `random:` section and everything else was drawn from it
+  // (random_scenario.h).
+  bool drawn = false;
 };
 
 // Reads and validates the scenario; throws core::Error naming the file and the key on an
 // unknown key, a wrong type, a value out of range, or a scenario that contradicts itself (the
 // user leaving the room, a marker event where the interface is not over its marker).
-Scenario LoadScenario(const std::string& path);
+//
+// A file with a `random:` section holds only `seed`, `random` and optionally `camera`: the
+// rest is drawn from the section's ranges with `draw_seed` (-1: the file's `seed`), and
+// `drawn` is set. The drawn scenario is checked as a file is once it is written out and read
+// back (mimic_simulate does so before rendering).
+Scenario LoadScenario(const std::string& path, std::int64_t draw_seed = -1);
 
 }  // namespace mimic::tools::simulate

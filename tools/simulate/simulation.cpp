@@ -14,6 +14,7 @@
 #include "tools/simulate/random.h"
 #include "tools/simulate/renderer.h"
 #include "tools/simulate/sample_times.h"
+#include "tools/simulate/scenario_writer.h"
 #include "tools/simulate/scene.h"
 #include "tools/simulate/staged_folder.h"
 
@@ -102,6 +103,18 @@ SimulationSummary Simulate(const Scenario& scenario, std::uint64_t seed, const s
                            bool replace_dataset) {
   StagedFolder folder(out_dir, replace_dataset);
   const SimulationSummary summary = WriteSimulatedDataset(scenario, seed, folder.staging_path());
+  folder.Publish();
+  return summary;
+}
+
+SimulationSummary SimulateWithScenarioFile(Scenario scenario, std::uint64_t seed, const std::string& out_dir,
+                                           bool replace_dataset, const std::string& header) {
+  StagedFolder folder(out_dir, replace_dataset);
+  scenario.seed = seed;
+  const std::string staged_file = folder.staging_path() + "/" + kDatasetScenarioFile;
+  WriteScenarioFile(scenario, header, staged_file);
+  const Scenario written = LoadScenario(staged_file);
+  const SimulationSummary summary = WriteSimulatedDataset(written, seed, folder.staging_path());
   folder.Publish();
   return summary;
 }

@@ -27,6 +27,16 @@ struct SimulationSummary {
 SimulationSummary Simulate(const Scenario& scenario, std::uint64_t seed, const std::string& out_dir,
                            bool replace_dataset = false);
 
+// As Simulate, for a drawn scenario (random_scenario.h): writes it as DIR/scenario.yaml
+// (seed = `seed`), reads that file back (with every check of LoadScenario) and renders the
+// dataset from what the file says, so `mimic_eval --scenario DIR/scenario.yaml` sees exactly
+// the dataset's scene. `header` goes into the file's comment lines.
+SimulationSummary SimulateWithScenarioFile(Scenario scenario, std::uint64_t seed, const std::string& out_dir,
+                                           bool replace_dataset, const std::string& header);
+
+// The name of that file inside the dataset folder.
+inline constexpr char kDatasetScenarioFile[] = "scenario.yaml";
+
 // Writes the dataset into `dir` directly (which DatasetWriter creates); Simulate's core.
 SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t seed,
                                         const std::string& dir);
