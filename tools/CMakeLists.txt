@@ -37,3 +37,7 @@ endif()
 if(TARGET mimic_tool_refine)
   target_link_libraries(mimic_tool_refine PUBLIC mimic_tool_eval)
 endif()
+# mimic_montecarlo plots with the report's canvas.
+if(TARGET mimic_tool_montecarlo)
+  target_link_libraries(mimic_tool_montecarlo PUBLIC mimic_tool_eval)
+endif()

@@ -243,6 +243,11 @@ TEST(SimulateRandom, AScenarioFileWithARandomSectionIsDrawnFromItsRanges) {
   const double width = s.scene.room.max_W_m.x() - s.scene.room.min_W_m.x();
   EXPECT_GE(width, 6.0);
   EXPECT_LE(width, 6.5);
+  // The ranges the section leaves out are the built-in ones (in the struct's units).
+  const RandomOptions defaults;
+  for (const WaypointOptions& w : s.motion.waypoints) ExpectIn(defaults.walk.pitch_rad, w.pitch_rad, "pitch");
+  ExpectIn(defaults.sensors.yaw_offset_O_rad, s.inertial_unit.orientation.yaw_offset_O_rad, "yaw offset");
+  WriteAndReadBack(s, dir);  // passes LoadScenario's checks
   EXPECT_EQ(LoadScenario(path, 9).seed, 9u);  // --seed / --random replaces the file's
   {
     std::ofstream f(path);

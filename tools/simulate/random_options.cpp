@@ -33,6 +33,7 @@ Interval GetInterval(const ConfigNode& node, const std::string& key, const Inter
 
 Interval GetDegreesInterval(const ConfigNode& node, const std::string& key, const Interval& default_rad,
                             Range limits_deg) {
+  if (!node.Has(key)) return default_rad;
   return GetInterval(node, key, {default_rad.min / kRadiansPerDegree, default_rad.max / kRadiansPerDegree},
                      limits_deg, kRadiansPerDegree);
 }
