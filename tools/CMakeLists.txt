@@ -41,3 +41,20 @@ endif()
 if(TARGET mimic_tool_montecarlo)
   target_link_libraries(mimic_tool_montecarlo PUBLIC mimic_tool_eval)
 endif()
+
+# The Monte-Carlo benchmark's smoke run (docs/montecarlo.md): two short random scenes through
+# scripts/montecarlo.sh with both configs, every run scored (about a minute, so it is not in
+# the default run: without MIMIC_MONTECARLO_SMOKE=1 it reports itself skipped). Run it with
+#   MIMIC_MONTECARLO_SMOKE=1 ctest --test-dir build -L montecarlo --output-on-failure
+enable_testing()  # the root enables it after add_subdirectory(tools)
+add_test(NAME montecarlo.smoke
+  COMMAND bash -c "[ \"$MIMIC_MONTECARLO_SMOKE\" = 1 ] || exit 77
+    out='${CMAKE_BINARY_DIR}/montecarlo_smoke' && rm -rf \"$out\" &&
+    scripts/montecarlo.sh --seeds 1-2 --config configs/paper.yaml configs/sensor_spec.yaml \
+      --ranges configs/scenarios/random_smoke.yaml --bin '${CMAKE_BINARY_DIR}/bin' --out \"$out\" &&
+    test -s \"$out/map_error_cdf.png\" &&
+    awk -F, 'NR > 1 && $2 ~ /^random_/ { rows++; if ($NF != \"\" || $7 == \"\" || $10 == \"\") bad++ }
+      END { if (rows != 8 || bad) { print rows \" run rows, \" bad+0 \" failed or unscored\"; exit 1 } }' \
+      \"$out/montecarlo.csv\""
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(montecarlo.smoke PROPERTIES LABELS montecarlo SKIP_RETURN_CODE 77 TIMEOUT 900)
