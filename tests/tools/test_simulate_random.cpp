@@ -259,6 +259,12 @@ TEST(SimulateRandom, AScenarioFileWithARandomSectionIsDrawnFromItsRanges) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SimulateRandom, ConfigsRandomYamlWritesOutTheBuiltInRanges) {
+  const Scenario from_file = LoadScenario("configs/scenarios/random.yaml", 3);
+  EXPECT_TRUE(from_file.drawn);
+  EXPECT_EQ(ScenarioYaml(from_file, ""), ScenarioYaml(DrawScenario(RandomOptions{}, 3, "test"), ""));
+}
+
 TEST(SimulateRandom, TheWalkStartsAtTheOriginFacingTheScreenWithItsCornersInView) {
   const RandomOptions o;
   for (int seed = 1; seed <= kSeeds; ++seed) {
