@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "core/camera.h"
+#include "tests/child_process.h"
 #include "tests/error_of.h"
 #include "tests/tools/simulate_test_files.h"
 #include "tools/simulate/motion.h"
@@ -263,6 +264,40 @@ TEST(SimulateRandom, ConfigsRandomYamlWritesOutTheBuiltInRanges) {
   const Scenario from_file = LoadScenario("configs/scenarios/random.yaml", 3);
   EXPECT_TRUE(from_file.drawn);
   EXPECT_EQ(ScenarioYaml(from_file, ""), ScenarioYaml(DrawScenario(RandomOptions{}, 3, "test"), ""));
+}
+
+TEST(SimulateRandom, TheBuiltInCameraIsThePaperScenariosCamera) {
+  const core::CameraCalibration paper = LoadScenario("configs/scenarios/paper_markers.yaml").camera;
+  const core::CameraCalibration drawn = RandomOptions{}.camera;
+  EXPECT_EQ(drawn.width_px, paper.width_px);
+  EXPECT_EQ(drawn.height_px, paper.height_px);
+  EXPECT_EQ(Eigen::Vector4d(drawn.fu_px, drawn.fv_px, drawn.cu_px, drawn.cv_px),
+            Eigen::Vector4d(paper.fu_px, paper.fv_px, paper.cu_px, paper.cv_px));
+  EXPECT_EQ(drawn.distortion, paper.distortion);
+  EXPECT_EQ(drawn.radtan, paper.radtan);
+  EXPECT_EQ(drawn.rate_hz, paper.rate_hz);
+}
+
+// Bad flags are exit status 2 with a message naming the flag, and nothing is written.
+TEST(SimulateRandom, BadRandomFlagsAreBadInput) {
+  const std::string dir = TempDir("flags");
+  const std::string out = dir + "/out";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--random", "-2", "--out", out}, "--random"},
+      {{"--random", "1", "--seed", "2", "--out", out}, "--seed"},
+      {{"--random", "1", "--scenario", "configs/scenarios/paper_markers.yaml", "--out", out}, "random:"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const std::string log = dir + "/stderr.log";
+    std::filesystem::remove(log);
+    test::ChildProcess child(test::BinaryPath("mimic_simulate"), args, log);
+    ASSERT_TRUE(child.started());
+    EXPECT_EQ(child.Wait(60.0), 2) << args[1];
+    const std::string message = test::ReadAll(log);
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SimulateRandom, TheWalkStartsAtTheOriginFacingTheScreenWithItsCornersInView) {
