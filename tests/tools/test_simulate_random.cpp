@@ -257,6 +257,13 @@ TEST(SimulateRandom, AScenarioFileWithARandomSectionIsDrawnFromItsRanges) {
   const std::string error = test::ErrorOf([&] { LoadScenario(path); });
   EXPECT_NE(error.find("random.walk.duration_s"), std::string::npos) << error;
   EXPECT_NE(error.find(path), std::string::npos) << error;
+  {
+    std::ofstream f(path);
+    f << "%YAML:1.0\nduration_s: 30.0\nrandom:\n  walk:\n    duration_s: [20.0, 30.0]\n";
+  }
+  const std::string beside = test::ErrorOf([&] { LoadScenario(path); });
+  EXPECT_NE(beside.find("'duration_s'"), std::string::npos) << beside;
+  EXPECT_NE(beside.find("drawn from the random: section"), std::string::npos) << beside;
   std::filesystem::remove_all(dir);
 }
 

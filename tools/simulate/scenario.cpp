@@ -114,7 +114,13 @@ Scenario LoadScenario(const std::string& path, std::int64_t draw_seed) {
   if (root.Has("random")) {
     RandomOptions options = LoadRandomOptions(root.Section("random"));
     if (root.Has("camera")) options.camera = LoadCamera(root);
-    file.CheckAllKeysUsed();  // a drawn part written beside `random:` would be ignored
+    for (const char* drawn : {"duration_s", "gravity_mps2", "render", "scene", "motion", "inertial_unit",
+                              "ground_truth", "markers", "faults"}) {
+      if (root.Has(drawn)) {
+        root.Fail(drawn, "is drawn from the random: section (a file with one holds only seed, random and camera)");
+      }
+    }
+    file.CheckAllKeysUsed();
     s = DrawScenario(options, draw_seed >= 0 ? static_cast<std::uint64_t>(draw_seed) : s.seed, path);
     s.drawn = true;
     return s;
