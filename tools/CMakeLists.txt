@@ -53,7 +53,7 @@ add_test(NAME montecarlo.smoke
     scripts/montecarlo.sh --seeds 1-2 --config configs/paper.yaml configs/sensor_spec.yaml \
       --ranges configs/scenarios/random_smoke.yaml --bin '${CMAKE_BINARY_DIR}/bin' --out \"$out\" &&
     test -s \"$out/map_error_cdf.png\" &&
-    awk -F, 'NR > 1 && $2 ~ /^random_/ { rows++; if ($NF != \"\" || $7 == \"\" || $10 == \"\") bad++ }
+    awk -F, 'NR > 1 && $2 ~ /^random_/ { rows++; if ($(NF-1) != \"\" || $7 == \"\" || $10 == \"\") bad++ }
       END { if (rows != 8 || bad) { print rows \" run rows, \" bad+0 \" failed or unscored\"; exit 1 } }' \
       \"$out/montecarlo.csv\""
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

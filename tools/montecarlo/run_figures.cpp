@@ -11,6 +11,7 @@ namespace mimic::tools::montecarlo {
 namespace {
 
 using nlohmann::json;
+using nlohmann::literals::operator""_json_pointer;
 
 constexpr double kMedian = 0.5;
 constexpr double kP90 = 0.9;
@@ -154,6 +155,14 @@ std::vector<RunFigures> ReadRun(const std::string& dir, const std::string& confi
     ReadReport(*report, outlier_m, &refined);
   } else {
     refined.failure = why;
+  }
+  if (const auto report = ReadJson(dir + "/refine/report.json", &why)) {
+    const std::string termination = report->value("/solver/termination"_json_pointer, std::string());
+    if (!termination.empty() && termination != "CONVERGENCE") {
+      const auto iterations = Number(*report, {"solver", "iterations"});
+      refined.note = "refine: " + termination + " after " + std::to_string(iterations ? static_cast<int>(*iterations) : 0) +
+                     " iterations";
+    }
   }
   // The script's note names the stage that failed, which says more than a missing file.
   if (!status.empty()) {

@@ -19,6 +19,9 @@ struct RunFigures {
   std::string scene;   // e.g. random_3, paper_markers_1
   Stage stage = Stage::kFilter;
   std::string failure;  // empty when every stage the row needs ran
+  // For a refined row whose solver did not converge (mimic_refine's report.json `solver`), its
+  // termination and iterations: the refined estimate may then be the filter's unchanged.
+  std::string note;
   std::optional<double> marker_max_m;  // Table II's largest horizontal error (scenes with markers)
   std::optional<double> ate_rmse_m;
   std::optional<double> ate_max_m;

@@ -130,13 +130,13 @@ std::string MarkdownTable(const std::vector<RunFigures>& runs, double outlier_m,
   }
   md << "\n## Per run\n\n| config | scene | stage | " << OverName(outlier_m) << " |";
   for (const Column& c : columns) md << " " << c.name << " |";
-  md << " failure |\n|---|---|---|---|";
+  md << " failure or note |\n|---|---|---|---|";
   for (size_t i = 0; i < columns.size(); ++i) md << "---|";
   md << "---|\n";
   for (const RunFigures& r : runs) {
     md << "| " << r.config << " | " << r.scene << " | " << StageName(r.stage) << " | " << OverCell(r) << " |";
     for (const Column& c : columns) md << " " << Format(c.value(r), c.decimals, "-") << " |";
-    md << " " << r.failure << " |\n";
+    md << " " << (r.failure.empty() ? r.note : r.failure) << " |\n";
   }
   return md.str();
 }
@@ -146,7 +146,7 @@ std::string CsvTable(const std::vector<RunFigures>& runs, double outlier_m) {
   std::ostringstream csv;
   csv << "config,scene,stage,features_scored," << OverName(outlier_m);
   for (const Column& c : columns) csv << "," << c.name;
-  csv << ",failure\n";
+  csv << ",failure,note\n";
   const auto cell = [](std::optional<double> v) { return Format(v, 9, ""); };
   for (const RunFigures& r : runs) {
     csv << r.config << "," << r.scene << "," << StageName(r.stage) << "," << r.map_errors_m.size() << ","
@@ -154,7 +154,7 @@ std::string CsvTable(const std::vector<RunFigures>& runs, double outlier_m) {
     for (const Column& c : columns) csv << "," << cell(c.value(r));
     std::string failure = r.failure;
     std::replace(failure.begin(), failure.end(), ',', ';');
-    csv << "," << failure << "\n";
+    csv << "," << failure << "," << r.note << "\n";
   }
   // The set's rows: scene "median" and "worst", features summed.
   for (const auto& [key, group] : Groups(runs)) {
@@ -166,7 +166,7 @@ std::string CsvTable(const std::vector<RunFigures>& runs, double outlier_m) {
         const Aggregate a = Over(group, c);
         csv << "," << cell(worst ? a.worst : a.median);
       }
-      csv << "," << counts.failed << " failed\n";
+      csv << "," << counts.failed << " failed,\n";
     }
   }
   return csv.str();
