@@ -15,6 +15,9 @@ constexpr double kPathStep_m = 0.05;
 // A drawn yaw is kept within this many turns of zero (the scenario allows +-2), choosing
 // the other way round when a turn would wind it further.
 constexpr double kMaxWinding_rad = 3.0 * M_PI;
+// Actions that do not fit before the end (or find no free target), in a row, before the walk
+// ends: a short look usually still fits after a long excursion did not.
+constexpr int kMaxMisfits = 4;
 
 
 // The angle in (-pi, pi].
@@ -24,7 +27,7 @@ double Wrap(double a) {
   return a - M_PI;
 }
 
-// The yaw of the body at one waypoint; t_s of the waypoint.
+// The body at one waypoint.
 struct Stance {
   double t_s = 0.0;
   Eigen::Vector2d q = Eigen::Vector2d::Zero();  // the body axis (x, z) in W
@@ -205,9 +208,8 @@ RandomWalk Walker::Run() {
   hold.t_s = std::min(DrawIn(rng_, r_.bootstrap_hold_s), walk.duration_s);
   if (hold.t_s > 0.0) plan.push_back(hold);
 
-  // An action that would end after duration_s is dropped; after a few such in a row the
-  // user stands still to the end.
-  constexpr int kMaxMisfits = 4;
+  // An action that would end after duration_s is dropped; after kMaxMisfits such in a row
+  // the user stands still to the end.
   std::vector<double> event_times_s;
   for (int misfits = 0; misfits < kMaxMisfits;) {
     std::vector<Stance> next = plan;
