@@ -479,7 +479,7 @@ bool Estimator::JudgeProbation(const FrameResult& result) {
   patches_ = frontend::PatchStore();
   aligned_ = false;
   alignment_end_ns_ = 0;
-  alignment_sum_wxyz_.setZero();
+  alignment_mean_ = core::RotationMean();
   alignment_.reset();
   q_WO_ = Eigen::Quaterniond::Identity();
   start_pose_from_pnp_ = false;
