@@ -70,42 +70,50 @@ InertialLineProducer::InertialLineProducer(const InertialLineOptions& options) :
   int port = 0;
   udp_ = ParseUdpUrl(options_.source, &host, &port);
   if (udp_) {
-    addrinfo hints{};
-    hints.ai_family = AF_UNSPEC;
-    hints.ai_socktype = SOCK_DGRAM;
-    hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
-    addrinfo* found = nullptr;
-    const int rc = getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found);
-    if (rc != 0) throw core::Error(options_.source + ": cannot resolve '" + host + "': " + gai_strerror(rc));
-    std::string why = "no address";
-    for (addrinfo* a = found; a != nullptr && fd_ < 0; a = a->ai_next) {
-      const int fd = socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
-      if (fd < 0) {
-        why = Errno();
-        continue;
-      }
-      if (options_.udp_receive_buffer_bytes > 0) {
-        const int bytes = options_.udp_receive_buffer_bytes;
-        setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof(bytes));  // best effort
-      }
-      if (bind(fd, a->ai_addr, a->ai_addrlen) != 0) {
-        why = Errno();
-        close(fd);
-        continue;
-      }
-      fd_ = fd;
-    }
-    freeaddrinfo(found);
-    if (fd_ < 0) throw core::Error(options_.source + ": cannot bind: " + why);
-    sockaddr_storage bound{};
-    socklen_t length = sizeof(bound);
-    if (getsockname(fd_, reinterpret_cast<sockaddr*>(&bound), &length) == 0) {
-      bound_port_ = bound.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port)
-                                                : ntohs(reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
-    }
-    LOG(INFO) << name() << ": listening on port " << bound_port_;
-    return;
+    OpenUdp(host, port);
+  } else {
+    OpenSerial();
   }
+}
+
+void InertialLineProducer::OpenUdp(const std::string& host, int port) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_DGRAM;
+  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  const int rc = getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found);
+  if (rc != 0) throw core::Error(options_.source + ": cannot resolve '" + host + "': " + gai_strerror(rc));
+  std::string why = "no address";
+  for (addrinfo* a = found; a != nullptr && fd_ < 0; a = a->ai_next) {
+    const int fd = socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
+    if (fd < 0) {
+      why = Errno();
+      continue;
+    }
+    if (options_.udp_receive_buffer_bytes > 0) {
+      const int bytes = options_.udp_receive_buffer_bytes;
+      setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof(bytes));  // best effort
+    }
+    if (bind(fd, a->ai_addr, a->ai_addrlen) != 0) {
+      why = Errno();
+      close(fd);
+      continue;
+    }
+    fd_ = fd;
+  }
+  freeaddrinfo(found);
+  if (fd_ < 0) throw core::Error(options_.source + ": cannot bind: " + why);
+  sockaddr_storage bound{};
+  socklen_t length = sizeof(bound);
+  if (getsockname(fd_, reinterpret_cast<sockaddr*>(&bound), &length) == 0) {
+    bound_port_ = bound.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&bound)->sin6_port)
+                                              : ntohs(reinterpret_cast<sockaddr_in*>(&bound)->sin_port);
+  }
+  LOG(INFO) << name() << ": listening on port " << bound_port_;
+}
+
+void InertialLineProducer::OpenSerial() {
   fd_ = open(options_.source.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) throw core::Error(options_.source + ": cannot open the serial device: " + Errno());
   termios tty{};

@@ -58,6 +58,9 @@ class InertialLineProducer final : public LiveProducer {
   std::int64_t lines() const { return line_number_; }
 
  private:
+  // Binds the UDP socket, or opens the tty in raw mode; throw core::Error naming the source.
+  void OpenUdp(const std::string& host, int port);
+  void OpenSerial();
   // Parses and pushes one line; false when it was "end" or the sink is stopping.
   bool HandleLine(std::string_view line, core::Timestamp_ns arrival_ns, SampleSink* sink);
   void RunUdp(SampleSink* sink);

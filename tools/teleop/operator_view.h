@@ -107,6 +107,13 @@ class OperatorViewRenderer {
   void DrawMapPanel(const backend::FrameResult& result,
                     const std::vector<backend::MapPointReport>& map_points,
                     const std::optional<Eigen::Vector3d>& p_W_robot_m);
+  // The map panel's parts: the paths so far (one new segment per frame), the map points with
+  // their 3σ extents, and the robot's and the interface's markers.
+  void ExtendPaths(const backend::FrameResult& result, const std::optional<Eigen::Vector3d>& p_W_robot_m);
+  void DrawMapPoints(const backend::FrameResult& result,
+                     const std::vector<backend::MapPointReport>& map_points, cv::Mat* panel);
+  void DrawMarkers(const backend::FrameResult& result, const std::optional<Eigen::Vector3d>& p_W_robot_m,
+                   cv::Mat* panel);
   void DrawText(const backend::FrameResult& result, const std::optional<Eigen::Vector3d>& p_W_robot_m,
                 robot::EstimateHealth health);
   void DrawCovarianceEllipse(cv::Mat* target, const cv::Point2d& center_px,

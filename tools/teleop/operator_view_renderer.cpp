@@ -186,6 +186,15 @@ void OperatorViewRenderer::DrawCameraPanel(const cv::Mat& image, const backend::
 void OperatorViewRenderer::DrawMapPanel(const backend::FrameResult& result,
                                         const std::vector<backend::MapPointReport>& map_points,
                                         const std::optional<Eigen::Vector3d>& p_W_robot_m) {
+  ExtendPaths(result, p_W_robot_m);
+  cv::Mat panel = canvas_(map_rect_);
+  map_layer_.copyTo(panel);
+  DrawMapPoints(result, map_points, &panel);
+  DrawMarkers(result, p_W_robot_m, &panel);
+}
+
+void OperatorViewRenderer::ExtendPaths(const backend::FrameResult& result,
+                                       const std::optional<Eigen::Vector3d>& p_W_robot_m) {
   const cv::Point2d origin(map_rect_.x, map_rect_.y);
   const int t = options_.line_thickness_px;
   // The paths accumulate in the layer: one new segment per frame.
@@ -203,9 +212,12 @@ void OperatorViewRenderer::DrawMapPanel(const backend::FrameResult& result,
     }
     last_robot_px_ = p;
   }
-  cv::Mat panel = canvas_(map_rect_);
-  map_layer_.copyTo(panel);
+}
 
+void OperatorViewRenderer::DrawMapPoints(const backend::FrameResult& result,
+                                         const std::vector<backend::MapPointReport>& map_points,
+                                         cv::Mat* panel) {
+  const cv::Point2d origin(map_rect_.x, map_rect_.y);
   std::unordered_map<int, backend::FeatureTrackStatus> status_of;
   for (const backend::FeatureReport& f : result.features) status_of[f.id] = f.status;
   const double ppm2 = px_per_m_ * px_per_m_;
@@ -217,40 +229,43 @@ void OperatorViewRenderer::DrawMapPanel(const backend::FrameResult& result,
     // (col, row) = -px_per_m (x, z) + const, so the pixel covariance is px_per_m² P_xz.
     Eigen::Matrix2d P_xz;
     P_xz << m.P_p_W_m2(0, 0), m.P_p_W_m2(0, 2), m.P_p_W_m2(2, 0), m.P_p_W_m2(2, 2);
-    DrawCovarianceEllipse(&panel, p, ppm2 * P_xz, color);
-    if (std::abs(p.x) > panel.cols * 2 || std::abs(p.y) > panel.rows * 2) continue;
+    DrawCovarianceEllipse(panel, p, ppm2 * P_xz, color);
+    if (std::abs(p.x) > panel->cols * 2 || std::abs(p.y) > panel->rows * 2) continue;
     if (m.known) {
-      cv::circle(panel, Fixed(p), static_cast<int>((options_.map_point_radius_px + kKnownRingExtra_px) * kShiftScale),
+      cv::circle(*panel, Fixed(p), static_cast<int>((options_.map_point_radius_px + kKnownRingExtra_px) * kShiftScale),
                  kKnownRing, 1, cv::LINE_8, kShiftBits);
     }
-    cv::circle(panel, Fixed(p), static_cast<int>(options_.map_point_radius_px * kShiftScale), color, cv::FILLED,
+    cv::circle(*panel, Fixed(p), static_cast<int>(options_.map_point_radius_px * kShiftScale), color, cv::FILLED,
                cv::LINE_8, kShiftBits);
   }
+}
 
+void OperatorViewRenderer::DrawMarkers(const backend::FrameResult& result,
+                                       const std::optional<Eigen::Vector3d>& p_W_robot_m, cv::Mat* panel) {
+  const cv::Point2d origin(map_rect_.x, map_rect_.y);
+  const int t = options_.line_thickness_px;
   if (p_W_robot_m && p_W_robot_m->allFinite() && last_robot_px_) {
     const cv::Point2d p = *last_robot_px_;
     const double h = options_.robot_marker_px;
-    if (std::abs(p.x) < panel.cols * 2 && std::abs(p.y) < panel.rows * 2) {
-      cv::rectangle(panel, Fixed(p - cv::Point2d(h, h)), Fixed(p + cv::Point2d(h, h)), view_colors::kRobot, cv::FILLED,
+    if (std::abs(p.x) < panel->cols * 2 && std::abs(p.y) < panel->rows * 2) {
+      cv::rectangle(*panel, Fixed(p - cv::Point2d(h, h)), Fixed(p + cv::Point2d(h, h)), view_colors::kRobot, cv::FILLED,
                     cv::LINE_8, kShiftBits);
     }
   }
-  if (result.p_WI_m.allFinite()) {
-    const cv::Point2d p = MapToCanvas(result.p_WI_m.x(), result.p_WI_m.z()) - origin;
-    if (std::abs(p.x) < panel.cols * 2 && std::abs(p.y) < panel.rows * 2) {
-      // Heading: the optical axis z^I in W, projected on the floor plane.
-      const Eigen::Vector3d forward_W = result.q_WI * Eigen::Vector3d::UnitZ();
-      const Eigen::Vector2d d(forward_W.x(), forward_W.z());
-      if (d.norm() > 0.0 && options_.heading_length_m > 0.0) {
-        const Eigen::Vector2d tip = Eigen::Vector2d(result.p_WI_m.x(), result.p_WI_m.z()) +
-                                    options_.heading_length_m * d.normalized();
-        cv::arrowedLine(panel, Fixed(p), Fixed(MapToCanvas(tip.x(), tip.y()) - origin), view_colors::kInterface,
-                        t + 1, cv::LINE_8, kShiftBits, kArrowTipFraction);
-      }
-      cv::circle(panel, Fixed(p), static_cast<int>(options_.map_point_radius_px * 2 * kShiftScale),
-                 view_colors::kInterface, t + 1, cv::LINE_8, kShiftBits);
-    }
+  if (!result.p_WI_m.allFinite()) return;
+  const cv::Point2d p = MapToCanvas(result.p_WI_m.x(), result.p_WI_m.z()) - origin;
+  if (std::abs(p.x) >= panel->cols * 2 || std::abs(p.y) >= panel->rows * 2) return;
+  // Heading: the optical axis z^I in W, projected on the floor plane.
+  const Eigen::Vector3d forward_W = result.q_WI * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector2d d(forward_W.x(), forward_W.z());
+  if (d.norm() > 0.0 && options_.heading_length_m > 0.0) {
+    const Eigen::Vector2d tip = Eigen::Vector2d(result.p_WI_m.x(), result.p_WI_m.z()) +
+                                options_.heading_length_m * d.normalized();
+    cv::arrowedLine(*panel, Fixed(p), Fixed(MapToCanvas(tip.x(), tip.y()) - origin), view_colors::kInterface,
+                    t + 1, cv::LINE_8, kShiftBits, kArrowTipFraction);
   }
+  cv::circle(*panel, Fixed(p), static_cast<int>(options_.map_point_radius_px * 2 * kShiftScale),
+             view_colors::kInterface, t + 1, cv::LINE_8, kShiftBits);
 }
 
 std::optional<HealthLine> HealthStatusLine(robot::EstimateHealth health) {
