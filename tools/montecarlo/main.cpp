@@ -18,6 +18,7 @@
 
 #include "core/error.h"
 #include "tools/common/exit_codes.h"
+#include "tools/common/flags.h"
 #include "tools/montecarlo/cdf_plot.h"
 #include "tools/montecarlo/run_figures.h"
 #include "tools/montecarlo/table.h"
@@ -99,14 +100,12 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("mimic_montecarlo --runs DIR/runs --out DIR [--outlier_m 0.2] [--title TEXT]");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  if (const auto status = mimic::tools::ParseFlags(
+          "mimic_montecarlo --runs DIR/runs --out DIR [--outlier_m 0.2] [--title TEXT]", &argc, &argv)) {
+    return *status;
+  }
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
-  if (argc > 1) {
-    std::cerr << "unexpected argument '" << argv[1] << "' (all inputs are flags; see --help)\n";
-    return mimic::tools::kExitBadInput;
-  }
   try {
     return Run();
   } catch (const mimic::core::Error& e) {
