@@ -142,7 +142,7 @@ ToolRun RunTool(const std::string& tool, const std::vector<std::string>& args) {
 const std::vector<std::pair<std::string, std::string>> kTools = {
     {"simulate", "-scenario"}, {"teleop", "-dataset"},     {"robot_sim", "-listen"},
     {"eval", "-estimate"},     {"refine", "-run"},         {"robot_path", "-state_csv"},
-    {"imu_send", "-udp"}};
+    {"imu_send", "-udp"},      {"montecarlo", "-runs"}};
 
 TEST(ToolFlags, EveryToolRefusesAnUnknownFlagWithStatusTwoNamingIt) {
   for (const auto& [tool, flag] : kTools) {
