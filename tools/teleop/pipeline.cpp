@@ -40,7 +40,8 @@ TeleopPipeline::TeleopPipeline(TeleopConfig config, const std::atomic<bool>* sto
   camera_ = core::MakeCamera(input_->camera());
   OpenRobot();
   estimator_ = std::make_unique<backend::Estimator>(app.filter, app.frontend, *camera_, app.filter.q_IS);
-  // The view last: it creates files.
+  // The view after everything that can fail on bad input: it creates files (the smoother's
+  // tap below cannot fail).
   if (config_.view) {
     const cv::Size image_size(input_->camera().width_px, input_->camera().height_px);
     view_ = std::make_unique<ViewTap>(*config_.view, image_size, app.robot, config_.view_flag);
@@ -88,9 +89,9 @@ RunFolder TeleopPipeline::Finish(const TeleopOutcome& outcome, RunFolder run) {
   SummaryInputs summary;
   if (smoother_) {
     smoother_->Finish();
-    run.consistency = smoother_->smoother().Reports();
-    run.smoother_updates = smoother_->smoother().Updates();
-    summary.smoother = smoother_->smoother().stats();
+    run.consistency = smoother_->Reports();
+    run.smoother_updates = smoother_->Updates();
+    summary.smoother = smoother_->SmootherStats();
     summary.smoother_feed = smoother_->stats();
   }
   input_->Stop();

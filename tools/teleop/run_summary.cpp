@@ -73,7 +73,7 @@ void AddBootstrapSummary(const TeleopOutcome& o, RunFolder* run) {
   run->summary.text.emplace_back("bootstrap_waiting_for",
                                  o.first_verified_frame ? "" : o.last_bootstrap_missing);
   for (auto& [key, value] : run->summary.text) {
-    if (key == "bootstrap" && !o.first_tracked_frame) {
+    if (key == "bootstrap" && !o.first_verified_frame) {
       value = "none (the known features were never verified in view)";
     }
   }
@@ -91,6 +91,8 @@ void AddSmootherNumbers(const SummaryInputs& in, const TeleopOutcome& outcome, R
   n.emplace_back("smoother_keyframes", static_cast<double>(stats.keyframes));
   n.emplace_back("smoother_deferred_frames", static_cast<double>(in.smoother_feed.deferred_frames));
   n.emplace_back("smoother_dropped_keyframes", static_cast<double>(in.smoother_feed.dropped_keyframes));
+  n.emplace_back("smoother_rejected_keyframes", static_cast<double>(stats.rejected_keyframes));
+  n.emplace_back("smoother_restarts", static_cast<double>(in.smoother_feed.restarts));
   n.emplace_back("smoother_updates", static_cast<double>(updates));
   n.emplace_back("smoother_updates_per_s", outcome.wall_s > 0.0 ? updates / outcome.wall_s : 0.0);
   n.emplace_back("smoother_solve_ms_mean", updates > 0 ? solve_ms_sum / updates : 0.0);
@@ -101,7 +103,8 @@ void AddSmootherNumbers(const SummaryInputs& in, const TeleopOutcome& outcome, R
   // The first keyframe the monitor judged inconsistent (s after the first frame), and the
   // first frame the robot's health was inconsistent at, when the verdict reached it; -1 when
   // never.
-  const core::Timestamp_ns t0_ns = run->trajectory.front().t_ns;
+  // A run stopped before its first frame has no time origin: no time to report.
+  const core::Timestamp_ns t0_ns = run->trajectory.empty() ? 0 : run->trajectory.front().t_ns;
   double first_inconsistent_s = -1.0;
   const auto& reports = *run->consistency;
   for (const auto& r : reports) {

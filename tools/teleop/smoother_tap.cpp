@@ -10,9 +10,52 @@ namespace smoother = backend::smoother;
 SmootherTap::SmootherTap(const smoother::SmootherOptions& options, const core::CameraModel& camera,
                          const Eigen::Quaterniond& q_IS)
     : options_(options),
-      feed_(options.keyframes, q_IS, options.noise.use_orientation, options.noise.use_accelerometer,
-            options.noise.use_gyroscope, options.queue_capacity),
+      camera_(camera),
+      q_IS_(q_IS),
+      feed_(NewFeed()),
       smoother_(std::make_unique<smoother::BackgroundSmoother>(options, camera)) {}
+
+smoother::SmootherFeed SmootherTap::NewFeed() const {
+  return smoother::SmootherFeed(options_.keyframes, q_IS_, options_.noise.use_orientation,
+                                options_.noise.use_accelerometer, options_.noise.use_gyroscope,
+                                options_.queue_capacity);
+}
+
+void SmootherTap::Restart() {
+  smoother_->Finish();
+  for (auto& r : smoother_->Reports()) earlier_reports_.push_back(std::move(r));
+  for (auto& u : smoother_->Updates()) earlier_updates_.push_back(u);
+  const smoother::BackgroundSmootherStats s = smoother_->stats();
+  earlier_stats_.keyframes += s.keyframes;
+  earlier_stats_.rejected_keyframes += s.rejected_keyframes;
+  earlier_stats_.updates += s.updates;
+  earlier_stats_.worker_busy_s += s.worker_busy_s;
+  dropped_keyframes_before_ += feed_.dropped_keyframes();
+  feed_ = NewFeed();
+  smoother_ = std::make_unique<smoother::BackgroundSmoother>(options_, camera_);
+  ++restarts_;
+}
+
+std::vector<smoother::ConsistencyReport> SmootherTap::Reports() const {
+  std::vector<smoother::ConsistencyReport> all = earlier_reports_;
+  for (auto& r : smoother_->Reports()) all.push_back(std::move(r));
+  return all;
+}
+
+std::vector<smoother::SmootherUpdate> SmootherTap::Updates() const {
+  std::vector<smoother::SmootherUpdate> all = earlier_updates_;
+  for (const auto& u : smoother_->Updates()) all.push_back(u);
+  return all;
+}
+
+smoother::BackgroundSmootherStats SmootherTap::SmootherStats() const {
+  smoother::BackgroundSmootherStats s = smoother_->stats();
+  s.keyframes += earlier_stats_.keyframes;
+  s.rejected_keyframes += earlier_stats_.rejected_keyframes;
+  s.updates += earlier_stats_.updates;
+  s.worker_busy_s += earlier_stats_.worker_busy_s;
+  return s;
+}
 
 void SmootherTap::OnSample(const core::SensorSample& sample) {
   if (const auto* q = std::get_if<core::OrientationSample>(&sample)) feed_.AddOrientation(*q);
@@ -40,7 +83,16 @@ smoother::FeedFrame FeedFrameOf(const backend::FrameResult& result, std::int64_t
 }
 
 void SmootherTap::OnFrame(const backend::FrameResult& result, const backend::Estimator& estimator) {
-  if (!result.bootstrapped || !result.health.ok()) return;
+  if (result.bootstrap_withdrawn) {
+    Restart();
+    return;
+  }
+  if (!result.bootstrapped) {
+    // No state, nothing to smooth: the feed keeps no samples until the start.
+    feed_ = NewFeed();
+    return;
+  }
+  if (!result.health.ok()) return;
   if (!feed_.aligned()) {
     if (const auto q_WO = estimator.settled_q_WO()) {
       feed_.SetAlignment(smoother::AlignmentForSmoother(options_, *q_WO));
@@ -61,7 +113,8 @@ void SmootherTap::OnFrame(const backend::FrameResult& result, const backend::Est
 SmootherTapStats SmootherTap::stats() const {
   SmootherTapStats s;
   s.deferred_frames = deferred_frames_;
-  s.dropped_keyframes = feed_.dropped_keyframes();
+  s.dropped_keyframes = dropped_keyframes_before_ + feed_.dropped_keyframes();
+  s.restarts = restarts_;
   return s;
 }
 

@@ -6,8 +6,14 @@
 // that become keyframes (one in several), and submits the keyframe snapshots to the
 // BackgroundSmoother's bounded queue. The smoother itself never holds a reference to the
 // filter.
+//
+// A start that is withdrawn (docs/filter.md, "A verified start") forgets the filter's state,
+// map and R^WO: the tap then finishes that smoother (its reports and solves stay in the run's
+// record) and starts a new one with a new feed, so no window spans two starts. While the
+// estimator has no state, the feed keeps no samples (the next start begins afresh).
 
 #include <memory>
+#include <vector>
 
 #include "backend/estimator.h"
 #include "backend/frame_result.h"
@@ -22,6 +28,7 @@ namespace mimic::tools::teleop {
 struct SmootherTapStats {
   int deferred_frames = 0;    // frames that could not become keyframes (the queue full)
   int dropped_keyframes = 0;  // taken before the alignment, dropped when it took too long
+  int restarts = 0;           // smoothers finished and started anew (a withdrawn start)
 };
 
 class SmootherTap {
@@ -38,14 +45,29 @@ class SmootherTap {
   backend::smoother::ConsistencyLevel level() const { return smoother_->level(); }
   // Solves what is queued, then stops the worker. Idempotent.
   void Finish() { smoother_->Finish(); }
-  const backend::smoother::BackgroundSmoother& smoother() const { return *smoother_; }
+  // Over the whole run (every smoother the tap started), in order.
+  std::vector<backend::smoother::ConsistencyReport> Reports() const;
+  std::vector<backend::smoother::SmootherUpdate> Updates() const;
+  backend::smoother::BackgroundSmootherStats SmootherStats() const;
   SmootherTapStats stats() const;
 
  private:
+  backend::smoother::SmootherFeed NewFeed() const;
+  // Finishes the smoother, keeps its record, and starts a new smoother and feed.
+  void Restart();
+
   backend::smoother::SmootherOptions options_;
+  const core::CameraModel& camera_;
+  Eigen::Quaterniond q_IS_;
   backend::smoother::SmootherFeed feed_;
   int deferred_frames_ = 0;
+  int dropped_keyframes_before_ = 0;  // by the feeds before this one
+  int restarts_ = 0;
   std::unique_ptr<backend::smoother::BackgroundSmoother> smoother_;
+  // The record of the smoothers finished at a restart.
+  std::vector<backend::smoother::ConsistencyReport> earlier_reports_;
+  std::vector<backend::smoother::SmootherUpdate> earlier_updates_;
+  backend::smoother::BackgroundSmootherStats earlier_stats_;
 };
 
 // The frame as the feed sees it (without the map, which only keyframes copy).
