@@ -9,7 +9,6 @@
 
 #include "core/error.h"
 #include "core/number_format.h"
-#include "robot/clock.h"
 
 namespace mimic::robot {
 
@@ -68,8 +67,9 @@ bool TcpRobotLink::SharedLimits::TryLoad(CommandLimits* l) const {
 // ---- Construction -----------------------------------------------------------------------------
 
 TcpRobotLink::TcpRobotLink(const LinkOptions& options, const CommandLimits& limits,
-                           std::string client_name)
-    : options_(options),
+                           std::string client_name, std::shared_ptr<const Clock> clock)
+    : clock_(std::move(clock)),
+      options_(options),
       limits_(limits),
       client_name_(std::move(client_name)),
       connect_timeout_ns_(Ns(options.connect_timeout_s)),
@@ -79,7 +79,7 @@ TcpRobotLink::TcpRobotLink(const LinkOptions& options, const CommandLimits& limi
       response_timeout_ns_(Ns(options.response_timeout_s)),
       shutdown_timeout_ns_(Ns(options.shutdown_timeout_s)),
       estimator_timeout_ns_(Ns(options.estimator_timeout_s)),
-      last_alive_ns_(SteadyNow_ns()),
+      last_alive_ns_(clock_->Now_ns()),
       lines_(kMaxLineBytes),
       backoff_ns_(reconnect_min_ns_) {
   std::string error;
@@ -112,7 +112,7 @@ std::string TcpRobotLink::Validate(const RobotCommand& command) const {
 }
 
 SendResult TcpRobotLink::Send(const RobotCommand& command, core::Timestamp_ns origin_ns) {
-  const core::Timestamp_ns now_ns = SteadyNow_ns();
+  const core::Timestamp_ns now_ns = clock_->Now_ns();
   last_alive_ns_.store(now_ns);
   SendResult result;
   result.reason = shutdown_called_.load() ? kShutDown : Validate(command);
@@ -131,7 +131,7 @@ SendResult TcpRobotLink::Send(const RobotCommand& command, core::Timestamp_ns or
   return result;
 }
 
-void TcpRobotLink::KeepAlive() { last_alive_ns_.store(SteadyNow_ns()); }
+void TcpRobotLink::KeepAlive() { last_alive_ns_.store(clock_->Now_ns()); }
 
 std::optional<RobotState> TcpRobotLink::LatestState() const {
   std::lock_guard<std::mutex> lock(stats_mutex_);
@@ -165,7 +165,7 @@ bool TcpRobotLink::Shutdown() {
   // goes away (docs/robot-protocol.md), and waiting would only delay the caller's exit.
   const bool was_connected = connected_.load();
   if (was_connected) {
-    const core::Timestamp_ns now_ns = SteadyNow_ns();
+    const core::Timestamp_ns now_ns = clock_->Now_ns();
     stop_box_.Write(
         Outgoing{RobotCommand::Stop(), now_ns, 0, ++next_order_, /*shutdown_stop=*/true});
     queued_.fetch_add(1);
@@ -194,7 +194,7 @@ bool TcpRobotLink::Shutdown() {
 
 void TcpRobotLink::Run() {
   while (!thread_stop_.load()) {
-    Step(SteadyNow_ns());
+    Step(clock_->Now_ns());
     pollfd fds[2] = {{wake_.fd(), POLLIN, 0}, {-1, 0, 0}};
     nfds_t count = 1;
     if (socket_.valid()) {
@@ -204,8 +204,8 @@ void TcpRobotLink::Run() {
                           : static_cast<short>(POLLIN | (send_.pending() > 0 ? POLLOUT : 0));
       count = 2;
     }
-    const int ready = ::poll(fds, count, PollTimeoutMs(SteadyNow_ns()));
-    const core::Timestamp_ns now_ns = SteadyNow_ns();
+    const int ready = ::poll(fds, count, PollTimeoutMs(clock_->Now_ns()));
+    const core::Timestamp_ns now_ns = clock_->Now_ns();
     if (ready < 0) {
       PLOG_IF(ERROR, errno != EINTR) << "robot link: poll";
       continue;
@@ -226,7 +226,7 @@ void TcpRobotLink::Run() {
   }
   // A last attempt at what is pending (the shutdown stop, when its wait timed out).
   if (socket_.valid() && phase_ == Phase::kReady) {
-    const core::Timestamp_ns now_ns = SteadyNow_ns();
+    const core::Timestamp_ns now_ns = clock_->Now_ns();
     TakeMailboxes();
     WritePending(now_ns);
   }
@@ -441,7 +441,7 @@ void TcpRobotLink::FlushSocket(core::Timestamp_ns now_ns) {
     Fail(error, now_ns);
     return;
   }
-  const core::Timestamp_ns written_ns = SteadyNow_ns();
+  const core::Timestamp_ns written_ns = clock_->Now_ns();
   while (!unwritten_.empty() && unwritten_.front().end_byte <= send_.written_total()) {
     InFlight f = unwritten_.front();
     unwritten_.pop_front();

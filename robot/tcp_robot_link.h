@@ -21,11 +21,13 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
 
+#include "robot/clock.h"
 #include "robot/latest_value.h"
 #include "robot/line_splitter.h"
 #include "robot/link_options.h"
@@ -38,8 +40,10 @@ class TcpRobotLink final : public RobotLink {
  public:
   // Starts the I/O thread, which connects on its own. `limits`: what this client may send
   // (PolicyCommandLimits). `client_name` goes into the hello. Throws core::Error when
-  // options.address does not parse.
-  TcpRobotLink(const LinkOptions& options, const CommandLimits& limits, std::string client_name);
+  // options.address does not parse. `clock`: what every timeout, period and latency is measured
+  // on (tests pass one they advance); the steady clock by default.
+  TcpRobotLink(const LinkOptions& options, const CommandLimits& limits, std::string client_name,
+               std::shared_ptr<const Clock> clock = std::make_shared<SteadyClock>());
   ~TcpRobotLink() override;  // Shutdown(), if not called yet
   TcpRobotLink(const TcpRobotLink&) = delete;
   TcpRobotLink& operator=(const TcpRobotLink&) = delete;
@@ -113,6 +117,7 @@ class TcpRobotLink final : public RobotLink {
   void FinishShutdownStop(bool acked);
   int PollTimeoutMs(core::Timestamp_ns now_ns) const;
 
+  const std::shared_ptr<const Clock> clock_;
   const LinkOptions options_;
   const CommandLimits limits_;
   const std::string client_name_;

@@ -1,6 +1,9 @@
 // TcpRobotLink against mimic_robot_sim's server, in-process on loopback: commands reach the
 // robot and are acknowledged, state flows at 10 Hz or more, nothing invalid leaves, Send never
 // blocks, the link reconnects when the robot returns, and every way of ending stops the robot.
+// Periods and timeouts (state rate, estimator silence, braking after a stop) are checked with
+// link and robot on one clock the test advances (RobotLinkClockTest, tests/robot/manual_clock.h);
+// the tests on the steady clock only wait, bounded, for what must happen.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,6 +20,7 @@
 #include "robot/socket.h"
 #include "robot/tcp_robot_link.h"
 #include "tools/robot_sim/robot_server.h"
+#include "tests/robot/manual_clock.h"
 #include "tests/robot/wait_helpers.h"
 
 namespace mimic::robot {
@@ -56,14 +60,6 @@ class RobotLinkTest : public ::testing::Test {
     return link;
   }
 
-  void DriveAtFullSpeed(TcpRobotLink* link) {
-    ASSERT_TRUE(link->Send(RobotCommand::MoveTo(5.0, 0.0, 0.3), 0).queued);
-    ASSERT_TRUE(WaitFor([&] {
-      link->KeepAlive();
-      return server_->ModelState().v_mps >= 0.3;
-    }));
-  }
-
   PolicyOptions policy_;
   LinkOptions link_options_ = [] {
     LinkOptions o;
@@ -98,17 +94,6 @@ TEST_F(RobotLinkTest, CommandsReachTheRobotAndAreAcknowledged) {
     const auto state = link->LatestState();
     return state && state->reported.moving;
   }));
-}
-
-TEST_F(RobotLinkTest, StateArrivesAtTenHertzOrMore) {
-  auto link = Connect();
-  const std::int64_t before = link->Stats().states;
-  const core::Timestamp_ns start_ns = SteadyNow_ns();
-  WaitFor([] { return false; }, 1.0);
-  const double rate_hz = (link->Stats().states - before) / SecondsSince(start_ns);
-  std::cout << "[ measured ] state rate at the link: " << rate_hz << " Hz\n";
-  RecordProperty("state_rate_hz", std::to_string(rate_hz));
-  EXPECT_GE(rate_hz, 10.0);
 }
 
 // The link times every command it writes. How long that takes is a speed figure, measured by
@@ -197,8 +182,9 @@ TEST_F(RobotLinkTest, ReconnectsWhenTheRobotReturnsAndResendsTheLatestTargets) {
   const core::Timestamp_ns back_ns = SteadyNow_ns();
   ASSERT_TRUE(WaitFor([&] { return link->connected(); }));
   const double reconnect_s = SecondsSince(back_ns);
+  // A speed figure, not asserted (timing belongs to benchmarks); the bounded wait above is the
+  // check that it reconnects at all.
   std::cout << "[ measured ] reconnected " << reconnect_s << " s after the robot returned\n";
-  EXPECT_LE(reconnect_s, link_options_.reconnect_max_s + link_options_.connect_timeout_s);
   ASSERT_TRUE(WaitFor([&] {
     const RobotModelState s = server_->ModelState();
     return s.has_target && s.pan_target_rad == 0.3;
@@ -237,53 +223,114 @@ TEST_F(RobotLinkTest, AStopCancelsTheResend) {
   EXPECT_EQ(link->Stats().commands_resent, 0);
 }
 
-TEST_F(RobotLinkTest, ShutdownStopsTheRobotWithinHalfASecond) {
-  auto link = Connect();
-  DriveAtFullSpeed(link.get());
-  const core::Timestamp_ns start_ns = SteadyNow_ns();
-  EXPECT_TRUE(link->Shutdown());  // the stop was acknowledged
-  const double shutdown_s = SecondsSince(start_ns);
-  ASSERT_TRUE(WaitFor([&] { return !server_->ModelState().moving(); }, 2.0));
-  const double standstill_s = SecondsSince(start_ns);
-  std::cout << "[ measured ] Shutdown returned after " << 1e3 * shutdown_s
-            << " ms; robot at a standstill after " << standstill_s << " s\n";
-  RecordProperty("shutdown_standstill_s", std::to_string(standstill_s));
-  EXPECT_LE(shutdown_s, link_options_.shutdown_timeout_s);
-  EXPECT_LE(standstill_s, 0.5);
+// Link and robot on one clock the test advances by whole state periods. The link heartbeats
+// once per period, so each advance makes the link write exactly one heartbeat in the loop that
+// first sees the new time: once it is written, that loop's estimator check has run too.
+class RobotLinkClockTest : public RobotLinkTest {
+ protected:
+  void SetUp() override {
+    link_options_.heartbeat_period_s = sim_options_.state_period_s;
+    server_ = std::make_unique<RobotServer>(sim_options_, RobotAddress{"127.0.0.1", 0}, nullptr,
+                                            clock_);
+    server_->Start();
+    port_ = server_->port();
+  }
+  std::unique_ptr<TcpRobotLink> ConnectOnTheClock() {
+    LinkOptions o = link_options_;
+    o.address = "tcp://127.0.0.1:" + std::to_string(port_);
+    auto link = std::make_unique<TcpRobotLink>(o, PolicyCommandLimits(policy_), "test", clock_);
+    EXPECT_TRUE(WaitFor([&] { return link->connected() && link->Stats().heartbeats_written > 0; }));
+    return link;
+  }
+  // One state period later on both sides: the robot's state for the new instant has reached
+  // the link, and the link has written its heartbeat for it.
+  void AdvancePeriod(TcpRobotLink* link) {
+    const std::int64_t heartbeats = link->Stats().heartbeats_written;
+    clock_->Advance(sim_options_.state_period_s);
+    const core::Timestamp_ns now_ns = clock_->Now_ns();
+    ASSERT_TRUE(WaitFor([&] {
+      const auto state = link->LatestState();
+      return link->Stats().heartbeats_written > heartbeats && state && state->reported.t_ns == now_ns;
+    })) << "the link or the robot did not see the advanced time";
+  }
+  int PeriodsIn(double t_s) const {
+    return static_cast<int>(std::lround(t_s / sim_options_.state_period_s));
+  }
+  void DriveAtFullSpeedOnTheClock(TcpRobotLink* link) {
+    ASSERT_TRUE(link->Send(RobotCommand::MoveTo(5.0, 0.0, 0.3), 0).queued);
+    // 0.3 m/s at 0.5 m/s² is 0.6 s; a few periods more at most.
+    for (int i = 0; i < PeriodsIn(1.0) && server_->ModelState().v_mps < 0.3; ++i) {
+      link->KeepAlive();
+      AdvancePeriod(link);
+    }
+    ASSERT_EQ(server_->ModelState().v_mps, 0.3);
+  }
+  // Advances the robot's clock by its braking time from 0.3 m/s (and a step), then waits
+  // (bounded) for its model to show it standing.
+  bool BrakesToAStandstillInItsBrakingTime() {
+    clock_->Advance(0.3 / sim_options_.model.max_decel_mps2 + sim_options_.step_s);
+    return WaitFor([&] { return !server_->ModelState().moving(); });
+  }
+
+  std::shared_ptr<test::ManualClock> clock_ = std::make_shared<test::ManualClock>();
+};
+
+// The paper's robot reports at 10 Hz or more; the simulator's 20 Hz reach the link, one state
+// per period of the robot's clock, each stamped with its instant.
+TEST_F(RobotLinkClockTest, AStateReachesTheLinkEveryStatePeriod) {
+  auto link = ConnectOnTheClock();
+  const std::int64_t before = link->Stats().states;
+  const int periods = PeriodsIn(1.0);
+  for (int i = 0; i < periods; ++i) AdvancePeriod(link.get());
+  EXPECT_EQ(link->Stats().states - before, periods);
+  EXPECT_GE(periods, 10);
+  EXPECT_EQ(link->LatestState()->received_ns, clock_->Now_ns());  // on the link's clock
+}
+
+// Silent for exactly estimator_timeout_s: no stop; one period later the link has sent one.
+TEST_F(RobotLinkClockTest, ASilentEstimatorMakesTheLinkStopTheRobotJustAfterTheTimeout) {
+  link_options_.estimator_timeout_s = 4 * sim_options_.state_period_s;  // 0.2 s
+  auto link = ConnectOnTheClock();
+  ASSERT_TRUE(link->Send(RobotCommand::MoveTo(3.0, 0.0, 0.3), 0).queued);
+  // Alive: a KeepAlive every period for half a second, no stop.
+  for (int i = 0; i < PeriodsIn(0.5); ++i) {
+    link->KeepAlive();
+    AdvancePeriod(link.get());
+  }
+  EXPECT_EQ(link->Stats().estimator_stops, 0);
+  EXPECT_TRUE(server_->ModelState().has_target);
+  // Then the estimator hangs, right after its last KeepAlive.
+  link->KeepAlive();
+  for (int i = 0; i < PeriodsIn(link_options_.estimator_timeout_s); ++i) AdvancePeriod(link.get());
+  EXPECT_EQ(link->Stats().estimator_stops, 0) << "stopped before the estimator timeout";
+  EXPECT_TRUE(server_->ModelState().has_target);
+  AdvancePeriod(link.get());
+  EXPECT_EQ(link->Stats().estimator_stops, 1) << "no stop one period after the timeout";
+  EXPECT_TRUE(WaitFor([&] { return !server_->ModelState().has_target; }));
+}
+
+// Shutdown sends a stop and returns once the robot acknowledged it: the robot has no target
+// then, and brakes to a standstill in its braking time (0.3 s from 0.3 m/s).
+TEST_F(RobotLinkClockTest, ShutdownStopsTheRobot) {
+  auto link = ConnectOnTheClock();
+  DriveAtFullSpeedOnTheClock(link.get());
+  EXPECT_TRUE(link->Shutdown());  // the stop was acknowledged, so the robot executed it
+  EXPECT_FALSE(server_->ModelState().has_target);
+  EXPECT_TRUE(BrakesToAStandstillInItsBrakingTime());
   // Afterwards nothing more is accepted.
   EXPECT_FALSE(link->Send(RobotCommand::MoveTo(1.0, 0.0, 0.3), 0).queued);
 }
 
-TEST_F(RobotLinkTest, DestroyingTheLinkStopsTheRobotToo) {
-  auto link = Connect();
-  DriveAtFullSpeed(link.get());
-  const core::Timestamp_ns start_ns = SteadyNow_ns();
+TEST_F(RobotLinkClockTest, DestroyingTheLinkStopsTheRobotToo) {
+  auto link = ConnectOnTheClock();
+  DriveAtFullSpeedOnTheClock(link.get());
+  const core::Timestamp_ns destroyed_ns = clock_->Now_ns();
   link.reset();
-  ASSERT_TRUE(WaitFor([&] { return !server_->ModelState().moving(); }, 2.0));
-  EXPECT_LE(SecondsSince(start_ns), 0.5);
-}
-
-TEST_F(RobotLinkTest, ASilentEstimatorMakesTheLinkStopTheRobot) {
-  link_options_.estimator_timeout_s = 0.2;
-  auto link = Connect();
-  // Alive: commands and KeepAlive calls every 20 ms for 0.5 s, no stop.
-  ASSERT_TRUE(link->Send(RobotCommand::MoveTo(3.0, 0.0, 0.3), 0).queued);
-  const core::Timestamp_ns start_ns = SteadyNow_ns();
-  core::Timestamp_ns hang_ns = start_ns;  // the last sign of life
-  while (SecondsSince(start_ns) < 0.5) {
-    link->KeepAlive();
-    hang_ns = SteadyNow_ns();
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  EXPECT_EQ(link->Stats().estimator_stops, 0);
-  EXPECT_TRUE(server_->ModelState().has_target);
-  // Then the estimator hangs (since its last KeepAlive).
-  ASSERT_TRUE(WaitFor([&] { return !server_->ModelState().has_target; }, 1.0));
-  const double stop_s = SecondsSince(hang_ns);
-  std::cout << "[ measured ] estimator silent: robot told to stop after " << stop_s << " s\n";
-  EXPECT_GE(stop_s, 0.2);
-  EXPECT_LE(stop_s, 0.2 + 0.15);  // a loop period (50 ms) and a robot step, plus slack
-  EXPECT_EQ(link->Stats().estimator_stops, 1);
+  // Without time passing on the robot's clock: not its heartbeat watchdog.
+  ASSERT_TRUE(WaitFor([&] { return !server_->ModelState().has_target; }));
+  EXPECT_EQ(clock_->Now_ns(), destroyed_ns);
+  EXPECT_EQ(server_->Stats().heartbeat_stops, 0);
+  EXPECT_TRUE(BrakesToAStandstillInItsBrakingTime());
 }
 
 TEST(RobotLinkWithoutRobot, SendNeverBlocksAndShutdownReturnsPromptly) {
@@ -291,6 +338,9 @@ TEST(RobotLinkWithoutRobot, SendNeverBlocksAndShutdownReturnsPromptly) {
   o.address = "tcp://127.0.0.1:" + std::to_string(FreePort());
   o.reconnect_min_s = 0.01;
   o.reconnect_max_s = 0.05;  // hammer the missing robot to make Send contend with the I/O thread
+  // Far longer than anything else here: Shutdown must not wait for it without a connection,
+  // which a bound of half of it tells apart without measuring a tight window.
+  o.shutdown_timeout_s = 10.0;
   TcpRobotLink link(o, PolicyCommandLimits(PolicyOptions()), "test");
   double max_ms = 0.0;
   constexpr int kSends = 20000;
@@ -316,7 +366,7 @@ TEST(RobotLinkWithoutRobot, SendNeverBlocksAndShutdownReturnsPromptly) {
   EXPECT_LE(stats.commands_replaced, kSends - 2);
   const core::Timestamp_ns start_ns = SteadyNow_ns();
   EXPECT_FALSE(link.Shutdown());  // nobody to acknowledge
-  EXPECT_LT(SecondsSince(start_ns), o.shutdown_timeout_s + 0.1);
+  EXPECT_LT(SecondsSince(start_ns), 0.5 * o.shutdown_timeout_s) << "Shutdown waited for an ack";
 }
 
 }  // namespace

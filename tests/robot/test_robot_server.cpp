@@ -1,5 +1,8 @@
 // mimic_robot_sim's server, in-process on loopback, driven by a raw socket: every bad line gets
 // a nack and the server keeps answering; the robot stops when its client falls silent or goes.
+// The server runs on a clock the test advances (tests/robot/manual_clock.h): its simulation,
+// state period and heartbeat watchdog are checked at chosen instants of the robot's time, not
+// against wall-clock windows. Waits for answers are bounded (wait_helpers.h) but never asserted.
 
 #include <arpa/inet.h>
 #include <gmock/gmock.h>
@@ -9,14 +12,14 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <thread>
+#include <cmath>
 
 #include "core/text_table.h"
 #include "robot/clock.h"
 #include "robot/protocol.h"
 #include "tests/test_data.h"
 #include "tools/robot_sim/robot_server.h"
+#include "tests/robot/manual_clock.h"
 #include "tests/robot/wait_helpers.h"
 
 namespace mimic::tools::robot_sim {
@@ -71,6 +74,25 @@ class RawClient {
       buffer_.append(chunk, static_cast<std::size_t>(n));
     }
   }
+  // Reads up to the state message stamped `t_ns` (states before it are skipped); false when
+  // none comes within the bounded wait, or a later one comes first.
+  bool NextStateAt(core::Timestamp_ns t_ns) {
+    while (true) {
+      const std::string line = NextLine(test::kMaxWait_s);
+      if (line.empty()) return false;
+      robot::RobotMessage m;
+      std::string error;
+      if (!robot::DecodeRobotMessage(line, &m, &error) || m.type != robot::MessageType::kState) {
+        ADD_FAILURE() << "expected a state message, got " << line;
+        return false;
+      }
+      if (m.state.t_ns == t_ns) return true;
+      if (m.state.t_ns > t_ns) {
+        ADD_FAILURE() << "state at " << m.state.t_ns << " before the one at " << t_ns;
+        return false;
+      }
+    }
+  }
   // The next line that is not a state message.
   std::string NextAnswer(double timeout_s = 1.0) {
     const core::Timestamp_ns start_ns = robot::SteadyNow_ns();
@@ -98,7 +120,8 @@ class RobotServerTest : public ::testing::Test {
   void SetUp() override {
     robot::RobotAddress listen{"127.0.0.1", 0};
     server_ = std::make_unique<RobotServer>(
-        options_, listen, state_csv_.empty() ? nullptr : std::make_unique<StateLog>(state_csv_));
+        options_, listen, state_csv_.empty() ? nullptr : std::make_unique<StateLog>(state_csv_),
+        clock_);
     server_->Start();
     ASSERT_GT(server_->port(), 0);
   }
@@ -111,33 +134,39 @@ class RobotServerTest : public ::testing::Test {
                 StartsWith(R"({"type":"hello","protocol":"mimic-robot","version":1)"));
     return client;
   }
-  // Drives the robot at full speed (0.3 m/s) toward a far target, heartbeating.
+  // Advances the robot's clock by `periods` state periods, one at a time, each time reading
+  // the state message stamped with the new time: the server has then run a whole loop at that
+  // time (simulation steps, watchdog, state message, in this order). The clock starts on a
+  // state instant and moves only by whole periods, so there is a state at every new time.
+  void AdvanceStatePeriods(RawClient* client, int periods) {
+    for (int i = 0; i < periods; ++i) {
+      clock_->Advance(options_.state_period_s);
+      ASSERT_TRUE(client->NextStateAt(clock_->Now_ns())) << "no state at the advanced time";
+    }
+  }
+  // Drives the robot at full speed (0.3 m/s) toward a far target, heartbeating every state
+  // period of the robot's clock; last_heartbeat_ns_ is when its last heartbeat arrived.
   void DriveAtFullSpeed(RawClient* client) {
     client->Send(R"({"type":"move_to","seq":1,"x":5,"y":0,"max_speed":0.3})");
     ASSERT_EQ(client->NextAnswer(), R"({"type":"ack","seq":1})");
-    int seq = 2;
-    const core::Timestamp_ns start_ns = robot::SteadyNow_ns();
-    while (server_->ModelState().v_mps < 0.3 && SecondsSince(start_ns) < 3.0) {
+    // 0.3 m/s at 0.5 m/s² is 0.6 s of speeding up; a few periods more at most.
+    constexpr int kMaxPeriods = 40;
+    for (int seq = 2; server_->ModelState().v_mps < 0.3 && seq < kMaxPeriods; ++seq) {
+      AdvanceStatePeriods(client, 1);
       client->Send(R"({"type":"heartbeat","seq":)" + std::to_string(seq) + "}");
-      last_sent_ns_ = robot::SteadyNow_ns();
       ASSERT_EQ(client->NextAnswer(), R"({"type":"ack","seq":)" + std::to_string(seq) + "}");
-      ++seq;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+    last_heartbeat_ns_ = clock_->Now_ns();
     ASSERT_EQ(server_->ModelState().v_mps, 0.3);
   }
-  // Seconds until the robot stands still, polled every millisecond (up to `max_s`).
-  double SecondsUntilStandstill(double max_s) {
-    const core::Timestamp_ns start_ns = robot::SteadyNow_ns();
-    while (server_->ModelState().moving() && SecondsSince(start_ns) < max_s) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    return SecondsSince(start_ns);
+  int PeriodsIn(double t_s) const {
+    return static_cast<int>(std::lround(t_s / options_.state_period_s));
   }
 
   RobotSimOptions options_;
   std::string state_csv_;
-  core::Timestamp_ns last_sent_ns_ = 0;  // of DriveAtFullSpeed's last message
+  std::shared_ptr<test::ManualClock> clock_ = std::make_shared<test::ManualClock>();
+  core::Timestamp_ns last_heartbeat_ns_ = 0;
   std::unique_ptr<RobotServer> server_;
 };
 
@@ -215,65 +244,62 @@ TEST_F(RobotServerTest, AnotherProtocolVersionIsRefusedAndDisconnected) {
   Hello();
 }
 
-TEST_F(RobotServerTest, StateArrivesAtTenHertzOrMore) {
+// The paper's robot reports at 10 Hz or more; the simulator sends one state every
+// state_period_s (20 Hz) of its clock: 20 in a second, each stamped with its instant.
+TEST_F(RobotServerTest, AStateEveryStatePeriodOfTheRobotsClock) {
   auto client = Hello();
-  int states = 0;
-  core::Timestamp_ns last_t_ns = 0;
-  const core::Timestamp_ns start_ns = robot::SteadyNow_ns();
-  while (SecondsSince(start_ns) < 1.0) {
-    const std::string line = client->NextLine(0.2);
-    if (line.find("\"type\":\"state\"") == std::string::npos) continue;
-    robot::RobotMessage m;
-    std::string error;
-    ASSERT_TRUE(robot::DecodeRobotMessage(line, &m, &error)) << error;
-    EXPECT_GT(m.state.t_ns, last_t_ns);
-    last_t_ns = m.state.t_ns;
-    EXPECT_FALSE(m.state.moving);
-    EXPECT_EQ(m.state.mode, "idle");
-    ++states;
-    // Heartbeats keep the connection valid for the watchdog (not needed for state, though).
-    client->Send(R"({"type":"heartbeat","seq":)" + std::to_string(states) + "}");
-  }
-  std::cout << "[ measured ] state messages in 1 s: " << states << "\n";
-  RecordProperty("state_messages_per_s", states);
-  EXPECT_GE(states, 10);
+  const core::Timestamp_ns start_ns = clock_->Now_ns();
+  const std::int64_t sent_before = server_->Stats().states_sent;
+  const int periods = PeriodsIn(1.0);
+  AdvanceStatePeriods(client.get(), periods);  // reads exactly one state per period
+  EXPECT_EQ(periods, 20);
+  EXPECT_EQ(server_->Stats().states_sent - sent_before, periods);
+  EXPECT_EQ(clock_->Now_ns() - start_ns, core::SecondsToNanoseconds(1.0));
+  EXPECT_GE(periods, 10) << "the paper's robot reports at 10 Hz or more";
 }
 
-TEST_F(RobotServerTest, HeartbeatSilenceStopsTheRobotAfterHalfASecond) {
+// Silent for exactly heartbeat_timeout_s the robot still drives; one state period later it has
+// been told to stop, and braking (0.3 m/s at 1 m/s²) brings it to a standstill 0.3 s after.
+TEST_F(RobotServerTest, HeartbeatSilenceStopsTheRobotJustAfterTheTimeout) {
   auto client = Hello();
   DriveAtFullSpeed(client.get());
   // The client falls silent (no heartbeat, no command) but keeps the connection open.
-  const core::Timestamp_ns silent_ns = last_sent_ns_;
-  while (server_->ModelState().has_target && SecondsSince(silent_ns) < 2.0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  const double stop_after_s = SecondsSince(silent_ns);
-  const double standstill_after_s = stop_after_s + SecondsUntilStandstill(2.0);
-  std::cout << "[ measured ] heartbeat silence: stop after " << stop_after_s
-            << " s, standstill after " << standstill_after_s << " s\n";
-  RecordProperty("heartbeat_stop_s", std::to_string(stop_after_s));
-  RecordProperty("heartbeat_standstill_s", std::to_string(standstill_after_s));
-  // Not before the timeout; after it within a step plus scheduling slack on a busy machine.
-  constexpr double kSlack_s = 0.1;
-  EXPECT_GE(stop_after_s, options_.heartbeat_timeout_s);
-  EXPECT_LE(stop_after_s, options_.heartbeat_timeout_s + kSlack_s);
-  // Braking from 0.3 m/s at 1.0 m/s^2 takes 0.3 s more.
-  EXPECT_LE(standstill_after_s, options_.heartbeat_timeout_s + 0.3 + kSlack_s);
+  const int timeout_periods = PeriodsIn(options_.heartbeat_timeout_s);
+  AdvanceStatePeriods(client.get(), timeout_periods);
+  EXPECT_EQ(clock_->Now_ns() - last_heartbeat_ns_,
+            core::SecondsToNanoseconds(options_.heartbeat_timeout_s));
+  EXPECT_TRUE(server_->ModelState().has_target) << "stopped before the timeout";
+  EXPECT_EQ(server_->ModelState().v_mps, 0.3);
+  EXPECT_EQ(server_->Stats().heartbeat_stops, 0);
+  AdvanceStatePeriods(client.get(), 1);
+  EXPECT_FALSE(server_->ModelState().has_target) << "not stopped one period after the timeout";
   EXPECT_EQ(server_->Stats().heartbeat_stops, 1);
+  // Braking began in that period's loop, after its simulation steps.
+  const double braking_s = 0.3 / options_.model.max_decel_mps2;
+  AdvanceStatePeriods(client.get(), PeriodsIn(braking_s) - 1);
+  EXPECT_TRUE(server_->ModelState().moving()) << "at a standstill faster than it brakes";
+  AdvanceStatePeriods(client.get(), 1);
+  EXPECT_FALSE(server_->ModelState().moving()) << "still moving after braking from 0.3 m/s";
   // The client talks again: accepted, but the robot stays stopped until a new target comes.
   client->Send(R"({"type":"heartbeat","seq":100})");
   EXPECT_EQ(client->NextAnswer(), R"({"type":"ack","seq":100})");
   EXPECT_FALSE(server_->ModelState().has_target);
 }
 
+// Going away stops the robot at once: without any time passing on the robot's clock (so not
+// by the heartbeat watchdog), its target is gone and it brakes.
 TEST_F(RobotServerTest, AClientThatGoesAwayStopsTheRobotAtOnce) {
   auto client = Hello();
   DriveAtFullSpeed(client.get());
+  const core::Timestamp_ns closed_ns = clock_->Now_ns();
   client->Close();
-  const double standstill_s = SecondsUntilStandstill(2.0);
-  std::cout << "[ measured ] client gone: standstill after " << standstill_s << " s\n";
-  EXPECT_LE(standstill_s, 0.5);
-  EXPECT_EQ(server_->Stats().disconnect_stops, 1);
+  ASSERT_TRUE(test::WaitFor([&] { return server_->Stats().disconnect_stops == 1; }));
+  EXPECT_EQ(clock_->Now_ns(), closed_ns);
+  EXPECT_FALSE(server_->ModelState().has_target);
+  EXPECT_EQ(server_->Stats().heartbeat_stops, 0);
+  // No client to read states now: braking is seen in the model, polled (bounded).
+  clock_->Advance(0.3 / options_.model.max_decel_mps2 + options_.step_s);
+  EXPECT_TRUE(test::WaitFor([&] { return !server_->ModelState().moving(); }));
 }
 
 TEST_F(RobotServerTest, ASecondConnectionReplacesTheFirst) {
@@ -297,11 +323,14 @@ class RobotServerStateLogTest : public RobotServerTest {
   test::ScopedTempDir dir_{"robot_server_state"};
 };
 
+// A row per state period of the robot's clock: the one at the start (before any client) and
+// one for each of the 10 periods advanced; the robot drove toward its target meanwhile.
 TEST_F(RobotServerStateLogTest, StateLogHasARowPerStatePeriod) {
   auto client = Hello();
   client->Send(R"({"type":"move_to","seq":1,"x":0.5,"y":0,"max_speed":0.3})");
   ASSERT_EQ(client->NextAnswer(), R"({"type":"ack","seq":1})");
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const int periods = PeriodsIn(0.5);
+  AdvanceStatePeriods(client.get(), periods);
   server_->Stop();
   core::TableReader reader(state_csv_, ',');
   int rows = 0;
@@ -312,7 +341,7 @@ TEST_F(RobotServerStateLogTest, StateLogHasARowPerStatePeriod) {
     moved = moved || reader.Double(4) > 0.0;  // v_mps
     ++rows;
   }
-  EXPECT_GE(rows, 8);  // 0.5 s at 20 Hz, and the rows from before the hello
+  EXPECT_EQ(rows, 1 + periods);
   EXPECT_TRUE(moved);
 }
 

@@ -9,7 +9,6 @@
 
 #include "core/error.h"
 #include "core/number_format.h"
-#include "robot/clock.h"
 #include "robot/protocol.h"
 
 namespace mimic::tools::robot_sim {
@@ -29,8 +28,10 @@ constexpr int kLogEveryNthNack = 50;
 }  // namespace
 
 RobotServer::RobotServer(const RobotSimOptions& options, const robot::RobotAddress& listen,
-                         std::unique_ptr<StateLog> state_log)
-    : options_(options),
+                         std::unique_ptr<StateLog> state_log,
+                         std::shared_ptr<const robot::Clock> clock)
+    : clock_(std::move(clock)),
+      options_(options),
       listen_address_(listen),
       step_ns_(core::SecondsToNanoseconds(options.step_s)),
       state_period_ns_(core::SecondsToNanoseconds(options.state_period_s)),
@@ -46,7 +47,7 @@ void RobotServer::Start() {
   listen_fd_ = robot::ListenTcp(listen_address_, &error);
   if (!listen_fd_.valid()) throw core::Error("mimic_robot_sim: cannot listen: " + error);
   port_ = robot::LocalPort(listen_fd_.get());
-  const Timestamp_ns now_ns = robot::SteadyNow_ns();
+  const Timestamp_ns now_ns = clock_->Now_ns();
   next_step_ns_ = now_ns + step_ns_;
   next_state_ns_ = now_ns;
   thread_ = std::thread([this] { Run(); });
@@ -72,7 +73,7 @@ ServerStats RobotServer::Stats() const {
 void RobotServer::Run() {
   LOG(INFO) << "mimic_robot_sim: listening on " << listen_address_.host << ":" << port_;
   while (!stop_.load()) {
-    const Timestamp_ns now_ns = robot::SteadyNow_ns();
+    const Timestamp_ns now_ns = clock_->Now_ns();
     Simulate(now_ns);
     CheckWatchdog(now_ns);
     if (now_ns >= next_state_ns_) {
@@ -90,7 +91,7 @@ void RobotServer::Run() {
       count = 3;
     }
     const Timestamp_ns deadline_ns = std::min(next_step_ns_, next_state_ns_);
-    const Timestamp_ns wait_ns = std::max<Timestamp_ns>(deadline_ns - robot::SteadyNow_ns(), 0);
+    const Timestamp_ns wait_ns = std::max<Timestamp_ns>(deadline_ns - clock_->Now_ns(), 0);
     const int timeout_ms =
         static_cast<int>((wait_ns + kNanosecondsPerMillisecond - 1) / kNanosecondsPerMillisecond);
     const int ready = ::poll(fds, count, timeout_ms);
@@ -98,7 +99,7 @@ void RobotServer::Run() {
       PLOG_IF(ERROR, errno != EINTR) << "mimic_robot_sim: poll";
       continue;
     }
-    const Timestamp_ns woke_ns = robot::SteadyNow_ns();
+    const Timestamp_ns woke_ns = clock_->Now_ns();
     if (fds[0].revents & POLLIN) wake_.Drain();
     if (fds[1].revents & POLLIN) Accept(woke_ns);
     // The client may have been replaced by Accept: only read the one polled.

@@ -20,6 +20,7 @@
 #include <string>
 #include <thread>
 
+#include "robot/clock.h"
 #include "robot/line_splitter.h"
 #include "robot/link_options.h"
 #include "robot/protocol.h"
@@ -43,9 +44,11 @@ struct ServerStats {
 
 class RobotServer {
  public:
-  // `state_log` may be null (no state log).
+  // `state_log` may be null (no state log). `clock`: what the simulation steps, the state period
+  // and the heartbeat timeout run on (tests pass one they advance); the steady clock by default.
   RobotServer(const RobotSimOptions& options, const robot::RobotAddress& listen,
-              std::unique_ptr<StateLog> state_log);
+              std::unique_ptr<StateLog> state_log,
+              std::shared_ptr<const robot::Clock> clock = std::make_shared<robot::SteadyClock>());
   ~RobotServer();  // Stop()
   RobotServer(const RobotServer&) = delete;
   RobotServer& operator=(const RobotServer&) = delete;
@@ -86,6 +89,7 @@ class RobotServer {
   void PublishState(core::Timestamp_ns now_ns);
   void StopRobot();
 
+  const std::shared_ptr<const robot::Clock> clock_;
   const RobotSimOptions options_;
   const robot::RobotAddress listen_address_;
   const core::Timestamp_ns step_ns_;
