@@ -1,5 +1,7 @@
 # Each tests/<module>/test_*.cpp is one GoogleTest executable; ctest lists every test case.
-# Tests that read ../shared/data find it through MIMIC_DATA_DIR (tests/test_data.h).
+# Tests that read ../shared/data find it through MIMIC_DATA_DIR (tests/test_data.h). Where it
+# is absent they GTEST_SKIP with the reason; SKIP_REGULAR_EXPRESSION makes ctest count them as
+# skipped ("Not Run ... Skipped" in its summary) rather than passed.
 include(GoogleTest)
 
 add_library(mimic_test_support STATIC test_data.cpp test_calibrations.cpp)
@@ -20,7 +22,7 @@ foreach(source ${MIMIC_TEST_SOURCES})
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${target}
     TEST_PREFIX "${module}."
-    PROPERTIES LABELS "${module}"
+    PROPERTIES LABELS "${module}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60)
 endforeach()
