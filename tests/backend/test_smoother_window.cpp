@@ -27,6 +27,7 @@
 #include "backend/smoother/smoother_options.h"
 #include "core/camera.h"
 #include "core/rotation.h"
+#include "tests/backend/calibration_truth.h"
 #include "tests/test_calibrations.h"
 
 namespace mimic::backend::smoother {
@@ -402,28 +403,20 @@ TEST_F(SmootherWindowTest, MonitorCallsAWrongFocalLengthInconsistent) {
 
   const double sigma = options_->start_prior.sigma_focal_scale;
   ASSERT_GT(sigma, 0.0);
+  constexpr double kMaxSigmas = 3.0;
   // The statistic's value from the truth it derives from: the known fault and the window's
-  // information. With the prior σ_s² and the posterior variance P the smoother reports, the
-  // measurements explained e = σ_s² − P, and a Gaussian estimate shrinks the true offset
-  // Δ = 1/1.05 − 1 by K = e / σ_s²: ŝ − 1 ≈ K Δ, with a spread from the data's noise of
-  // sqrt(e P) / σ_s. So d² = (ŝ − 1)² / e lies within (|K Δ| ∓ 3 sd)² / e. Dividing by σ_s²
-  // instead of e (a weakened test) gives K times that: below the range whenever K < 1/2.
-  const double prior = sigma * sigma;
-  const double posterior = last.focal_scale_sigma * last.focal_scale_sigma;
-  const double explained = prior - posterior;
-  ASSERT_GT(explained, 0.0);
-  const double K = explained / prior;
-  const double delta = 1.0 / kCalibrationFocalScale - 1.0;
-  const double sd = std::sqrt(explained * posterior) / sigma;
-  std::cout << "[ measured ] focal fault: K " << K << ", s - 1 " << last.focal_scale - 1.0
-            << " (expected " << K * delta << " +- " << sd << "), d2 " << last.calibration.statistic
-            << "\n";
-  EXPECT_NEAR(last.focal_scale - 1.0, K * delta, 3.0 * sd);
-  const double low = std::max(std::abs(K * delta) - 3.0 * sd, 0.0);
-  const double high = std::abs(K * delta) + 3.0 * sd;
-  EXPECT_GE(last.calibration.statistic, low * low / explained);
-  EXPECT_LE(last.calibration.statistic, high * high / explained);
-  constexpr double kMaxSigmas = 3.0;  // the posterior mean's spread is at most the prior's σ
+  // information (tests/backend/calibration_truth.h).
+  const test::CalibrationTruth truth = test::CalibrationFromTruth(
+      1.0 / kCalibrationFocalScale, sigma, last.focal_scale_sigma, kMaxSigmas);
+  ASSERT_GT(truth.explained, 0.0);
+  std::cout << "[ measured ] focal fault: s - 1 " << last.focal_scale - 1.0 << " (expected "
+            << truth.expected_offset << " +- " << truth.offset_sd << "), d2 "
+            << last.calibration.statistic << " (expected " << truth.d2_low << " to "
+            << truth.d2_high << ")\n";
+  EXPECT_NEAR(last.focal_scale - 1.0, truth.expected_offset, kMaxSigmas * truth.offset_sd);
+  EXPECT_GE(last.calibration.statistic, truth.d2_low);
+  EXPECT_LE(last.calibration.statistic, truth.d2_high);
+  // The posterior mean's spread is at most the prior's σ: within kMaxSigmas of it.
   for (const ConsistencyReport& r : consistent_run_->reports) {
     EXPECT_LT(std::abs(r.focal_scale - 1.0), kMaxSigmas * sigma) << "frame " << r.frame;
   }

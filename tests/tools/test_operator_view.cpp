@@ -235,6 +235,15 @@ TEST(OperatorViewRenderer, NonFiniteInputsAreSkipped) {
   backend::MapPointReport m;
   m.p_W_m = Eigen::Vector3d::Constant(std::nan(""));
   EXPECT_NO_THROW(renderer.Render(GreyImage(), r, {m}, Eigen::Vector3d(1e9, 0, 1e9)));
+  // Skipped means not drawn: without the status text (which prints the numbers), the canvas
+  // is pixel for pixel the one rendered without the non-finite and far-off inputs.
+  o.draw_text = false;
+  OperatorViewRenderer with_bad(o, cv::Size(kWidth, kHeight));
+  OperatorViewRenderer without(o, cv::Size(kWidth, kHeight));
+  const cv::Mat bad = with_bad.Render(GreyImage(), r, {m}, Eigen::Vector3d(1e9, 0, 1e9)).clone();
+  const cv::Mat clean = without.Render(GreyImage(), BootstrappedResult(), {}, std::nullopt).clone();
+  ASSERT_EQ(bad.size(), clean.size());
+  EXPECT_EQ(cv::norm(bad, clean, cv::NORM_INF), 0.0);
 }
 
 // Pixels of exactly `color` in the map panel, where the status lines are (text is drawn

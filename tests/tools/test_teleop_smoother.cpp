@@ -8,6 +8,7 @@
 #include <set>
 
 #include "robot/command_check.h"
+#include "tests/backend/calibration_truth.h"
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
@@ -88,6 +89,8 @@ TEST(TeleopSmoother, LeavesTheFilterUntouchedAndReportsEveryKeyframe) {
 constexpr char kSensorSpecConfig[] = "configs/sensor_spec.yaml";
 constexpr double kFaultRun_s = 8.0;
 constexpr double kMaxDetection_s = 5.0;
+constexpr double kFocalFault = 1.05;  // faults_focal_5pct: the recorded fu, fv / the true ones
+constexpr double kSigmas = 3.0;       // the calibration statistic's range (calibration_truth.h)
 
 RunFolder RunFaultScenario(const std::string& scenario_file, const std::string& dir) {
   simulate::Scenario scenario = simulate::LoadScenario(scenario_file);
@@ -136,6 +139,19 @@ TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesBothFaults) {
   ASSERT_NE(focal_report, nullptr) << "the focal error was never reported";
   EXPECT_LE(core::NanosecondsToSeconds(focal_report->t_ns), kMaxDetection_s);
   EXPECT_LT(focal_report->focal_scale, 1.0);  // the recorded f is 5 % too long
+  // Not only "inconsistent": the statistic has the value the known fault and the window's
+  // information give (tests/backend/calibration_truth.h), at every report with a verdict.
+  const double prior_sigma = LoadAppConfig(kSensorSpecConfig).smoother.start_prior.sigma_focal_scale;
+  int focal_tests = 0;
+  for (const auto& r : *focal.consistency) {
+    if (r.calibration.dof == 0) continue;
+    ++focal_tests;
+    const test::CalibrationTruth truth =
+        test::CalibrationFromTruth(1.0 / kFocalFault, prior_sigma, r.focal_scale_sigma, kSigmas);
+    EXPECT_GE(r.calibration.statistic, truth.d2_low) << "keyframe at " << r.t_ns << " ns";
+    EXPECT_LE(r.calibration.statistic, truth.d2_high) << "keyframe at " << r.t_ns << " ns";
+  }
+  EXPECT_GT(focal_tests, 0);
   // The verdict reached the robot once its keyframe had settled, after the keyframe itself
   // (when exactly depends on how far the smoother's thread lags in this fast replay).
   EXPECT_GT(test::SummaryNumber(focal, "first_inconsistent_frame_s"),
