@@ -5,6 +5,9 @@
 #   bash scripts/mutation.sh                      # every bug of the list
 #   bash scripts/mutation.sh innovation-sign ...  # only these
 #   bash scripts/mutation.sh --list               # the list, nothing built
+#   MUTATION_TESTS=REGEX MUTATION_TARGETS="T ..." MUTATION_CTEST_ARGS=-V \
+#     bash scripts/mutation.sh NAME                 # other tests against NAME, e.g. an end-to-end
+#                                                   # one, with its output (its figures) in the logs
 # The copy and its build live in $MUTATION_DIR (default ${TMPDIR:-/tmp}/mimic_mutation); the
 # tree itself is never touched. Before any bug is planted the same tests must pass on the
 # unmodified copy, or "caught" would mean nothing. Exit status: 0 when every bug was caught,
@@ -60,7 +63,9 @@ run_tests() {
   local targets="$1" regex="$2" log="$3"
   # shellcheck disable=SC2086
   if ! cmake --build "$BUILD" -j"$JOBS" --target $targets >"$log.build" 2>&1; then return 3; fi
-  ctest --test-dir "$BUILD" -R "$regex" -j"$JOBS" --timeout 300 >"$log" 2>&1 || true
+  # shellcheck disable=SC2086
+  ctest --test-dir "$BUILD" -R "$regex" -j"$JOBS" --timeout 600 ${MUTATION_CTEST_ARGS:-} \
+    >"$log" 2>&1 || true
   local run failed
   run="$(sed -n 's/.*tests passed, \([0-9]*\) tests failed out of \([0-9]*\).*/\2/p' "$log")"
   failed="$(sed -n 's/.*tests passed, \([0-9]*\) tests failed out of \([0-9]*\).*/\1/p' "$log")"
@@ -78,6 +83,16 @@ LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S "$SRC" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release "${LAUNCHER[@]}" >"$WORK/cmake.log" 2>&1 ||
   die "cmake failed (see $WORK/cmake.log)"
+
+# Other tests than the list's, for every bug run (see the usage above).
+if [[ -n "${MUTATION_TESTS:-}" || -n "${MUTATION_TARGETS:-}" ]]; then
+  [[ -n "${MUTATION_TESTS:-}" && -n "${MUTATION_TARGETS:-}" ]] ||
+    die "MUTATION_TESTS and MUTATION_TARGETS go together"
+  for i in "${!ROWS[@]}"; do
+    ROWS[i]="$(awk -F'\t' -v OFS='\t' -v t="$MUTATION_TARGETS" -v r="$MUTATION_TESTS" \
+      '{$5 = t; $6 = r; print}' <<<"${ROWS[i]}")"
+  done
+fi
 
 # The clean copy first: every test of the list must pass before any bug is planted.
 ALL_TARGETS="$(printf '%s\n' "${ROWS[@]}" | cut -f5 | tr ' ' '\n' | sort -u | paste -sd' ' -)"

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "robot/command_check.h"
@@ -139,16 +140,28 @@ TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesBothFaults) {
   ASSERT_NE(focal_report, nullptr) << "the focal error was never reported";
   EXPECT_LE(core::NanosecondsToSeconds(focal_report->t_ns), kMaxDetection_s);
   EXPECT_LT(focal_report->focal_scale, 1.0);  // the recorded f is 5 % too long
-  // Not only "inconsistent": the statistic has the value the known fault and the window's
-  // information give (tests/backend/calibration_truth.h), at every report with a verdict.
-  const double prior_sigma = LoadAppConfig(kSensorSpecConfig).smoother.start_prior.sigma_focal_scale;
+  // Not only "inconsistent": at every report with a verdict the statistic is (ŝ − 1)² over the
+  // prior variance the window explained, e = σ_s² − P, with σ_s from the config and P the
+  // variance reported; and ŝ has moved from 1 toward the truth 1/1.05, but by no more than the
+  // data can say (|ŝ − 1| within |K Δ| + 3 sd, tests/backend/calibration_truth.h). In the whole
+  // pipeline ŝ − 1 comes out near half of K Δ (the pose and the points absorb part of a focal
+  // error), so the truth gives the statistic an upper bound here, the formula its value.
+  const double prior_sigma =
+      LoadAppConfig(kSensorSpecConfig).smoother.start_prior.sigma_focal_scale;
   int focal_tests = 0;
   for (const auto& r : *focal.consistency) {
     if (r.calibration.dof == 0) continue;
     ++focal_tests;
     const test::CalibrationTruth truth =
         test::CalibrationFromTruth(1.0 / kFocalFault, prior_sigma, r.focal_scale_sigma, kSigmas);
-    EXPECT_GE(r.calibration.statistic, truth.d2_low) << "keyframe at " << r.t_ns << " ns";
+    ASSERT_GT(truth.explained, 0.0);
+    const double offset = r.focal_scale - 1.0;
+    EXPECT_NEAR(r.calibration.statistic, offset * offset / truth.explained,
+                1e-9 * r.calibration.statistic)
+        << "keyframe at " << r.t_ns << " ns";
+    EXPECT_LT(offset, 0.0) << "keyframe at " << r.t_ns << " ns";
+    EXPECT_LE(std::abs(offset), std::abs(truth.expected_offset) + kSigmas * truth.offset_sd)
+        << "keyframe at " << r.t_ns << " ns";
     EXPECT_LE(r.calibration.statistic, truth.d2_high) << "keyframe at " << r.t_ns << " ns";
   }
   EXPECT_GT(focal_tests, 0);
