@@ -3,6 +3,17 @@
 // horizontal error at each marker event at most 0.05 m (the paper: 0.09, 0.15, 0.38 m), the
 // known object's feature within 0.05 m of truth (the paper: about 0.1 m), no divergence.
 // Figures as mimic_eval computes them (tools/eval), from the estimator's own output.
+//
+// The bug class this run must catch: an estimator that is wrong as a whole over a long run (an
+// innovation of the wrong sign, a wrong motion-model or measurement Jacobian, a broken map
+// initialization), which takes the worst frame far past 0.15 m and the markers past 0.05 m.
+// The bounds are the issue's acceptance (markers) and a "no divergence" margin of about twice
+// the clean worst frame (0.067 m, issue 24's measurement; one seed, its spread not measured).
+// It cannot see the accelerometer bias dropped from the measurement prediction: this scene's
+// bias (0.05 m/s², configs/scenarios/paper_markers.yaml) moves the worst frame only from
+// 0.067 to 0.070 m (issue 24), inside the noise; the unit test
+// EkfUpdateByHand.TheAccelerometerPredictionIncludesTheBias catches that one
+// (scripts/mutation.sh, docs/testing.md).
 
 #include <glog/logging.h>
 #include <gtest/gtest.h>

@@ -2,6 +2,13 @@
 // between frames 40 and 60, which blurs the images. With the inertial sensors the filter must
 // carry the pose through the shake (issue: at most 0.05 m and 2 degrees) and keep tracking
 // after it; without them (--no-inertial) it fails, as the paper's vision-only run did.
+//
+// The bug classes these runs must catch: with the inertial sensors, a filter that does not
+// carry the pose through 0.67 s without usable images (a wrong motion model or inertial
+// measurement model) exceeds 0.05 m and 2 degrees; without them, vision that is broken
+// everywhere (not only in the shake) is caught by the bound before the shake, which vision
+// alone must meet as well as the inertial run does, and a shake that no longer defeats vision
+// by the 0.2 m floor after it. Together: tracking is lost only after the shake, not before.
 
 #include <glog/logging.h>
 #include <gtest/gtest.h>
