@@ -18,6 +18,7 @@
 #include "core/camera.h"
 #include "core/camera_calibration.h"
 #include "core/rotation.h"
+#include "tests/backend/ekf_test_states.h"
 #include "tests/test_calibrations.h"
 
 namespace mimic::backend {
@@ -35,26 +36,8 @@ constexpr double kSigmaAccel_mps2 = 0.5;
 const std::vector<Eigen::Vector3d> kScreenCorners_W = {
     {0.61, 0.455, 2.0}, {-0.61, 0.455, 2.0}, {-0.61, -0.455, 2.0}, {0.61, -0.455, 2.0}};
 
-InterfaceState SomeInterface() {
-  InterfaceState x;
-  x.p_WI_m = {0.05, -0.03, 0.1};
-  x.q_WI = core::QuatFromRotationVector(Eigen::Vector3d(0.03, -0.05, 0.02));
-  x.v_W_mps = {0.1, 0.0, 0.05};
-  x.w_W_radps = {0.0, 0.2, 0.0};
-  x.a_W_mps2 = {0.2, 0.1, 0.0};
-  return x;
-}
-
-InterfaceSigmas SomeSigmas() {
-  InterfaceSigmas s;
-  s.position_m = 0.05;
-  s.orientation_rad = 0.05;
-  s.velocity_mps = 0.1;
-  s.angular_velocity_radps = 0.1;
-  s.accel_mps2 = 1.0;
-  s.bias_mps2 = 0.1;
-  return s;
-}
+using test_states::SomeInterface;
+using test_states::SomeSigmas;
 
 struct Scenario {
   std::unique_ptr<EkfState> state;

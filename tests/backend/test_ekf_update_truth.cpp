@@ -17,29 +17,22 @@
 #include "backend/image_measurement.h"
 #include "backend/orientation_measurement.h"
 #include "core/rotation.h"
+#include "tests/backend/ekf_test_states.h"
 #include "tests/test_calibrations.h"
 
 namespace mimic::backend {
 namespace {
 
+// test_states::SomeInterface with an accelerometer bias, so that h_a = a + b is not a.
 InterfaceState AnInterface() {
-  InterfaceState x;
-  x.p_WI_m = {0.05, -0.03, 0.1};
-  x.q_WI = core::QuatFromRotationVector(Eigen::Vector3d(0.03, -0.05, 0.02));
-  x.v_W_mps = {0.1, 0.0, 0.05};
-  x.a_W_mps2 = {0.2, 0.1, 0.0};
+  InterfaceState x = test_states::SomeInterface();
   x.b_W_mps2 = {0.05, -0.02, 0.01};
   return x;
 }
 
 InterfaceSigmas SigmasOf(double position_m) {
-  InterfaceSigmas s;
+  InterfaceSigmas s = test_states::SomeSigmas();
   s.position_m = position_m;
-  s.orientation_rad = 0.05;
-  s.velocity_mps = 0.1;
-  s.angular_velocity_radps = 0.1;
-  s.accel_mps2 = 1.0;
-  s.bias_mps2 = 0.1;
   return s;
 }
 
