@@ -75,10 +75,35 @@ run_tests() {
 
 echo "mutation.sh: copying $ROOT to $SRC"
 mkdir -p "$SRC" "$BUILD"
-# Everything but the build is replaced by the working tree (uncommitted changes included); tar
-# keeps the modification times, so what did not change is not rebuilt.
-find "$SRC" -mindepth 1 -maxdepth 1 ! -name build -exec rm -rf {} +
-tar -C "$ROOT" --exclude='./build*' --exclude=./.git -cf - . | tar -C "$SRC" -xf -
+# The copy becomes the working tree (uncommitted changes included): a file whose content
+# differs is copied anew (so it is newer than its objects and is rebuilt), one that is the
+# same is left alone (not rebuilt), one the tree no longer has is removed. The build stays.
+python3 - "$ROOT" "$SRC" <<'EOF'
+import filecmp, os, shutil, sys
+root, src = sys.argv[1], sys.argv[2]
+def skip(rel):
+    top = rel.split(os.sep)[0]
+    return top.startswith("build") or top == ".git"
+wanted = set()
+for d, dirs, files in os.walk(root):
+    dirs[:] = [x for x in dirs if not skip(os.path.relpath(os.path.join(d, x), root))]
+    for f in files:
+        rel = os.path.relpath(os.path.join(d, f), root)
+        if skip(rel):
+            continue
+        wanted.add(rel)
+        dst = os.path.join(src, rel)
+        if not os.path.exists(dst) or not filecmp.cmp(os.path.join(root, rel), dst, shallow=False):
+            os.makedirs(os.path.dirname(dst), exist_ok=True)
+            shutil.copyfile(os.path.join(root, rel), dst)
+            shutil.copymode(os.path.join(root, rel), dst)
+for d, dirs, files in os.walk(src):
+    dirs[:] = [x for x in dirs if not skip(os.path.relpath(os.path.join(d, x), src))]
+    for f in files:
+        rel = os.path.relpath(os.path.join(d, f), src)
+        if not skip(rel) and rel not in wanted:
+            os.remove(os.path.join(src, rel))
+EOF
 LAUNCHER=()
 command -v ccache >/dev/null && LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S "$SRC" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release "${LAUNCHER[@]}" >"$WORK/cmake.log" 2>&1 ||
