@@ -145,7 +145,8 @@ for row in "${ROWS[@]}"; do
       read -r run failed <<<"$result"
       caught=$([[ "$failed" -gt 0 ]] && echo yes || echo NO)
       [[ "$caught" == yes ]] || missed=$((missed + 1))
-      failing="$(grep -o '\- [a-z]*\.[A-Za-z0-9_/.]*' "$log" | sed 's/^- //' | head -3 | paste -sd, -)"
+      failing="$( (grep -o '\- [a-z]*\.[A-Za-z0-9_/.]*' "$log" || true) | sed 's/^- //' | head -3 |
+        paste -sd, -)"
       TABLE+=("$(printf '%-24s %-40s %5s %6s  %-6s %s' "$name" "$file" "$run" "$failed" "$caught" "$failing")")
       ;;
     3) TABLE+=("$(printf '%-24s %-40s %5s %6s  %-6s %s' "$name" "$file" - - "build" "does not compile: fix the list")"); missed=$((missed + 1)) ;;
