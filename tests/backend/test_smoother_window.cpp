@@ -27,6 +27,7 @@
 #include "backend/smoother/smoother_options.h"
 #include "core/camera.h"
 #include "core/rotation.h"
+#include "tests/backend/calibration_truth.h"
 #include "tests/test_calibrations.h"
 
 namespace mimic::backend::smoother {
@@ -402,7 +403,20 @@ TEST_F(SmootherWindowTest, MonitorCallsAWrongFocalLengthInconsistent) {
 
   const double sigma = options_->start_prior.sigma_focal_scale;
   ASSERT_GT(sigma, 0.0);
-  constexpr double kMaxSigmas = 3.0;  // the posterior mean's spread is at most the prior's σ
+  constexpr double kMaxSigmas = 3.0;
+  // The statistic's value from the truth it derives from: the known fault and the window's
+  // information (tests/backend/calibration_truth.h).
+  const test::CalibrationTruth truth = test::CalibrationFromTruth(
+      1.0 / kCalibrationFocalScale, sigma, last.focal_scale_sigma, kMaxSigmas);
+  ASSERT_GT(truth.explained, 0.0);
+  std::cout << "[ measured ] focal fault: s - 1 " << last.focal_scale - 1.0 << " (expected "
+            << truth.expected_offset << " +- " << truth.offset_sd << "), d2 "
+            << last.calibration.statistic << " (expected " << truth.d2_low << " to "
+            << truth.d2_high << ")\n";
+  EXPECT_NEAR(last.focal_scale - 1.0, truth.expected_offset, kMaxSigmas * truth.offset_sd);
+  EXPECT_GE(last.calibration.statistic, truth.d2_low);
+  EXPECT_LE(last.calibration.statistic, truth.d2_high);
+  // The posterior mean's spread is at most the prior's σ: within kMaxSigmas of it.
   for (const ConsistencyReport& r : consistent_run_->reports) {
     EXPECT_LT(std::abs(r.focal_scale - 1.0), kMaxSigmas * sigma) << "frame " << r.frame;
   }

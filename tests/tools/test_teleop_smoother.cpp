@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "robot/command_check.h"
+#include "tests/backend/calibration_truth.h"
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
@@ -139,6 +141,8 @@ TEST(TeleopSmoother, NoInertialLeavesTheSmootherWithoutInertialResiduals) {
 constexpr char kSensorSpecConfig[] = "configs/sensor_spec.yaml";
 constexpr double kFaultRun_s = 8.0;
 constexpr double kMaxDetection_s = 5.0;
+constexpr double kFocalFault = 1.05;  // faults_focal_5pct: the recorded fu, fv / the true ones
+constexpr double kSigmas = 3.0;       // the calibration statistic's range (calibration_truth.h)
 
 RunFolder RunFaultScenario(const std::string& scenario_file, const std::string& dir) {
   simulate::Scenario scenario = simulate::LoadScenario(scenario_file);
@@ -187,6 +191,31 @@ TEST(TeleopSmoother, SensorSpecMonitorKeepsTheCleanRunAndCatchesBothFaults) {
   ASSERT_NE(focal_report, nullptr) << "the focal error was never reported";
   EXPECT_LE(core::NanosecondsToSeconds(focal_report->t_ns), kMaxDetection_s);
   EXPECT_LT(focal_report->focal_scale, 1.0);  // the recorded f is 5 % too long
+  // Not only "inconsistent": at every report with a verdict the statistic is (ŝ − 1)² over the
+  // prior variance the window explained, e = σ_s² − P, with σ_s from the config and P the
+  // variance reported; and ŝ has moved from 1 toward the truth 1/1.05, but by no more than the
+  // data can say (|ŝ − 1| within |K Δ| + 3 sd, tests/backend/calibration_truth.h). In the whole
+  // pipeline ŝ − 1 comes out near half of K Δ (the pose and the points absorb part of a focal
+  // error), so the truth gives the statistic an upper bound here, the formula its value.
+  const double prior_sigma =
+      LoadAppConfig(kSensorSpecConfig).smoother.start_prior.sigma_focal_scale;
+  int focal_tests = 0;
+  for (const auto& r : *focal.consistency) {
+    if (r.calibration.dof == 0) continue;
+    ++focal_tests;
+    const test::CalibrationTruth truth =
+        test::CalibrationFromTruth(1.0 / kFocalFault, prior_sigma, r.focal_scale_sigma, kSigmas);
+    ASSERT_GT(truth.explained, 0.0);
+    const double offset = r.focal_scale - 1.0;
+    EXPECT_NEAR(r.calibration.statistic, offset * offset / truth.explained,
+                1e-9 * r.calibration.statistic)
+        << "keyframe at " << r.t_ns << " ns";
+    EXPECT_LT(offset, 0.0) << "keyframe at " << r.t_ns << " ns";
+    EXPECT_LE(std::abs(offset), std::abs(truth.expected_offset) + kSigmas * truth.offset_sd)
+        << "keyframe at " << r.t_ns << " ns";
+    EXPECT_LE(r.calibration.statistic, truth.d2_high) << "keyframe at " << r.t_ns << " ns";
+  }
+  EXPECT_GT(focal_tests, 0);
   // The verdict reached the robot once its keyframe had settled, after the keyframe itself
   // (when exactly depends on how far the smoother's thread lags in this fast replay).
   EXPECT_GT(test::SummaryNumber(focal, "first_inconsistent_frame_s"),
