@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -360,11 +361,25 @@ TEST(OperatorView, HeadlessWritesAReadableVideoAndSnapshots) {
     ++frames;
   }
   EXPECT_EQ(frames, kFrames);
-  // Frames 0, 3 and 6, and no temporary files.
-  for (const char* name : {"frame_000000.png", "frame_000003.png", "frame_000006.png"}) {
+  // Frames 0, 3 and 6, each showing its own frame: the feature measured at (100 + i, 80) px
+  // is red there (the display pixel computed here for the 2x scaling), the image beside it
+  // is grey, and the interface's heading arrow ends 0.3 m up the page from
+  // p_WI = (0.01 i, 0, 0.02 i) on the map.
+  for (const int i : {0, 3, 6}) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "frame_%06d.png", i);
     const cv::Mat png = cv::imread(dir.Join(std::string("snapshots/") + name));
     ASSERT_FALSE(png.empty()) << name;
-    EXPECT_EQ(png.size(), canvas_size);
+    ASSERT_EQ(png.size(), canvas_size);
+    EXPECT_EQ(At(png, Display(100.0 + i, 80.0)), Bgr(view_colors::kMeasured)) << name;
+    // 6 camera px to either side (12 display px) is outside the dot and its 3 sigma ellipse
+    // (S = I: 3 camera px): a snapshot of frame 0 seen at frame 6's position is grey.
+    for (const double du : {-6.0, 6.0}) {
+      EXPECT_EQ(At(png, Display(100.0 + i + du, 80.0)), cv::Vec3b(128, 128, 128)) << name << " at " << du;
+    }
+    const double x_m = 0.01 * i, z_m = 0.02 * i;
+    EXPECT_TRUE(ColorNear(png, {kMapLeft + (4.0 - x_m) * kPxPerM, (4.0 - z_m - 0.3) * kPxPerM},
+                          view_colors::kInterface)) << name;
   }
   int files = 0;
   for (const auto& entry : fs::directory_iterator(o.snapshot_dir)) {
