@@ -83,4 +83,29 @@ inline std::string TeleopInto(const std::string& dataset_dir, const std::string&
   return run_dir;
 }
 
+// A scenario cut to its first `duration_s` seconds and rendered at 1 ray per pixel (enough
+// for the frontend, several times faster) into `dataset_dir`, then run through mimic_teleop's
+// pipeline with `config_file` (no smoother, no progress lines).
+struct ScenarioRun {
+  tools::simulate::Scenario scenario;
+  core::Dataset dataset;
+  tools::RunFolder run;
+};
+inline ScenarioRun RunScenarioStart(const std::string& scenario_file, double duration_s,
+                                    const std::string& config_file, const std::string& dataset_dir) {
+  ScenarioRun r;
+  r.scenario = tools::simulate::LoadScenario(scenario_file);
+  r.scenario.duration_s = duration_s;
+  r.scenario.render.samples_per_pixel = 1;
+  SimulateInto(r.scenario, dataset_dir);
+  tools::teleop::TeleopOptions teleop;
+  teleop.dataset_dir = dataset_dir;
+  teleop.config_file = config_file;
+  teleop.loop.progress_every_frames = 0;
+  tools::teleop::TeleopOutcome outcome;
+  r.run = tools::teleop::RunTeleop(teleop, nullptr, {}, &outcome);
+  r.dataset = core::LoadDataset(dataset_dir);
+  return r;
+}
+
 }  // namespace mimic::test

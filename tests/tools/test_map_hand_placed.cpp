@@ -57,17 +57,10 @@ std::vector<Eigen::Vector3d> BoxCorners(const simulate::BoxOptions& box) {
 
 TEST(MapHandPlaced, FeaturesAtTheBoxCornersLieAtTheScenariosCoordinates) {
   test::ScopedTempDir dir("map_hand_placed");
-  simulate::Scenario scenario = simulate::LoadScenario(kScenario);
-  scenario.duration_s = kRun_s;
-  scenario.render.samples_per_pixel = 1;
-  const std::string data = test::SimulateInto(scenario, dir.Join("data"));
-  TeleopOptions o;
-  o.dataset_dir = data;
-  o.config_file = kConfig;
-  o.loop.progress_every_frames = 0;
-  TeleopOutcome outcome;
-  const RunFolder run = RunTeleop(o, nullptr, {}, &outcome);
-  const core::Dataset dataset = core::LoadDataset(data);
+  const test::ScenarioRun r = test::RunScenarioStart(kScenario, kRun_s, kConfig, dir.Join("data"));
+  const simulate::Scenario& scenario = r.scenario;
+  const RunFolder& run = r.run;
+  const core::Dataset& dataset = r.dataset;
   const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(scenario.camera);
 
   int found = 0;

@@ -4,7 +4,9 @@
 // its ray-cast camera with blur, distortion and pixel noise, and its orientation sensor and
 // accelerometer models. The filter runs with configs/sensor_spec.yaml, the configuration whose
 // noise models are meant to match those sensors (docs/filter.md quotes its NEES on
-// faults_clean: 3.8 / 3.3 over 15 s, expected mean 3).
+// faults_clean: 3.8 / 3.3 over 15 s, expected mean 3). tests/backend/test_pipeline_consistency.cpp
+// checks the pipeline over 10 seeds with the simulated sensors set to configs/paper.yaml's
+// noise; this one keeps the simulator's sensors as they are and the configuration built for them.
 //
 // The statistic: the average NEES over the frames after the bootstrap, position and
 // orientation separately (3 dof each). Consecutive frames' errors are correlated (the filter's
@@ -113,19 +115,11 @@ AverageNees AverageOverRun(const core::Dataset& dataset, const RunFolder& run) {
 
 TEST(SimulatedConsistency, SensorSpecNeesOnFaultsCleanInsideChiSquareBounds) {
   test::ScopedTempDir dir("simulated_consistency");
-  simulate::Scenario scenario = simulate::LoadScenario(kScenario);
-  scenario.duration_s = kRun_s;
-  scenario.render.samples_per_pixel = 1;
-  const std::string data = test::SimulateInto(scenario, dir.Join("data"));
-  TeleopOptions o;
-  o.dataset_dir = data;
-  o.config_file = kSensorSpecConfig;
-  o.loop.progress_every_frames = 0;
-  TeleopOutcome outcome;
-  const RunFolder run = RunTeleop(o, nullptr, {}, &outcome);
+  const test::ScenarioRun r = test::RunScenarioStart(kScenario, kRun_s, kSensorSpecConfig, dir.Join("data"));
+  const RunFolder& run = r.run;
   ASSERT_TRUE(run.pose_covariance.has_value());
 
-  const AverageNees nees = AverageOverRun(core::LoadDataset(data), run);
+  const AverageNees nees = AverageOverRun(r.dataset, run);
   // Every frame but the bootstrap one has a covariance to test.
   ASSERT_GE(nees.frames, static_cast<int>(run.trajectory.size()) - 1);
   const double blocks = std::floor(nees.span_s / kCorrelation_s);
