@@ -1,5 +1,6 @@
 #include "backend/filter_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -203,6 +204,20 @@ FilterOptions LoadFilterOptions(const core::ConfigNode& node) {
                                                  o.initial_sigma_alignment_rad, Range::AtLeast(0.0));
   if (node.Has("bootstrap")) o.bootstrap = LoadBootstrap(node.Section("bootstrap"));
   if (node.Has("known_features")) o.known_features = LoadKnownFeatures(node, "known_features");
+  // A verified start needs what it verifies with: the PnP on patch files, or enough known
+  // features without one whose corners can be found; otherwise the run would wait for ever.
+  const auto with_patch = std::count_if(o.known_features.begin(), o.known_features.end(),
+                                        [](const KnownFeature& f) { return !f.patch_file.empty(); });
+  const int corner_features = static_cast<int>(o.known_features.size() - with_patch);
+  const bool pnp_start = o.bootstrap.use_pnp && with_patch > 0;
+  if (node.Has("known_features") && o.sensors.use_vision && o.bootstrap.verify && !pnp_start &&
+      corner_features < o.bootstrap.min_verified_features) {
+    node.Fail("bootstrap.verify",
+              "a verified start needs bootstrap.use_pnp with patch files, or at least "
+              "bootstrap.min_verified_features (" + std::to_string(o.bootstrap.min_verified_features) +
+              ") known features without a patch file; the config has " +
+              std::to_string(corner_features) + (o.bootstrap.use_pnp ? "" : " and use_pnp: false"));
+  }
   return o;
 }
 

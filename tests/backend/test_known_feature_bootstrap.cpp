@@ -462,6 +462,25 @@ TEST(BootstrapOptions, RejectsBadValuesByKey) {
               HasSubstr("filter.bootstrap.probation_min_known_matched"));
   EXPECT_THAT(error("    probation_min_known_matched: 5\n"),
               HasSubstr("must not exceed min_verified_features (4)"));
+  // A verified start with nothing to verify with would wait for ever: three corner features
+  // (four needed), or patch files only and no PnP.
+  const auto known = [&](const std::string& bootstrap_yaml, int corners, int patches) {
+    const std::string path = dir.Join("k.yaml");
+    std::ofstream(dir.Join("p.png")) << "";  // exists; its content is read at the bootstrap
+    std::ofstream out(path);
+    out << "%YAML:1.0\nfilter:\n  bootstrap:\n" << bootstrap_yaml << "  known_features:\n";
+    for (int i = 0; i < corners + patches; ++i) {
+      out << "    - { name: f" << i << ", p_W_m: [" << i << ", 0, 2]"
+          << (i >= corners ? ", patch_file: p.png" : "") << " }\n";
+    }
+    out.close();
+    return ErrorLoading(path);
+  };
+  EXPECT_EQ(known("    verify: true\n", 4, 0), "");
+  EXPECT_THAT(known("    verify: true\n", 3, 0), HasSubstr("filter.bootstrap.verify"));
+  EXPECT_THAT(known("    verify: true\n    use_pnp: false\n", 0, 4),
+              HasSubstr("use_pnp: false"));
+  EXPECT_EQ(known("    verify: false\n", 3, 0), "");
 }
 
 // A dark quadrant {x >= c_u, y >= c_v} on a bright ground, each pixel the area average over
