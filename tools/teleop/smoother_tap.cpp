@@ -23,37 +23,39 @@ smoother::SmootherFeed SmootherTap::NewFeed() const {
 
 void SmootherTap::Restart() {
   smoother_->Finish();
-  for (auto& r : smoother_->Reports()) earlier_reports_.push_back(std::move(r));
-  for (auto& u : smoother_->Updates()) earlier_updates_.push_back(u);
-  const smoother::BackgroundSmootherStats s = smoother_->stats();
-  earlier_stats_.keyframes += s.keyframes;
-  earlier_stats_.rejected_keyframes += s.rejected_keyframes;
-  earlier_stats_.updates += s.updates;
-  earlier_stats_.worker_busy_s += s.worker_busy_s;
+  finished_.push_back(std::move(smoother_));
   dropped_keyframes_before_ += feed_.dropped_keyframes();
   feed_ = NewFeed();
   smoother_ = std::make_unique<smoother::BackgroundSmoother>(options_, camera_);
-  ++restarts_;
 }
 
 std::vector<smoother::ConsistencyReport> SmootherTap::Reports() const {
-  std::vector<smoother::ConsistencyReport> all = earlier_reports_;
+  std::vector<smoother::ConsistencyReport> all;
+  for (const auto& f : finished_) {
+    for (auto& r : f->Reports()) all.push_back(std::move(r));
+  }
   for (auto& r : smoother_->Reports()) all.push_back(std::move(r));
   return all;
 }
 
 std::vector<smoother::SmootherUpdate> SmootherTap::Updates() const {
-  std::vector<smoother::SmootherUpdate> all = earlier_updates_;
+  std::vector<smoother::SmootherUpdate> all;
+  for (const auto& f : finished_) {
+    for (const auto& u : f->Updates()) all.push_back(u);
+  }
   for (const auto& u : smoother_->Updates()) all.push_back(u);
   return all;
 }
 
 smoother::BackgroundSmootherStats SmootherTap::SmootherStats() const {
   smoother::BackgroundSmootherStats s = smoother_->stats();
-  s.keyframes += earlier_stats_.keyframes;
-  s.rejected_keyframes += earlier_stats_.rejected_keyframes;
-  s.updates += earlier_stats_.updates;
-  s.worker_busy_s += earlier_stats_.worker_busy_s;
+  for (const auto& f : finished_) {
+    const smoother::BackgroundSmootherStats e = f->stats();
+    s.keyframes += e.keyframes;
+    s.rejected_keyframes += e.rejected_keyframes;
+    s.updates += e.updates;
+    s.worker_busy_s += e.worker_busy_s;
+  }
   return s;
 }
 
@@ -114,7 +116,7 @@ SmootherTapStats SmootherTap::stats() const {
   SmootherTapStats s;
   s.deferred_frames = deferred_frames_;
   s.dropped_keyframes = dropped_keyframes_before_ + feed_.dropped_keyframes();
-  s.restarts = restarts_;
+  s.restarts = static_cast<int>(finished_.size());
   return s;
 }
 

@@ -62,12 +62,10 @@ class SmootherTap {
   backend::smoother::SmootherFeed feed_;
   int deferred_frames_ = 0;
   int dropped_keyframes_before_ = 0;  // by the feeds before this one
-  int restarts_ = 0;
   std::unique_ptr<backend::smoother::BackgroundSmoother> smoother_;
-  // The record of the smoothers finished at a restart.
-  std::vector<backend::smoother::ConsistencyReport> earlier_reports_;
-  std::vector<backend::smoother::SmootherUpdate> earlier_updates_;
-  backend::smoother::BackgroundSmootherStats earlier_stats_;
+  // The smoothers finished at a restart, oldest first (their workers stopped): the run's
+  // record is theirs followed by the current one's.
+  std::vector<std::unique_ptr<backend::smoother::BackgroundSmoother>> finished_;
 };
 
 // The frame as the feed sees it (without the map, which only keyframes copy).
