@@ -209,6 +209,26 @@ void EkfState::Remove(const Variable& feature) {
   }
 }
 
+std::shared_ptr<InverseDepthFeature> EkfState::AddInverseDepthFeature(
+    const InverseDepthFeature::Vector& f_W, const std::vector<JacobianBlock>& blocks,
+    const Eigen::Matrix<double, 6, 6>& N) {
+  auto feature = std::make_shared<InverseDepthFeature>();
+  Insert(feature, f_W, blocks, N);
+  return feature;
+}
+
+std::shared_ptr<PointFeature> EkfState::ReplaceInverseDepthByPoint(const InverseDepthFeature& feature) {
+  CheckContains(feature);
+  const InverseDepthFeature::Vector f = Value(feature);
+  CHECK(InverseDepthFeature::InverseDepth(f) > 0.0)
+      << "inverse depth " << InverseDepthFeature::InverseDepth(f) << " is not a point";
+  auto point = AddPointFeature(InverseDepthFeature::Point(f),
+                               {{&feature, InverseDepthFeature::dPoint_dFeature(f)}},
+                               Eigen::Matrix3d::Zero());
+  Remove(feature);
+  return point;
+}
+
 std::shared_ptr<PointFeature> EkfState::ReplaceRayByPoint(const RayFeature& ray, double depth_m,
                                                           double sigma_depth_m) {
   CheckContains(ray);

@@ -1,7 +1,7 @@
 #pragma once
 // The EKF state vector x and its covariance P, owned together (OpenVINS State/StateHelper
 // style). Layout: the 19-dim interface block (p_WI, q_WI, v_W, w_W, a_W, b_W; see
-// interface_state.h) at rows 0..18, then the map features (PointFeature, RayFeature) in the
+// interface_state.h) at rows 0..18, then the map features (PointFeature, RayFeature, InverseDepthFeature) in the
 // order they were added. Every access goes through a typed variable, which carries its slice;
 // removing a variable re-indexes the ones behind it.
 //
@@ -100,6 +100,10 @@ class EkfState {
   std::shared_ptr<RayFeature> AddRayFeature(const RayFeature::Vector& ray_W,
                                             const std::vector<JacobianBlock>& blocks,
                                             const Eigen::Matrix<double, 6, 6>& N);
+  // An inverse-depth point (InverseDepthFeature), with blocks and N as for AddPointFeature.
+  std::shared_ptr<InverseDepthFeature> AddInverseDepthFeature(const InverseDepthFeature::Vector& f_W,
+                                                              const std::vector<JacobianBlock>& blocks,
+                                                              const Eigen::Matrix<double, 6, 6>& N);
   // Drops a feature (its rows and columns; a marginalization). The interface variables cannot
   // be removed. The handle's index becomes −1.
   void Remove(const Variable& feature);
@@ -108,6 +112,10 @@ class EkfState {
   // the point is appended. Requires depth_m > 0 and sigma_depth_m >= 0.
   std::shared_ptr<PointFeature> ReplaceRayByPoint(const RayFeature& ray, double depth_m,
                                                   double sigma_depth_m);
+  // Converts an inverse-depth feature into its point y^W = x0 + m/ρ, with P carried through
+  // ∂y/∂(x0, θ, φ, ρ) (exact to first order; the caller converts only once that is linear,
+  // backend/inverse_depth.h). The feature is removed; the point is appended. Requires ρ > 0.
+  std::shared_ptr<PointFeature> ReplaceInverseDepthByPoint(const InverseDepthFeature& feature);
 
   // ---- The filter steps (used by Predict and Update; see ekf_predict.h, ekf_update.h) ----
   // x_I ← x_I_new; P_II ← F P_II Fᵀ + Q_II; P_IY ← F P_IY (and P_YI = P_IYᵀ). The features'

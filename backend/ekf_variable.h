@@ -8,6 +8,7 @@
 // handle stays valid after removal (index() is then −1 and the state rejects it).
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace mimic::backend {
 
@@ -135,6 +136,58 @@ class RayFeature final : public VectorVariable<6> {
   static Eigen::Matrix<double, 3, kSize> dPointAtDepth_dRay(double depth_m) {
     Eigen::Matrix<double, 3, kSize> J;
     J << Eigen::Matrix3d::Identity(), depth_m * Eigen::Matrix3d::Identity();
+    return J;
+  }
+};
+
+// Civera, Davison and Montiel's inverse-depth point (2008): the anchor x0^W (3, m; the camera
+// centre at first sight), the direction of the first ray as azimuth θ and elevation φ (rad),
+// and the inverse depth ρ (1/m) along it:
+//   y^W = x0^W + m(θ, φ) / ρ,   m = (cos φ sin θ, −sin φ, cos φ cos θ)
+// (W's axes: θ about y from z toward x, φ the angle below the x-z plane, as in Civera's frames).
+// Unlike a point, ρ's Gaussian covers depths out to infinity (ρ → 0) with a near-linear image
+// measurement, so a far or low-parallax feature is measured from its first frame without a
+// depth it does not have; once linear it is converted to a point (backend/inverse_depth.h).
+class InverseDepthFeature final : public VectorVariable<6> {
+ public:
+  static constexpr int kAnchorOffset = 0;
+  static constexpr int kAzimuthOffset = 3;
+  static constexpr int kElevationOffset = 4;
+  static constexpr int kInverseDepthOffset = 5;
+
+  const char* name() const override { return "idp_W"; }
+
+  static Eigen::Vector3d Anchor(const Vector& f) { return f.segment<3>(kAnchorOffset); }
+  static double InverseDepth(const Vector& f) { return f[kInverseDepthOffset]; }
+  static Eigen::Vector3d Direction(double theta_rad, double phi_rad) {
+    return Eigen::Vector3d(std::cos(phi_rad) * std::sin(theta_rad), -std::sin(phi_rad),
+                           std::cos(phi_rad) * std::cos(theta_rad));
+  }
+  static Eigen::Vector3d Direction(const Vector& f) {
+    return Direction(f[kAzimuthOffset], f[kElevationOffset]);
+  }
+  // ∂m/∂(θ, φ) (3x2).
+  static Eigen::Matrix<double, 3, 2> dDirection_dAngles(const Vector& f) {
+    const double theta = f[kAzimuthOffset];
+    const double phi = f[kElevationOffset];
+    Eigen::Matrix<double, 3, 2> J;
+    J << std::cos(phi) * std::cos(theta), -std::sin(phi) * std::sin(theta),
+        0.0, -std::cos(phi),
+        -std::cos(phi) * std::sin(theta), -std::sin(phi) * std::cos(theta);
+    return J;
+  }
+  // The angles of a unit (or any non-zero) direction h^W: the inverse of Direction.
+  static Eigen::Vector2d Angles(const Eigen::Vector3d& h_W) {
+    return Eigen::Vector2d(std::atan2(h_W.x(), h_W.z()),
+                           std::atan2(-h_W.y(), std::hypot(h_W.x(), h_W.z())));
+  }
+  // y^W for ρ > 0.
+  static Eigen::Vector3d Point(const Vector& f) { return Anchor(f) + Direction(f) / InverseDepth(f); }
+  // ∂y^W/∂(x0, θ, φ, ρ) = [I, ∂m/∂(θ, φ) / ρ, −m / ρ²], for ρ > 0.
+  static Eigen::Matrix<double, 3, kSize> dPoint_dFeature(const Vector& f) {
+    const double rho = InverseDepth(f);
+    Eigen::Matrix<double, 3, kSize> J;
+    J << Eigen::Matrix3d::Identity(), dDirection_dAngles(f) / rho, -Direction(f) / (rho * rho);
     return J;
   }
 };

@@ -16,6 +16,7 @@
 #include "backend/feature_initialization.h"
 #include "backend/gyro_measurement.h"
 #include "backend/image_measurement.h"
+#include "backend/inverse_depth.h"
 #include "backend/known_feature_bootstrap.h"
 #include "backend/orientation_measurement.h"
 #include "backend/orientation_noise.h"
@@ -53,12 +54,20 @@ struct Estimator::MapEntry {
   std::string tag;
   std::shared_ptr<PointFeature> point;  // set for a point feature
   std::shared_ptr<RayFeature> ray;      // set while in depth initialization
+  std::shared_ptr<InverseDepthFeature> idp;  // set while an inverse-depth feature
   std::optional<frontend::DepthParticles> particles;
   frontend::FeatureMatchStats stats;
   int first_frame = 0;
   Eigen::Vector2d first_uv_px = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   int promoted_frame = 0;
   Eigen::Vector3d p_W_at_promotion_m = Eigen::Vector3d::Zero();
+
+  // Measured in the EKF (a point, or an inverse-depth feature), not a ray.
+  bool measured() const { return point || idp; }
+  // The variable the image measures: the point or the inverse-depth feature.
+  const Variable& variable() const {
+    return point ? static_cast<const Variable&>(*point) : static_cast<const Variable&>(*idp);
+  }
 };
 
 // What one frame's steps hand each other.
@@ -494,16 +503,18 @@ bool Estimator::JudgeProbation(const FrameResult& result) {
 void Estimator::SelectFeatures(FrameWork* work) const {
   const double sigma_px = filter_.measurement.sigma_pixel_px;
   for (const auto& entry : map_) {
-    if (entry->point) work->points.push_back(entry.get());
+    if (entry->measured()) work->points.push_back(entry.get());
     if (entry->ray) work->rays.push_back(entry.get());
   }
   work->result->features.resize(work->points.size() + work->rays.size());
 
   for (size_t i = 0; i < work->points.size(); ++i) {
     MapEntry& entry = *work->points[i];
-    auto prediction = PredictPointFeature(*state_, camera_, *entry.point, sigma_px);
+    auto prediction = entry.point ? PredictPointFeature(*state_, camera_, *entry.point, sigma_px)
+                                  : PredictInverseDepthFeature(*state_, camera_, *entry.idp, sigma_px);
     frontend::SelectionCandidate candidate;
     candidate.in_view = prediction.has_value() && prediction->depth_m > 0.0;
+    candidate.first = entry.known && stage_ == BootstrapStage::kProbation;
     FeatureReport& report = work->point_report(i);
     report.id = entry.id;
     report.known = entry.known;
@@ -582,25 +593,27 @@ void Estimator::UpdateWithImage(FrameWork* work) { ApplyUpdate(work->stack, "ima
 void Estimator::ManageMap(const cv::Mat& image, FrameWork* work) {
   DeleteFailingFeatures();
   UpdateInitializingFeatures(work);
+  ConvertLinearFeatures();
   DetectNewFeature(image, *work);
   work->result->features_in_map = 0;
   work->result->features_initializing = 0;
+  // An inverse-depth feature is measured like a point but is not yet one (MapPoints).
   for (const auto& entry : map_) {
-    if (entry->point) ++work->result->features_in_map;
-    if (entry->ray) ++work->result->features_initializing;
+    if (entry->measured()) ++work->result->features_in_map;
+    if (entry->ray || entry->idp) ++work->result->features_initializing;
   }
 }
 
 void Estimator::DeleteFailingFeatures() {
   auto failing = [this](const std::unique_ptr<MapEntry>& entry) {
-    if (!entry->point || entry->known) return false;  // the known features define W
+    if (!entry->measured() || entry->known) return false;  // the known features define W
     if (!frontend::ShouldDeleteFeature(entry->stats, filter_.map.min_attempts_before_deletion,
                                        filter_.map.min_success_ratio)) {
       return false;
     }
     VLOG(1) << "frame " << frame_index_ << ": feature " << entry->id << " deleted ("
             << entry->stats.successes << " of " << entry->stats.attempts << " matched)";
-    state_->Remove(*entry->point);
+    state_->Remove(entry->variable());
     patches_.Remove(entry->id);
     return true;
   };
@@ -640,6 +653,8 @@ void Estimator::UpdateInitializingFeatures(FrameWork* work) {
 }
 
 void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
+  // Rays wait for their particles; an inverse-depth feature is measured at once, so it does
+  // not count against max_initializing_features.
   int num_initializing = 0;
   for (const auto& entry : map_) num_initializing += entry->ray ? 1 : 0;
   const int max_features = filter_.map.max_point_features;
@@ -650,13 +665,19 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   }
   const frontend::DetectionResult detection = detector_.Detect(image, work.predicted_uv_px);
   if (!detection.detected()) return;
-  auto ray = AddRayFromPixel(camera_, detection.corner.uv_px, filter_.measurement.sigma_pixel_px,
-                             state_.get());
-  if (!ray) return;
   auto entry = std::make_unique<MapEntry>();
+  const double sigma_px = filter_.measurement.sigma_pixel_px;
+  if (filter_.map.feature_initialization == FeatureInitialization::kInverseDepth) {
+    entry->idp = AddInverseDepthFromPixel(camera_, detection.corner.uv_px, sigma_px,
+                                          filter_.map.initial_inverse_depth_per_m,
+                                          filter_.map.sigma_inverse_depth_per_m, state_.get());
+    if (!entry->idp) return;
+  } else {
+    entry->ray = AddRayFromPixel(camera_, detection.corner.uv_px, sigma_px, state_.get());
+    if (!entry->ray) return;
+    entry->particles.emplace(frontend_.depth_init);
+  }
   entry->id = next_feature_id_++;
-  entry->ray = std::move(ray);
-  entry->particles.emplace(frontend_.depth_init);
   entry->first_frame = frame_index_;
   entry->first_uv_px = detection.corner.uv_px;
   std::optional<frontend::PatchWarpRecord> warp;
@@ -672,6 +693,29 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   map_.push_back(std::move(entry));
 }
 
+std::optional<Eigen::Vector3d> Estimator::PointEstimate(const MapEntry& entry) const {
+  if (entry.point) return state_->Value(*entry.point);
+  if (!entry.idp) return std::nullopt;
+  const InverseDepthFeature::Vector f = state_->Value(*entry.idp);
+  if (!(InverseDepthFeature::InverseDepth(f) > 0.0)) return std::nullopt;
+  return InverseDepthFeature::Point(f);
+}
+
+void Estimator::ConvertLinearFeatures() {
+  const Eigen::Vector3d p_WI_m = state_->Value(state_->p_WI());
+  for (const auto& entry : map_) {
+    if (!entry->idp) continue;
+    const double index = LinearityIndex(*state_, *entry->idp, p_WI_m);
+    if (!(index < filter_.map.max_linearity_index)) continue;
+    entry->point = state_->ReplaceInverseDepthByPoint(*entry->idp);
+    entry->idp.reset();
+    entry->promoted_frame = frame_index_;
+    entry->p_W_at_promotion_m = state_->Value(*entry->point);
+    VLOG(1) << "frame " << frame_index_ << ": feature " << entry->id << " converted to a point at "
+            << (entry->p_W_at_promotion_m - p_WI_m).norm() << " m (linearity index " << index << ")";
+  }
+}
+
 frontend::CameraPose Estimator::CameraPoseEstimate() const {
   frontend::CameraPose pose;
   pose.R_WI = core::QuatFromWxyz(state_->Value(state_->q_WI())).normalized().toRotationMatrix();
@@ -684,12 +728,13 @@ std::optional<frontend::PatchTemplate> Estimator::WarpedPatch(const MapEntry& en
                                                               const Eigen::Vector2d& uv_px) const {
   // Only detected features get a warp record, and only with warp_patches on.
   const frontend::PatchWarpRecord* warp = patches_.Warp(entry.id);
-  if (!warp || !entry.point) return std::nullopt;
+  const std::optional<Eigen::Vector3d> y_W_m = PointEstimate(entry);
+  if (!warp || !y_W_m) return std::nullopt;
   const int size_px = frontend_.detection.patch_size_px;
   const frontend::WarpProbe probe =
       frontend::MakeWarpProbe(camera_, T_WI, uv_px, frontend::WarpStepPx(size_px));
   const std::optional<cv::Mat> warped = frontend::WarpPatch(
-      warp->reference, camera_, state_->Value(*entry.point), warp->normal.best_W(), probe, size_px);
+      warp->reference, camera_, *y_W_m, warp->normal.best_W(), probe, size_px);
   if (!warped) {
     VLOG(2) << "frame " << frame_index_ << ": feature " << entry.id << " matched unwarped";
     return std::nullopt;
@@ -704,9 +749,10 @@ std::optional<frontend::PatchTemplate> Estimator::WarpedPatch(const MapEntry& en
 void Estimator::ScoreWarpNormals(const MapEntry& entry, const frontend::CameraPose& T_WI,
                                  const cv::Mat& image, const Eigen::Vector2d& uv_px) {
   frontend::PatchWarpRecord* warp = patches_.MutableWarp(entry.id);
-  if (!warp || !entry.point) return;
+  const std::optional<Eigen::Vector3d> y_W_m = PointEstimate(entry);
+  if (!warp || !y_W_m) return;
   const std::vector<double> scores =
-      frontend::ScoreNormals(warp->normal, warp->reference, camera_, state_->Value(*entry.point),
+      frontend::ScoreNormals(warp->normal, warp->reference, camera_, *y_W_m,
                              T_WI, image, uv_px, frontend_.detection.patch_size_px);
   if (!scores.empty()) warp->normal.AddScores(scores);
   VLOG(3) << "frame " << frame_index_ << ": feature " << entry.id << " normal hypothesis "
@@ -729,7 +775,7 @@ void Estimator::FillPose(FrameResult* result) const {
   result->b_W_mps2 = state_->Value(state_->b_W());
   if (result->features_in_map == 0 && result->features.empty()) {
     for (const auto& entry : map_) {
-      if (entry->point) ++result->features_in_map;
+      if (entry->measured()) ++result->features_in_map;
     }
   }
 }

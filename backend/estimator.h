@@ -144,8 +144,14 @@ class Estimator {
   void UpdateWithImage(FrameWork* work);
   void ManageMap(const cv::Mat& image, FrameWork* work);
   void DeleteFailingFeatures();
+  // Inverse-depth features whose linearity index is below map.max_linearity_index become
+  // points (backend/inverse_depth.h).
+  void ConvertLinearFeatures();
   void UpdateInitializingFeatures(FrameWork* work);
   void DetectNewFeature(const cv::Mat& image, const FrameWork& work);
+  // The feature's 3-D point in the current estimate: the point, or an inverse-depth feature's
+  // x0 + m/ρ while ρ > 0; nullopt otherwise (a ray, or ρ ≤ 0).
+  std::optional<Eigen::Vector3d> PointEstimate(const MapEntry& entry) const;
   // The camera's pose in the current state estimate (the camera frame is I).
   frontend::CameraPose CameraPoseEstimate() const;
   // The point feature's patch warped to the view T_WI where it is predicted at uv_px

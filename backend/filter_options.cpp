@@ -133,6 +133,15 @@ MeasurementNoiseOptions LoadMeasurement(const core::ConfigNode& node) {
 
 MapManagementOptions LoadMap(const core::ConfigNode& node) {
   MapManagementOptions o;
+  o.feature_initialization =
+      node.GetString("feature_initialization", "particles", {"particles", "inverse_depth"}) == "particles"
+          ? FeatureInitialization::kParticles
+          : FeatureInitialization::kInverseDepth;
+  o.initial_inverse_depth_per_m = node.GetDouble("initial_inverse_depth_per_m",
+                                                 o.initial_inverse_depth_per_m, Range::Positive());
+  o.sigma_inverse_depth_per_m =
+      node.GetDouble("sigma_inverse_depth_per_m", o.sigma_inverse_depth_per_m, Range::Positive());
+  o.max_linearity_index = node.GetDouble("max_linearity_index", o.max_linearity_index, Range::Positive());
   o.min_attempts_before_deletion =
       node.GetInt("min_attempts_before_deletion", o.min_attempts_before_deletion, Range::AtLeast(1));
   o.min_success_ratio = node.GetDouble("min_success_ratio", o.min_success_ratio, Range::Between(0.0, 1.0));

@@ -65,7 +65,19 @@ struct KnownFeature {
   std::string patch_file;
 };
 
+// How a new corner's unknown depth is handled (docs/filter.md "Feature initialization").
+enum class FeatureInitialization {
+  kParticles,     // the paper's: a 3-D line and particles along it, promoted to a point
+  kInverseDepth,  // Civera et al.'s undelayed inverse-depth feature (backend/inverse_depth.h)
+};
+
 struct MapManagementOptions {
+  FeatureInitialization feature_initialization = FeatureInitialization::kParticles;
+  // The inverse-depth feature's prior ρ ~ N(ρ0, σ_ρ²) [1/m], and the linearity index below
+  // which it becomes a point (Civera et al. 2008: 0.1).
+  double initial_inverse_depth_per_m = 0.5;
+  double sigma_inverse_depth_per_m = 0.5;
+  double max_linearity_index = 0.1;
   int min_attempts_before_deletion = 10;  // judge a feature only after this many attempts
   double min_success_ratio = 0.5;         // delete when successes/attempts falls below this
   double known_feature_sigma_m = 0.0;     // known features enter with this std (0: fixed)

@@ -5,21 +5,35 @@
 #include "backend/ekf_update.h"
 #include "core/rotation.h"
 
+#include <limits>
+
 namespace mimic::backend {
+
+std::optional<DirectionProjection> ProjectWorldDirection(const core::CameraModel& camera,
+                                                         const Eigen::Vector4d& q_WI_wxyz,
+                                                         const Eigen::Vector3d& d_W) {
+  const Eigen::Matrix3d R_IW = core::RotationMatrixFromWxyz(q_WI_wxyz).transpose();
+  DirectionProjection out;
+  out.d_I = R_IW * d_W;
+  Eigen::Matrix<double, 2, 3> J_uv_dI;
+  if (!camera.Project(out.d_I, &out.uv_px, &J_uv_dI)) return std::nullopt;
+  out.H_d = J_uv_dI * R_IW;
+  out.H_q = J_uv_dI * core::dRotateInverse_dWxyz(q_WI_wxyz, d_W);
+  return out;
+}
 
 std::optional<PointProjection> ProjectWorldPoint(const core::CameraModel& camera,
                                                  const Eigen::Vector3d& p_WI_m,
                                                  const Eigen::Vector4d& q_WI_wxyz,
                                                  const Eigen::Vector3d& y_W_m) {
-  const Eigen::Vector3d d_W = y_W_m - p_WI_m;
-  const Eigen::Matrix3d R_IW = core::RotationMatrixFromWxyz(q_WI_wxyz).transpose();
+  const std::optional<DirectionProjection> d = ProjectWorldDirection(camera, q_WI_wxyz, y_W_m - p_WI_m);
+  if (!d) return std::nullopt;
   PointProjection out;
-  out.y_I_m = R_IW * d_W;
-  Eigen::Matrix<double, 2, 3> J_uv_yI;
-  if (!camera.Project(out.y_I_m, &out.uv_px, &J_uv_yI)) return std::nullopt;
-  out.H_y = J_uv_yI * R_IW;
-  out.H_p = -out.H_y;
-  out.H_q = J_uv_yI * core::dRotateInverse_dWxyz(q_WI_wxyz, d_W);
+  out.uv_px = d->uv_px;
+  out.y_I_m = d->d_I;
+  out.H_y = d->H_d;
+  out.H_p = -d->H_d;
+  out.H_q = d->H_q;
   return out;
 }
 
@@ -63,6 +77,29 @@ std::optional<ImagePrediction> PredictRayFeature(const EkfState& state,
   prediction.H = {{&state.p_WI(), proj->H_p},
                   {&state.q_WI(), proj->H_q},
                   {&feature, proj->H_y * RayFeature::dPointAtDepth_dRay(depth_m)}};
+  FinishPrediction(state, sigma_px, &prediction);
+  return prediction;
+}
+
+std::optional<ImagePrediction> PredictInverseDepthFeature(const EkfState& state,
+                                                          const core::CameraModel& camera,
+                                                          const InverseDepthFeature& feature,
+                                                          double sigma_px) {
+  const InverseDepthFeature::Vector f = state.Value(feature);
+  const double rho = InverseDepthFeature::InverseDepth(f);
+  const Eigen::Vector3d x0_minus_p = InverseDepthFeature::Anchor(f) - state.Value(state.p_WI());
+  const std::optional<DirectionProjection> proj = ProjectWorldDirection(
+      camera, state.Value(state.q_WI()), rho * x0_minus_p + InverseDepthFeature::Direction(f));
+  if (!proj) return std::nullopt;
+  ImagePrediction prediction;
+  prediction.uv_px = proj->uv_px;
+  // d^I = ρ y^I: its z is the depth times ρ; at ρ ≤ 0 (beyond infinity) the point is in front
+  // when d^I is.
+  prediction.depth_m = rho > 0.0 ? proj->d_I.z() / rho
+                                 : (proj->d_I.z() > 0.0 ? std::numeric_limits<double>::infinity() : -1.0);
+  Eigen::Matrix<double, 2, InverseDepthFeature::kSize> H_f;
+  H_f << rho * proj->H_d, proj->H_d * InverseDepthFeature::dDirection_dAngles(f), proj->H_d * x0_minus_p;
+  prediction.H = {{&state.p_WI(), -rho * proj->H_d}, {&state.q_WI(), proj->H_q}, {&feature, H_f}};
   FinishPrediction(state, sigma_px, &prediction);
   return prediction;
 }

@@ -17,7 +17,21 @@
 
 namespace mimic::backend {
 
+// The projection of a direction d^W seen from the camera's orientation (the camera's centre
+// at d's origin): d^I = R^IW d^W, uv = Project(d^I); Project is invariant to d's scale, which
+// is what lets an inverse-depth feature be projected as ρ (y^W − p^W) without dividing by ρ.
+struct DirectionProjection {
+  Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();
+  Eigen::Vector3d d_I = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 2, 3> H_d = Eigen::Matrix<double, 2, 3>::Zero();  // ∂uv/∂d^W
+  Eigen::Matrix<double, 2, 4> H_q = Eigen::Matrix<double, 2, 4>::Zero();  // ∂uv/∂q_WI (wxyz)
+};
+std::optional<DirectionProjection> ProjectWorldDirection(const core::CameraModel& camera,
+                                                         const Eigen::Vector4d& q_WI_wxyz,
+                                                         const Eigen::Vector3d& d_W);
+
 // The projection of one world point and its Jacobians.
+
 struct PointProjection {
   Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();
   Eigen::Vector3d y_I_m = Eigen::Vector3d::Zero();
@@ -51,6 +65,14 @@ std::optional<ImagePrediction> PredictRayFeature(const EkfState& state,
                                                  const core::CameraModel& camera,
                                                  const RayFeature& feature, double depth_m,
                                                  double sigma_px);
+
+// The inverse-depth feature (backend/inverse_depth.h): d^W = ρ (x0 − p^W) + m(θ, φ), so
+//   ∂h/∂p^W = −ρ H_d,   ∂h/∂x0 = ρ H_d,   ∂h/∂(θ, φ) = H_d ∂m/∂(θ, φ),   ∂h/∂ρ = H_d (x0 − p^W),
+// with H_d = ∂uv/∂d^W (ProjectWorldDirection). depth_m is +inf for a feature at ρ ≤ 0 in front.
+std::optional<ImagePrediction> PredictInverseDepthFeature(const EkfState& state,
+                                                          const core::CameraModel& camera,
+                                                          const InverseDepthFeature& feature,
+                                                          double sigma_px);
 
 // Appends the 2 rows of a matched feature: z = the measured pixel, h = prediction.uv_px.
 void AppendImageMeasurement(const ImagePrediction& prediction, const Eigen::Vector2d& uv_measured_px,

@@ -91,6 +91,14 @@ filter:
                                     # [rad/s] (white noise 0.03 rad/s at 200 Hz plus the
                                     # unmodelled bias and timing)
   map:
+    feature_initialization: "particles" # a new corner's depth: "particles" (the paper's line with
+                                      # frontend.depth_init's particles, promoted to a point) or
+                                      # "inverse_depth" (not in the paper: Civera et al. 2008,
+                                      # measured from its first frame; docs/filter.md)
+    initial_inverse_depth_per_m: 0.5  # inverse_depth: rho ~ N(0.5, 0.5^2) [1/m], whose 95 %
+    sigma_inverse_depth_per_m: 0.5    # interval [-0.5, 1.5] reaches from 0.67 m to infinity
+    max_linearity_index: 0.1          # inverse_depth: becomes a point once Civera's linearity
+                                      # index 4 sigma_d / d |cos alpha| is below this (theirs)
     min_attempts_before_deletion: 10  # a feature is judged after 10 match attempts ...
     min_success_ratio: 0.5            # ... and deleted when fewer than 50 % succeeded
     known_feature_sigma_m: 0.0        # known features are fixed (zero covariance)

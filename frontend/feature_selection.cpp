@@ -30,6 +30,7 @@ FeatureSelection SelectFeaturesToMeasure(const std::vector<SelectionCandidate>& 
   }
   // Stable, so equal scores keep the map's order and the choice is deterministic.
   std::stable_sort(searchable.begin(), searchable.end(), [&](int a, int b) {
+    if (candidates[a].first != candidates[b].first) return candidates[a].first;
     return candidates[a].prediction.S_px2.trace() > candidates[b].prediction.S_px2.trace();
   });
   const size_t count = std::min(searchable.size(), static_cast<size_t>(selection.max_measured_per_frame));

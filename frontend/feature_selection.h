@@ -25,10 +25,13 @@ struct SelectionCandidate {
   // to where its patch was saved (SceneLib also rejects views whose distance ratio or angle
   // from the original differ too much). The image bounds are checked here.
   bool in_view = true;
+  // Measured before every other candidate (while it is searchable): the known features while
+  // the start is on probation, which they must keep confirming (backend/bootstrap_check.h).
+  bool first = false;
 };
 
 struct FeatureSelection {
-  std::vector<int> to_measure;      // indices into the candidates, largest trace S first
+  std::vector<int> to_measure;      // indices into the candidates: `first` ones, then largest trace S first
   std::vector<int> not_searchable;  // visible, but S invalid or the ellipse too large
   int num_visible = 0;              // in view with the predicted patch inside the image
 };
