@@ -18,6 +18,7 @@
 #include "backend/image_measurement.h"
 #include "backend/inverse_depth.h"
 #include "backend/known_feature_bootstrap.h"
+#include "backend/one_point_ransac.h"
 #include "backend/orientation_measurement.h"
 #include "backend/orientation_noise.h"
 #include "core/rotation.h"
@@ -83,7 +84,9 @@ struct Estimator::FrameWork {
   std::vector<std::optional<Eigen::Vector2d>> ray_matches;  // aligned with rays
 
   std::vector<Eigen::Vector2d> predicted_uv_px;  // every feature in front, for detection
-  MeasurementStack stack;
+  // The image search's matches of points: indices into `points`, and the measured pixels.
+  std::vector<int> matched;
+  std::vector<Eigen::Vector2d> matched_z_px;
   FrameResult* result = nullptr;
   // result->features: points first (same order), then rays.
   FeatureReport& point_report(size_t i) { return result->features[i]; }
@@ -510,8 +513,7 @@ void Estimator::SelectFeatures(FrameWork* work) const {
 
   for (size_t i = 0; i < work->points.size(); ++i) {
     MapEntry& entry = *work->points[i];
-    auto prediction = entry.point ? PredictPointFeature(*state_, camera_, *entry.point, sigma_px)
-                                  : PredictInverseDepthFeature(*state_, camera_, *entry.idp, sigma_px);
+    auto prediction = PredictEntry(entry);
     frontend::SelectionCandidate candidate;
     candidate.in_view = prediction.has_value() && prediction->depth_m > 0.0;
     candidate.first = entry.known && stage_ == BootstrapStage::kProbation;
@@ -523,7 +525,6 @@ void Estimator::SelectFeatures(FrameWork* work) const {
       candidate.prediction = ToPredicted(*prediction);
       report.predicted_uv_px = prediction->uv_px;
       report.S_px2 = prediction->S_px2;
-      work->predicted_uv_px.push_back(prediction->uv_px);
     }
     work->candidates.push_back(candidate);
     work->point_predictions.push_back(std::move(prediction));
@@ -531,6 +532,17 @@ void Estimator::SelectFeatures(FrameWork* work) const {
   work->selection = frontend::SelectFeaturesToMeasure(
       work->candidates, cv::Size(camera_.width_px(), camera_.height_px()),
       frontend_.detection.patch_size_px, frontend_.selection, frontend_.matching);
+  // New corners keep away from every point in front, except, when unsearchable features are
+  // retired, from those too uncertain to search: their predicted pixel claims no area.
+  std::vector<bool> unsearchable(work->points.size(), false);
+  if (filter_.map.retire_unsearchable_after_frames > 0) {
+    for (const int i : work->selection.not_searchable) unsearchable[i] = true;
+  }
+  for (size_t i = 0; i < work->points.size(); ++i) {
+    if (work->candidates[i].in_view && !unsearchable[i]) {
+      work->predicted_uv_px.push_back(work->point_predictions[i]->uv_px);
+    }
+  }
 
   for (size_t j = 0; j < work->rays.size(); ++j) {
     MapEntry& entry = *work->rays[j];
@@ -559,23 +571,25 @@ void Estimator::SelectFeatures(FrameWork* work) const {
 void Estimator::Measure(const cv::Mat& image, FrameWork* work) {
   // The predicted view every warp of this frame is made for.
   const frontend::CameraPose T_WI = CameraPoseEstimate();
+  for (const int i : work->selection.not_searchable) ++work->points[i]->stats.consecutive_unsearchable;
   for (const int i : work->selection.to_measure) {
     MapEntry& entry = *work->points[i];
+    entry.stats.consecutive_unsearchable = 0;
     const frontend::PredictedMeasurement& prediction = work->candidates[i].prediction;
     const std::optional<frontend::PatchTemplate> warped = WarpedPatch(entry, T_WI, prediction.h_px);
     const frontend::MatchResult match = frontend::SearchEllipse(
         image, warped ? *warped : patches_.Get(entry.id), prediction, frontend_.matching);
-    entry.stats.Record(match.status());
     FeatureReport& report = work->point_report(i);
     if (match.matched()) {
-      report.status = FeatureTrackStatus::kMeasured;
+      // Counted, and measured or rejected, by the outlier tests (UpdateWithImage).
       report.matched_uv_px = match.uv_px;
       ScoreWarpNormals(entry, T_WI, image, match.uv_px);
-      AppendImageMeasurement(*work->point_predictions[i], match.uv_px, &work->stack);
-      ++work->result->features_measured;
-    } else if (match.status() == frontend::MatchStatus::kFailed) {
-      report.status = FeatureTrackStatus::kFailed;
+      work->matched.push_back(i);
+      work->matched_z_px.push_back(match.uv_px);
+      continue;
     }
+    entry.stats.Record(match.status());
+    if (match.status() == frontend::MatchStatus::kFailed) report.status = FeatureTrackStatus::kFailed;
   }
   // Rays are searched over the union of their particles' ellipses; their match feeds the
   // depth distribution (ManageMap), not the EKF (Davison's partially initialized features).
@@ -588,7 +602,68 @@ void Estimator::Measure(const cv::Mat& image, FrameWork* work) {
   }
 }
 
-void Estimator::UpdateWithImage(FrameWork* work) { ApplyUpdate(work->stack, "image", &innovations_.image); }
+void Estimator::UpdateWithImage(FrameWork* work) {
+  // The outlier tests of backend/one_point_ransac.h, in its steps.
+  const OutlierOptions& outliers = filter_.outliers;
+  std::vector<ImageMatch> matches;
+  for (size_t k = 0; k < work->matched.size(); ++k) {
+    matches.push_back({&*work->point_predictions[work->matched[k]], work->matched_z_px[k]});
+  }
+  // 1. The individual gate.
+  std::vector<int> gated;  // indices into matches
+  for (int k = 0; k < static_cast<int>(matches.size()); ++k) {
+    if (MatchMahalanobisSquared(matches[k]) <= outliers.chi2_gate) gated.push_back(k);
+  }
+  // 2. The joint test: the low-innovation inliers among the gated matches.
+  std::vector<int> accepted = gated;
+  if (outliers.one_point_ransac && static_cast<int>(gated.size()) >= outliers.ransac_min_matches) {
+    std::vector<ImageMatch> voters;
+    for (const int k : gated) voters.push_back(matches[k]);
+    accepted.clear();
+    for (const int v : OnePointRansacSupport(*state_, voters, outliers.ransac_inlier_threshold_px)) {
+      accepted.push_back(gated[v]);
+    }
+  }
+  // 3. The update with them.
+  std::vector<bool> measured(matches.size(), false);
+  ApplyImageUpdate(matches, accepted, &measured);
+  // 4. The rescue: the other gated matches predicted again from the updated state.
+  if (accepted.size() < gated.size()) {
+    std::vector<ImagePrediction> again;
+    std::vector<int> rescued;
+    again.reserve(gated.size());
+    for (const int k : gated) {
+      if (measured[k]) continue;
+      auto prediction = PredictEntry(*work->points[work->matched[k]]);
+      if (!prediction) continue;
+      again.push_back(*prediction);
+      if (MatchMahalanobisSquared({&again.back(), matches[k].z_px}) > outliers.chi2_gate) continue;
+      matches[k].prediction = &again.back();
+      rescued.push_back(k);
+    }
+    ApplyImageUpdate(matches, rescued, &measured);
+  }
+  // 5. Statuses and the match statistics: a rejected match counts against its feature.
+  for (size_t k = 0; k < matches.size(); ++k) {
+    const int i = work->matched[k];
+    MapEntry& entry = *work->points[i];
+    FeatureReport& report = work->point_report(i);
+    report.status = measured[k] ? FeatureTrackStatus::kMeasured : FeatureTrackStatus::kRejected;
+    entry.stats.Record(measured[k] ? frontend::MatchStatus::kMatched : frontend::MatchStatus::kFailed);
+    if (measured[k]) ++work->result->features_measured;
+  }
+}
+
+void Estimator::ApplyImageUpdate(const std::vector<ImageMatch>& matches,
+                                 const std::vector<int>& which, std::vector<bool>* measured) {
+  MeasurementStack stack;
+  for (const int k : which) AppendImageMeasurement(*matches[k].prediction, matches[k].z_px, &stack);
+  if (stack.empty()) return;
+  const int rejected_before = rejected_updates_;
+  ApplyUpdate(stack, "image", &innovations_.image);
+  if (rejected_updates_ != rejected_before) return;  // the update did not happen
+  for (const int k : which) (*measured)[k] = true;
+}
 
 void Estimator::ManageMap(const cv::Mat& image, FrameWork* work) {
   DeleteFailingFeatures();
@@ -607,12 +682,16 @@ void Estimator::ManageMap(const cv::Mat& image, FrameWork* work) {
 void Estimator::DeleteFailingFeatures() {
   auto failing = [this](const std::unique_ptr<MapEntry>& entry) {
     if (!entry->measured() || entry->known) return false;  // the known features define W
-    if (!frontend::ShouldDeleteFeature(entry->stats, filter_.map.min_attempts_before_deletion,
-                                       filter_.map.min_success_ratio)) {
+    const int retire_after = filter_.map.retire_unsearchable_after_frames;
+    const bool unsearchable = retire_after > 0 && entry->stats.consecutive_unsearchable >= retire_after;
+    if (!unsearchable && !frontend::ShouldDeleteFeature(entry->stats, filter_.map.min_attempts_before_deletion,
+                                                        filter_.map.min_success_ratio)) {
       return false;
     }
-    VLOG(1) << "frame " << frame_index_ << ": feature " << entry->id << " deleted ("
-            << entry->stats.successes << " of " << entry->stats.attempts << " matched)";
+    VLOG(1) << "frame " << frame_index_ << ": feature " << entry->id
+            << (unsearchable ? " retired (unsearchable for " + std::to_string(retire_after) + " frames)"
+                             : " deleted (" + std::to_string(entry->stats.successes) + " of " +
+                                   std::to_string(entry->stats.attempts) + " matched)");
     state_->Remove(entry->variable());
     patches_.Remove(entry->id);
     return true;
@@ -691,6 +770,13 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   }
   patches_.Add(entry->id, detection.corner.patch, std::move(warp));
   map_.push_back(std::move(entry));
+}
+
+std::optional<ImagePrediction> Estimator::PredictEntry(const MapEntry& entry) const {
+  const double sigma_px = filter_.measurement.sigma_pixel_px;
+  if (entry.point) return PredictPointFeature(*state_, camera_, *entry.point, sigma_px);
+  if (entry.idp) return PredictInverseDepthFeature(*state_, camera_, *entry.idp, sigma_px);
+  return std::nullopt;
 }
 
 std::optional<Eigen::Vector3d> Estimator::PointEstimate(const MapEntry& entry) const {

@@ -45,6 +45,7 @@
 #include "backend/frame_result.h"
 #include "backend/interface_state.h"
 #include "backend/measurement_stack.h"
+#include "backend/one_point_ransac.h"
 #include "backend/orientation_tracker.h"
 #include "core/camera.h"
 #include "core/rotation_mean.h"
@@ -142,6 +143,11 @@ class Estimator {
   void SelectFeatures(FrameWork* work) const;
   void Measure(const cv::Mat& image, FrameWork* work);
   void UpdateWithImage(FrameWork* work);
+  // One image update with matches[k] for k in `which`; marks them measured when it applied.
+  void ApplyImageUpdate(const std::vector<ImageMatch>& matches,
+                        const std::vector<int>& which, std::vector<bool>* measured);
+  // The image prediction of a point or inverse-depth feature in the current state.
+  std::optional<ImagePrediction> PredictEntry(const MapEntry& entry) const;
   void ManageMap(const cv::Mat& image, FrameWork* work);
   void DeleteFailingFeatures();
   // Inverse-depth features whose linearity index is below map.max_linearity_index become

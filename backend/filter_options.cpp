@@ -142,12 +142,24 @@ MapManagementOptions LoadMap(const core::ConfigNode& node) {
   o.sigma_inverse_depth_per_m =
       node.GetDouble("sigma_inverse_depth_per_m", o.sigma_inverse_depth_per_m, Range::Positive());
   o.max_linearity_index = node.GetDouble("max_linearity_index", o.max_linearity_index, Range::Positive());
+  o.retire_unsearchable_after_frames = node.GetInt(
+      "retire_unsearchable_after_frames", o.retire_unsearchable_after_frames, Range::AtLeast(0));
   o.min_attempts_before_deletion =
       node.GetInt("min_attempts_before_deletion", o.min_attempts_before_deletion, Range::AtLeast(1));
   o.min_success_ratio = node.GetDouble("min_success_ratio", o.min_success_ratio, Range::Between(0.0, 1.0));
   o.known_feature_sigma_m =
       node.GetDouble("known_feature_sigma_m", o.known_feature_sigma_m, Range::AtLeast(0.0));
   o.max_point_features = node.GetInt("max_point_features", o.max_point_features, Range::AtLeast(0));
+  return o;
+}
+
+OutlierOptions LoadOutliers(const core::ConfigNode& node) {
+  OutlierOptions o;
+  o.chi2_gate = node.GetDouble("chi2_gate", o.chi2_gate, Range::Positive());
+  o.one_point_ransac = node.GetBool("one_point_ransac", o.one_point_ransac);
+  o.ransac_inlier_threshold_px =
+      node.GetDouble("ransac_inlier_threshold_px", o.ransac_inlier_threshold_px, Range::Positive());
+  o.ransac_min_matches = node.GetInt("ransac_min_matches", o.ransac_min_matches, Range::AtLeast(2));
   return o;
 }
 
@@ -188,6 +200,7 @@ FilterOptions LoadFilterOptions(const core::ConfigNode& node) {
   if (node.Has("process_noise")) o.process = LoadProcess(node.Section("process_noise"));
   if (node.Has("measurement_noise")) o.measurement = LoadMeasurement(node.Section("measurement_noise"));
   if (node.Has("map")) o.map = LoadMap(node.Section("map"));
+  if (node.Has("outliers")) o.outliers = LoadOutliers(node.Section("outliers"));
   if (node.Has("sensors")) o.sensors = LoadSwitches(node.Section("sensors"));
   o.gravity_mps2 = node.GetDouble("gravity_mps2", o.gravity_mps2, Range::Positive());
   o.q_IS = LoadUnitQuaternion(node, "q_IS_wxyz");

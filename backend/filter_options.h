@@ -78,6 +78,11 @@ struct MapManagementOptions {
   double initial_inverse_depth_per_m = 0.5;
   double sigma_inverse_depth_per_m = 0.5;
   double max_linearity_index = 0.1;
+  // Not in the paper: a feature in view whose ellipse has been too large to search
+  // (frontend.matching.max_search_area_px2) for this many frames in a row is retired, and an
+  // unsearchable feature does not keep new corners away from its predicted pixel; 0: never
+  // (the paper's map keeps it, and its area).
+  int retire_unsearchable_after_frames = 0;
   int min_attempts_before_deletion = 10;  // judge a feature only after this many attempts
   double min_success_ratio = 0.5;         // delete when successes/attempts falls below this
   double known_feature_sigma_m = 0.0;     // known features enter with this std (0: fixed)
@@ -85,6 +90,19 @@ struct MapManagementOptions {
   // depth initialization, which bounds the frame time (the update is O(n^2)); 0: unbounded,
   // as in the paper.
   int max_point_features = 0;
+};
+
+// The image matches' outlier tests (backend/one_point_ransac.h).
+struct OutlierOptions {
+  // A match with νᵀ S⁻¹ ν above this is rejected: χ²(2) at 99 %. Matches found inside the 3σ
+  // search ellipse are within 9, so for them it only acts in the rescue after the joint test.
+  double chi2_gate = 9.21;
+  // Not in the paper: the frame's matches tested together (1-point RANSAC) before the update.
+  bool one_point_ransac = false;
+  // A match supports a hypothesis when its re-predicted innovation is below this [px].
+  double ransac_inlier_threshold_px = 2.0;
+  // The joint test needs this many matches to vote; with fewer only the gate applies.
+  int ransac_min_matches = 3;
 };
 
 struct SensorSwitches {
@@ -99,6 +117,7 @@ struct FilterOptions {
   ProcessNoiseOptions process;
   MeasurementNoiseOptions measurement;
   MapManagementOptions map;
+  OutlierOptions outliers;
   SensorSwitches sensors;
   double gravity_mps2 = 9.81;  // g^W = (0, -gravity, 0)
   // Mounting of the orientation sensor/accelerometer frame S in the interface frame I.

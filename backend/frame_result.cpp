@@ -7,6 +7,7 @@ const char* ToString(FeatureTrackStatus status) {
     case FeatureTrackStatus::kMeasured: return "measured";
     case FeatureTrackStatus::kFailed: return "failed";
     case FeatureTrackStatus::kNotTried: return "not-tried";
+    case FeatureTrackStatus::kRejected: return "rejected";
     case FeatureTrackStatus::kInitializing: return "initializing";
   }
   return "?";

@@ -17,7 +17,9 @@ namespace mimic::backend {
 
 // Per feature and frame (the paper's Fig. 5 colours: measured red, failed blue, not tried
 // green). kInitializing: a ray in depth initialization; its search result is in matched_uv_px.
-enum class FeatureTrackStatus { kMeasured, kFailed, kNotTried, kInitializing };
+// kRejected: found by the image search, but the outlier tests rejected the match
+// (backend/one_point_ransac.h); matched_uv_px holds it, and it did not enter the update.
+enum class FeatureTrackStatus { kMeasured, kFailed, kNotTried, kInitializing, kRejected };
 const char* ToString(FeatureTrackStatus status);
 
 struct FeatureReport {

@@ -99,11 +99,23 @@ filter:
     sigma_inverse_depth_per_m: 0.5    # interval [-0.5, 1.5] reaches from 0.67 m to infinity
     max_linearity_index: 0.1          # inverse_depth: becomes a point once Civera's linearity
                                       # index 4 sigma_d / d |cos alpha| is below this (theirs)
+    retire_unsearchable_after_frames: 0  # not in the paper: retire a feature whose ellipse stayed
+                                      # too large to search (max_search_area_px2) for this many
+                                      # frames in view, and let new corners take its area; 0: never
     min_attempts_before_deletion: 10  # a feature is judged after 10 match attempts ...
     min_success_ratio: 0.5            # ... and deleted when fewer than 50 % succeeded
     known_feature_sigma_m: 0.0        # known features are fixed (zero covariance)
     max_point_features: 0             # no detection while points + initializing rays reach
                                       # this (bounds the O(n^2) update); 0: unbounded (paper)
+  outliers:
+    # The frame's image matches tested before the update (docs/filter.md "Outliers";
+    # backend/one_point_ransac.h). Not in the paper, which takes every match in the 3-sigma ellipse.
+    chi2_gate: 9.21                   # reject a match with innovation nu^T S^-1 nu above this
+                                      # (chi-square, 2 dof, 99 %; the 3-sigma search gives <= 9)
+    one_point_ransac: false           # test the matches together (Civera et al. 2010, 1-point
+                                      # RANSAC), then rescue the rest by chi2_gate after the update
+    ransac_inlier_threshold_px: 2.0   # a match supports a hypothesis within this [px] (2 sigma_px)
+    ransac_min_matches: 3             # fewer matches: only the gate
   sensors:
     use_vision: true                # camera measurements
     use_orientation: true           # orientation sensor (InertiaCube3 in the paper)

@@ -14,6 +14,9 @@ struct FeatureMatchStats {
   int successes = 0;             // matched
   int consecutive_failures = 0;  // failed since the last match
   int not_tried = 0;             // selected but not searched (e.g. ellipse too large)
+  // Frames in a row on which it was in view but its ellipse too large to search (reset when it
+  // is searched); MapManagementOptions::retire_unsearchable_after_frames.
+  int consecutive_unsearchable = 0;
 
   // Counts one search result; kNotTried leaves attempts and the failure run unchanged.
   void Record(MatchStatus status);

@@ -177,6 +177,7 @@ std::string TrackStatusName(TrackStatus status) {
     case TrackStatus::kMatched: return "matched";
     case TrackStatus::kFailed: return "failed";
     case TrackStatus::kNotTried: return "not_tried";
+    case TrackStatus::kRejected: return "rejected";
   }
   return "unknown";
 }
@@ -374,8 +375,10 @@ std::vector<TrackObservation> ReadTracksCsv(const std::string& path) {
       track.status = TrackStatus::kFailed;
     } else if (status == "not_tried") {
       track.status = TrackStatus::kNotTried;
+    } else if (status == "rejected") {
+      track.status = TrackStatus::kRejected;
     } else {
-      reader.Fail("status '" + status + "' is not one of matched, failed, not_tried");
+      reader.Fail("status '" + status + "' is not one of matched, failed, not_tried, rejected");
     }
     if (track.status == TrackStatus::kMatched && !(std::isfinite(track.u_px) && std::isfinite(track.v_px))) {
       reader.Fail("a matched feature needs a finite image position");

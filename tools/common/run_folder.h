@@ -90,7 +90,8 @@ struct RunTiming {
   std::vector<FrameTiming> frames;
 };
 
-enum class TrackStatus { kMatched, kFailed, kNotTried };
+// kRejected: the image search matched it, the outlier tests rejected the match (u, v: the match).
+enum class TrackStatus { kMatched, kFailed, kNotTried, kRejected };
 
 // One row of tracks.csv.
 struct TrackObservation {

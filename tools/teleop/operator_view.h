@@ -52,6 +52,7 @@ inline const cv::Scalar kMeasured(0, 0, 255);       // red
 inline const cv::Scalar kFailed(255, 0, 0);         // blue
 inline const cv::Scalar kNotTried(0, 200, 0);       // green
 inline const cv::Scalar kInitializing(0, 255, 255); // yellow
+inline const cv::Scalar kRejected(0, 128, 255);     // orange: matched, rejected as an outlier
 inline const cv::Scalar kTrajectory(255, 160, 0);
 inline const cv::Scalar kInterface(255, 0, 255);
 inline const cv::Scalar kRobot(0, 140, 255);  // orange

@@ -50,6 +50,7 @@ int DrawRank(backend::FeatureTrackStatus status) {
   switch (status) {
     case backend::FeatureTrackStatus::kNotTried: return 0;
     case backend::FeatureTrackStatus::kFailed: return 1;
+    case backend::FeatureTrackStatus::kRejected: return 1;
     case backend::FeatureTrackStatus::kInitializing: return 2;
     case backend::FeatureTrackStatus::kMeasured: return 3;
   }
@@ -62,6 +63,7 @@ cv::Scalar StatusColor(backend::FeatureTrackStatus status) {
   switch (status) {
     case backend::FeatureTrackStatus::kMeasured: return view_colors::kMeasured;
     case backend::FeatureTrackStatus::kFailed: return view_colors::kFailed;
+    case backend::FeatureTrackStatus::kRejected: return view_colors::kRejected;
     case backend::FeatureTrackStatus::kNotTried: return view_colors::kNotTried;
     case backend::FeatureTrackStatus::kInitializing: return view_colors::kInitializing;
   }
@@ -328,6 +330,7 @@ void OperatorViewRenderer::DrawText(const backend::FrameResult& result,
   for (const auto& [name, status] :
        {std::pair<const char*, backend::FeatureTrackStatus>{"measured", backend::FeatureTrackStatus::kMeasured},
         {"failed", backend::FeatureTrackStatus::kFailed},
+        {"rejected", backend::FeatureTrackStatus::kRejected},
         {"not tried", backend::FeatureTrackStatus::kNotTried},
         {"initializing", backend::FeatureTrackStatus::kInitializing}}) {
     cv::putText(canvas_, name, cv::Point(x, legend_y), kFont, options_.font_scale, StatusColor(status), 1, cv::LINE_8);

@@ -22,6 +22,7 @@ TrackStatus TrackStatusOf(const backend::FeatureReport& report) {
     case backend::FeatureTrackStatus::kMeasured: return TrackStatus::kMatched;
     case backend::FeatureTrackStatus::kFailed: return TrackStatus::kFailed;
     case backend::FeatureTrackStatus::kNotTried: return TrackStatus::kNotTried;
+    case backend::FeatureTrackStatus::kRejected: return TrackStatus::kRejected;
     case backend::FeatureTrackStatus::kInitializing:
       // A ray is always searched when predicted; its match feeds the depth particles.
       if (report.matched()) return TrackStatus::kMatched;
