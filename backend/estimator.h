@@ -72,6 +72,14 @@ struct MapPointReport {
   std::string tag;  // the known feature's name; empty otherwise
 };
 
+// A pose predicted ahead of the state (Estimator::PredictPose).
+struct PredictedPose {
+  core::Timestamp_ns t_ns = 0;
+  Eigen::Vector3d p_WI_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WI = Eigen::Quaterniond::Identity();
+  int samples_applied = 0;  // of `ahead`, those whose update was applied
+};
+
 class Estimator {
  public:
   // `camera` must outlive the estimator. q_IS: the mounting of the orientation sensor S in I.
@@ -103,6 +111,14 @@ class Estimator {
   std::optional<Eigen::Quaterniond> settled_q_WO() const;
   // Updates the filter rejected (a non-positive-definite S, non-finite input), all sensors.
   int rejected_updates() const { return rejected_updates_; }
+  // The interface's pose predicted to t_ns (>= the state's time) from the state now, through
+  // `ahead`: orientation and inertial samples stamped after the state (others, and those past
+  // t_ns, are ignored), applied as AddOrientation / AddInertial would, on a copy of the
+  // interface block (backend/estimator_prediction.cpp). The state itself is not changed.
+  // nullopt before the bootstrap or when a step fails. mimic_teleop commands with it
+  // (docs/teleop.md, "Command at send time").
+  std::optional<PredictedPose> PredictPose(const std::vector<core::SensorSample>& ahead,
+                                           core::Timestamp_ns t_ns) const;
   // Where the start stands (docs/filter.md, "A verified start"), and how often a bootstrap was
   // withdrawn in its probation.
   BootstrapStage bootstrap_stage() const { return stage_; }

@@ -236,6 +236,14 @@ teleop:
   end_drain_max_s: 15.0             # at the end of the data, wait at most this long [s] for the
                                     # robot to finish its last move before the shutdown stop
   end_drain_poll_s: 0.02            # how often [s] the robot's state is looked at meanwhile
+  predict_command_pose: true        # the policy gets the pose predicted to the command's send
+                                    # moment (+ actuation_delay_s) with the motion model and the
+                                    # inertial samples received since the frame; false: the
+                                    # frame's pose (docs/teleop.md, "Command at send time")
+  actuation_delay_s: 0.0            # command sent -> the robot acts on it [s], added to the
+                                    # prediction horizon
+  record_queue_capacity: 1024       # --record: samples waiting for the writer thread [samples];
+                                    # one that finds the queue full is left out and counted
 
 # The operator's view (paper Fig. 5; tools/teleop/operator_view.h, docs/teleop.md): the camera
 # image with every feature in its status colour (measured red, failed blue, not tried green,

@@ -149,7 +149,7 @@ void WriteInertialCsv(const std::string& path, const std::vector<InertialSample>
   writer.Commit();
 }
 
-std::vector<OrientationSample> ReadOrientationCsv(const std::string& path) {
+std::vector<OrientationSample> ReadOrientationCsv(const std::string& path, bool normalize) {
   TableReader reader(path, ',');
   std::vector<OrientationSample> samples;
   while (reader.Next()) {
@@ -164,7 +164,7 @@ std::vector<OrientationSample> ReadOrientationCsv(const std::string& path) {
       reader.Fail("quaternion norm " + FormatExact(q_OS.norm()) +
                   " is not 1 (columns are q_w,q_x,q_y,q_z)");
     }
-    sample.q_OS = q_OS.normalized();
+    sample.q_OS = normalize ? q_OS.normalized() : q_OS;
     samples.push_back(sample);
   }
   return samples;

@@ -30,8 +30,10 @@ std::vector<InertialSample> ReadInertialCsv(const std::string& path);
 void WriteInertialCsv(const std::string& path, const std::vector<InertialSample>& samples);
 
 // Quaternions must have unit norm to within the sensor's printing precision; they are
-// normalized on reading.
-std::vector<OrientationSample> ReadOrientationCsv(const std::string& path);
+// normalized on reading, unless `normalize` is false: a recording (mimic_teleop --record)
+// holds the quaternions exactly as the estimator used them, already normalized, and
+// normalizing again could change their last bits (docs/teleop.md, "Exact replay").
+std::vector<OrientationSample> ReadOrientationCsv(const std::string& path, bool normalize = true);
 void WriteOrientationCsv(const std::string& path, const std::vector<OrientationSample>& samples);
 
 // state_groundtruth_estimate0/data.csv with EuRoC's 17 columns and header.

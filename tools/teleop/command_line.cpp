@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/error.h"
 #include "core/number_format.h"
 #include "robot/link_options.h"
 
@@ -12,14 +13,21 @@ namespace fs = std::filesystem;
 
 const char* Usage() {
   return "mimic_teleop --config configs/paper.yaml --out RUN\n"
-         "             (--dataset DIR [--realtime]\n"
+         "             (--dataset DIR [--realtime [--replay_camera_delay_s S]]\n"
+         "                            [--replay_timing stream|recorded]\n"
          "              | --camera INDEX|DEVICE|VIDEO [--imu udp://HOST:PORT|/dev/tty...]\n"
          "                [--camera_yaml FILE] [--live_timestamps arrival|sender]\n"
          "                [--camera_latency_s S] [--imu_latency_s S])\n"
          "             [--robot tcp://HOST:PORT] [--view | --headless --view_out DIR]\n"
-         "             [--no-inertial] [--no-vision] [--smoother] [--progress_every N]\n"
+         "             [--record DIR] [--no-inertial] [--no-vision] [--smoother] [--progress_every N]\n"
          "  exit status: 0 done; 1 some frame's filter failed its health check; 2 bad input;\n"
          "  130 / 143 stopped by SIGINT / SIGTERM (robot stopped, run folder written)";
+}
+
+ReplayTiming ParseReplayTiming(const std::string& text, const std::string& what) {
+  if (text == "stream") return ReplayTiming::kStream;
+  if (text == "recorded") return ReplayTiming::kRecorded;
+  throw core::Error(what + ": '" + text + "' is not a replay timing (stream | recorded)");
 }
 
 namespace {
@@ -41,8 +49,13 @@ std::string CheckInputFlags(const TeleopOptions& o, const LiveFlagsGiven& given)
       return "--imu: needs --camera (the pose is estimated per camera frame)";
     }
     if (o.realtime) return "--realtime: only with --dataset (live sources are real time)";
+    if (given.replay_timing) return "--replay_timing: only with --dataset (a replay)";
     return "";
   }
+  if (o.replay_timing == ReplayTiming::kRecorded && o.realtime) {
+    return "--replay_timing recorded: not with --realtime (the recorded order is replayed as fast as possible)";
+  }
+  if (given.camera_delay && !o.realtime) return "--replay_camera_delay_s: only with --realtime";
   if (!o.camera_yaml.empty()) return "--camera_yaml: only with --camera (a dataset brings its cam0/sensor.yaml)";
   if (given.timestamps) return "--live_timestamps: only with --camera / --imu";
   if (given.latency) return "--camera_latency_s / --imu_latency_s: only with --camera / --imu";
@@ -72,11 +85,16 @@ std::string CheckTeleopOptions(const TeleopOptions& o, const LiveFlagsGiven& giv
   }
   for (const std::string& problem : {CheckLatency("--camera_latency_s", o.camera_latency_s),
                                      CheckLatency("--imu_latency_s", o.imu_latency_s),
+                                     CheckLatency("--replay_camera_delay_s", o.replay_camera_delay_s),
                                      CheckInputFlags(o, given), CheckViewFlags(o)}) {
     if (!problem.empty()) return problem;
   }
   if (o.config_file.empty()) return "--config: required (e.g. configs/paper.yaml)";
   if (o.out_dir.empty()) return "--out: required (the run folder to write)";
+  if (!o.record_dir.empty() && (fs::absolute(o.record_dir).lexically_normal() ==
+                                fs::absolute(o.out_dir).lexically_normal())) {
+    return "--record " + o.record_dir + ": the same folder as --out (the recording and the run folder are two)";
+  }
   if (!o.use_inertial && !o.use_vision) {
     return "--no-inertial and --no-vision together leave nothing to estimate with";
   }

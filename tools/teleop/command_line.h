@@ -13,6 +13,14 @@
 
 namespace mimic::tools::teleop {
 
+// The order a dataset is replayed in (--replay_timing).
+enum class ReplayTiming {
+  kStream,    // by timestamp (core::SensorStream's order: at equal stamps inertial first)
+  kRecorded,  // a recording's: the order its run received the samples (docs/teleop.md, "Exact replay")
+};
+// "stream" / "recorded"; throws core::Error naming `what` on anything else.
+ReplayTiming ParseReplayTiming(const std::string& text, const std::string& what);
+
 struct TeleopOptions {
   std::string dataset_dir;
   std::string config_file;
@@ -21,6 +29,13 @@ struct TeleopOptions {
   bool use_vision = true;    // false: inertial only
   // Paced replay: each sample released at its dataset time relative to the first, as if live.
   bool realtime = false;
+  // --replay_camera_delay_s: with --realtime, each frame released this long after its stamp
+  // (a simulated camera latency) [s].
+  double replay_camera_delay_s = 0.0;
+  ReplayTiming replay_timing = ReplayTiming::kStream;  // --replay_timing (--dataset only)
+  // --record DIR: every sample received written to DIR, a dataset (session_recorder.h); empty:
+  // none.
+  std::string record_dir;
   // --smoother: the sliding-window smoother and consistency monitor in a thread beside the
   // filter (the config's `smoother:` section; docs/smoother.md); its verdict slows or stops
   // the robot, and the run folder gets consistency.csv and smoother.csv.
@@ -60,6 +75,8 @@ struct TeleopOptions {
 struct LiveFlagsGiven {
   bool timestamps = false;  // --live_timestamps
   bool latency = false;     // --camera_latency_s or --imu_latency_s
+  bool replay_timing = false;  // --replay_timing (a replay-only flag, refused live)
+  bool camera_delay = false;   // --replay_camera_delay_s (--realtime only)
 };
 
 // The first problem with the options that they alone can tell (flags that exclude or need each

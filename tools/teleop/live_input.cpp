@@ -106,6 +106,9 @@ void SensorInput::OpenLive(const TeleopConfig& config, const std::atomic<bool>* 
   live_loop_ = std::make_unique<LiveLoopSource>(live_.get(), stop);
   source_ = live_loop_.get();
   orientation_source_ = flags.imu.empty() ? "none" : "live";
+  live_sender_stamps_ = flags.live_timestamps == LiveTimestamps::kSender;
+  // The live inertial unit's noise is not known here (the filter's is the config's).
+  if (config.need_orientation) orientation_calibration_ = core::OrientationCalibration{};
   description_ = "camera " + flags.camera + (flags.imu.empty() ? "" : ", imu " + flags.imu);
   LOG(INFO) << "live: " << description_ << " (" << ToString(flags.live_timestamps) << " timestamps"
             << (udp_port_ > 0 ? ", UDP port " + std::to_string(udp_port_) : std::string()) << ")";

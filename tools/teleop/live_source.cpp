@@ -288,6 +288,23 @@ LiveSensorSource::Poll LiveSensorSource::NextFor(core::SensorSample* out, double
   }
 }
 
+void LiveSensorSource::ReceivedAhead(core::Timestamp_ns from_ns, core::Timestamp_ns to_ns,
+                                     std::vector<core::SensorSample>* out) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& lane : lanes_) {
+    for (const Item& item : lane->queue) {
+      if (!item.error.empty() || std::holds_alternative<core::CameraFrame>(item.sample)) continue;
+      if (item.t_ns > to_ns) break;  // a source's queue is in its time order
+      if (item.t_ns >= from_ns) out->push_back(item.sample);
+    }
+  }
+  // In the order the merge will deliver them (by stamp, ties as TieRank).
+  std::stable_sort(out->begin(), out->end(), [](const core::SensorSample& a, const core::SensorSample& b) {
+    const core::Timestamp_ns ta = core::TimestampOf(a), tb = core::TimestampOf(b);
+    return ta < tb || (ta == tb && TieRank(a) < TieRank(b));
+  });
+}
+
 std::vector<LiveSourceStats> LiveSensorSource::Stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<LiveSourceStats> stats;

@@ -131,6 +131,12 @@ class LiveSensorSource : public core::SensorSource {
 
   std::vector<LiveSourceStats> Stats() const;
 
+  // The orientation and inertial samples received (queued) but not yet delivered, stamped from
+  // `from_ns` to `to_ns`, in each source's order (copies): for the command prediction
+  // (docs/teleop.md, "Command at send time"), which may look past what the merge can release.
+  void ReceivedAhead(core::Timestamp_ns from_ns, core::Timestamp_ns to_ns,
+                     std::vector<core::SensorSample>* out) const;
+
  private:
   friend class SampleSink;
   struct Item {

@@ -5,10 +5,11 @@
 // operator's view (--view, or --headless --view_out DIR); writes the run folder (commands.csv
 // included).
 //   mimic_teleop --config configs/paper.yaml --out RUN
-//                (--dataset DIR [--realtime] | --camera SRC [--imu SRC] [--camera_yaml FILE]
+//                (--dataset DIR [--realtime [--replay_camera_delay_s S]] [--replay_timing stream|recorded]
+//                 | --camera SRC [--imu SRC] [--camera_yaml FILE]
 //                 [--live_timestamps arrival|sender] [--camera_latency_s S] [--imu_latency_s S])
 //                [--robot tcp://HOST:PORT] [--view | --headless --view_out DIR]
-//                [--no-inertial] [--no-vision] [--progress_every N]
+//                [--record DIR] [--no-inertial] [--no-vision] [--progress_every N]
 // Exit status 0 on success, 1 when some frame's filter state failed its health check, 2 on bad
 // input (naming the flag or file), 128 + the signal's number after SIGINT (130) or SIGTERM
 // (143): the robot is stopped and the run folder of what was processed is written first.
@@ -38,6 +39,10 @@ DEFINE_string(dataset, "", "dataset folder (ASL/EuRoC layout with mav0/, or a fo
 DEFINE_string(config, "", "the YAML config, e.g. configs/paper.yaml");
 DEFINE_string(out, "", "the run folder to write (an existing run folder or empty folder is replaced)");
 DEFINE_bool(realtime, false, "paced replay: each sample at its dataset time, as if live (--dataset only)");
+DEFINE_double(replay_camera_delay_s, 0.0, "with --realtime: each frame released this long after its stamp [s]");
+DEFINE_string(replay_timing, "stream",
+              "replay order: stream (by timestamp) or recorded (a recording's arrival order, exact)");
+DEFINE_string(record, "", "write every sample received to this folder, a dataset --dataset replays");
 DEFINE_string(camera, "", "live camera instead of --dataset: a device index, device path or video file");
 DEFINE_string(imu, "", "live inertial sensors: udp://HOST:PORT or a serial device (/dev/tty...)");
 DEFINE_string(camera_yaml, "", "the live camera's calibration, a EuRoC cam0/sensor.yaml");
@@ -70,6 +75,9 @@ teleop::TeleopOptions OptionsFromFlags() {
   o.use_inertial = !FLAGS_no_inertial;
   o.use_vision = !FLAGS_no_vision;
   o.realtime = FLAGS_realtime;
+  o.replay_camera_delay_s = FLAGS_replay_camera_delay_s;
+  o.replay_timing = teleop::ParseReplayTiming(FLAGS_replay_timing, "--replay_timing");
+  o.record_dir = FLAGS_record;
   o.smoother = FLAGS_smoother;
   o.robot_address = FLAGS_robot;
   o.loop.progress_every_frames = FLAGS_progress_every;
@@ -95,6 +103,8 @@ std::optional<int> ReadCommandLine(int argc, char** argv, teleop::TeleopOptions*
     given.timestamps = mimic::tools::FlagGiven("live_timestamps");
     given.latency =
         mimic::tools::FlagGiven("camera_latency_s") || mimic::tools::FlagGiven("imu_latency_s");
+    given.replay_timing = mimic::tools::FlagGiven("replay_timing");
+    given.camera_delay = mimic::tools::FlagGiven("replay_camera_delay_s");
     problem = teleop::CheckTeleopOptions(*options, given);
   } catch (const mimic::core::Error& e) {
     problem = e.what();

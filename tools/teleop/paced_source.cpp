@@ -14,23 +14,38 @@ PacedSource::PacedSource(core::SensorSource* inner, const std::atomic<bool>* sto
                          const PacingOptions& options)
     : inner_(inner),
       stop_(stop),
-      stop_check_period_ns_(core::SecondsToNanoseconds(options.stop_check_period_s)) {
+      stop_check_period_ns_(core::SecondsToNanoseconds(options.stop_check_period_s)),
+      camera_delay_ns_(core::SecondsToNanoseconds(options.camera_delay_s)) {
   CHECK(inner_ != nullptr);
   CHECK_GT(stop_check_period_ns_, 0);
+  CHECK_GE(camera_delay_ns_, 0);
 }
 
-bool PacedSource::Next(core::SensorSample* out) {
-  if (!inner_->Next(out)) return false;
-  const core::Timestamp_ns t_ns = core::TimestampOf(*out);
+bool PacedSource::ReadOne() {
+  if (inner_ended_) return false;
+  Pending next;
+  if (!inner_->Next(&next.sample)) {
+    inner_ended_ = true;
+    return false;
+  }
+  const core::Timestamp_ns t_ns = core::TimestampOf(next.sample);
   if (!started_) {
+    // The first sample is released at once: the clocks are tied there.
     started_ = true;
     first_sample_ns_ = t_ns;
     start_steady_ns_ = robot::SteadyNow_ns();
-    ++released_;
-    return true;
   }
-  const core::Timestamp_ns due_ns = start_steady_ns_ + (t_ns - first_sample_ns_);
-  while (true) {
+  const bool frame = std::holds_alternative<core::CameraFrame>(next.sample);
+  next.due_ns = start_steady_ns_ + (t_ns - first_sample_ns_) + (frame ? camera_delay_ns_ : 0);
+  pending_.push_back(std::move(next));
+  return true;
+}
+
+bool PacedSource::Next(core::SensorSample* out) {
+  if (pending_.empty() && !ReadOne()) return false;
+  const bool first = released_ == 0;
+  const core::Timestamp_ns due_ns = pending_.front().due_ns;
+  while (!first) {
     if (stop_ != nullptr && stop_->load()) return false;
     const core::Timestamp_ns now_ns = robot::SteadyNow_ns();
     if (now_ns >= due_ns) {
@@ -40,8 +55,24 @@ bool PacedSource::Next(core::SensorSample* out) {
     const core::Timestamp_ns wait_ns = std::min(due_ns - now_ns, stop_check_period_ns_);
     std::this_thread::sleep_for(std::chrono::nanoseconds(wait_ns));
   }
+  *out = std::move(pending_.front().sample);
+  pending_.pop_front();
   ++released_;
   return true;
+}
+
+void PacedSource::ReceivedAhead(core::Timestamp_ns from_ns, core::Timestamp_ns to_ns,
+                                std::vector<core::SensorSample>* out) {
+  const core::Timestamp_ns now_ns = robot::SteadyNow_ns();
+  while ((pending_.empty() || pending_.back().due_ns <= now_ns) && ReadOne()) {
+  }
+  for (const Pending& p : pending_) {
+    if (p.due_ns > now_ns) continue;  // not received yet
+    if (std::holds_alternative<core::CameraFrame>(p.sample)) continue;
+    const core::Timestamp_ns t_ns = core::TimestampOf(p.sample);
+    if (t_ns > to_ns) break;
+    if (t_ns >= from_ns) out->push_back(p.sample);
+  }
 }
 
 }  // namespace mimic::tools::teleop

@@ -4,6 +4,7 @@
 
 #include <utility>
 
+#include "core/error.h"
 #include "robot/recording_robot_link.h"
 #include "robot/tcp_robot_link.h"
 #include "tools/teleop/run_summary.h"
@@ -40,6 +41,7 @@ TeleopPipeline::TeleopPipeline(TeleopConfig config, const std::atomic<bool>* sto
   camera_ = core::MakeCamera(input_->camera());
   OpenRobot();
   estimator_ = std::make_unique<backend::Estimator>(app.filter, app.frontend, *camera_, app.filter.q_IS);
+  if (!config_.flags.record_dir.empty()) OpenRecorder();
   // The view after everything that can fail on bad input: it creates files (the smoother's
   // tap below cannot fail).
   if (config_.view) {
@@ -65,6 +67,34 @@ void TeleopPipeline::OpenRobot() {
   commander_ = std::make_unique<robot::RobotCommander>(config_.app.robot, link_.get(), /*log=*/nullptr);
 }
 
+// The recording (--record): its staging folder is made now, renamed into place at the end.
+void TeleopPipeline::OpenRecorder() {
+  const TeleopOptions& flags = config_.flags;
+  RecordingSetup setup;
+  setup.camera = input_->camera();
+  setup.inertial = input_->inertial_calibration();
+  setup.orientation = input_->orientation_calibration();
+  setup.config_file = flags.config_file;
+  setup.run = {{"source", flags.live() ? "live" : "dataset"},
+               {"input", input_->description()},
+               {"config", flags.config_file},
+               {"orientation_source", input_->orientation_source()},
+               {"live_timestamps", flags.live() ? ToString(flags.live_timestamps) : ""},
+               {"camera_latency_s", flags.camera_latency_s},
+               {"imu_latency_s", flags.imu_latency_s},
+               {"realtime", flags.realtime},
+               {"replay_camera_delay_s", flags.replay_camera_delay_s},
+               {"use_inertial", flags.use_inertial},
+               {"use_vision", flags.use_vision},
+               {"smoother", flags.smoother},
+               {"replay", "mimic_teleop --dataset " + flags.record_dir + " --config " + flags.record_dir +
+                              "/config.yaml --replay_timing recorded --out RUN" +
+                              (flags.use_inertial ? "" : " --no-inertial") + (flags.use_vision ? "" : " --no-vision")}};
+  recorder_ = std::make_unique<SessionRecorder>(flags.record_dir, "--record " + flags.record_dir, std::move(setup),
+                                                config_.loop.record);
+  recording_source_ = std::make_unique<RecordingSource>(input_->source(), recorder_.get());
+}
+
 RunFolder TeleopPipeline::Run(const FrameObserver& observer, TeleopOutcome* outcome) {
   TeleopLoopOptions loop = config_.loop;
   loop.expected_frames = input_->expected_frames();
@@ -77,8 +107,18 @@ RunFolder TeleopPipeline::Run(const FrameObserver& observer, TeleopOutcome* outc
   RunFolder run;
   run.timing.stage_names = StageNames();
   run.pose_covariance.emplace();
-  const TeleopOutcome result = RunTeleopLoop(loop, input_->source(), estimator_.get(), commander_.get(),
-                                             link_.get(), stop_, frame_observer, &run, smoother_.get());
+  // The command prediction's plan comes from the input; a recording keeps it for the replay.
+  const SendPlanner planner = [this](const core::CameraFrame& frame, core::Timestamp_ns arrival_ns,
+                                     core::Timestamp_ns actuation_ns, SendPlan* plan) {
+    if (!input_->PlanSend(frame, arrival_ns, actuation_ns, plan)) return false;
+    if (recorder_) {
+      recorder_->OnSend({frame.t_ns, plan->horizon_ns, static_cast<int>(plan->ahead.size())});
+    }
+    return true;
+  };
+  core::SensorSource* source = recording_source_ ? recording_source_.get() : input_->source();
+  const TeleopOutcome result = RunTeleopLoop(loop, source, estimator_.get(), commander_.get(), link_.get(),
+                                             stop_, frame_observer, &run, smoother_.get(), planner);
   if (outcome) *outcome = result;
   return Finish(result, std::move(run));
 }
@@ -106,6 +146,16 @@ RunFolder TeleopPipeline::Finish(const TeleopOutcome& outcome, RunFolder run) {
   summary.start_pose_from_pnp = estimator_->start_pose_from_pnp();
   if (input_->paced()) summary.realtime_max_lateness_ms = 1e-6 * input_->max_lateness_ns();
   summary.live = input_->LiveStats();
+  summary.recorded_sequence_gaps = input_->recorded_sequence_gaps();
+  if (recorder_) {
+    try {
+      summary.recorder = recorder_->Finish();
+    } catch (const core::Error& e) {
+      // The run itself is not at fault: its folder is written, the recording is not.
+      LOG(ERROR) << e.what();
+      summary.recorder_error = e.what();
+    }
+  }
   BuildRunSummary(config_, outcome, summary, &run);
   return run;
 }

@@ -10,6 +10,7 @@
 //                                            │                      <──verdict (lock-free)──┘
 //                                            ├──frame──> ViewTap ──> AsyncOperatorView (thread)
 //                                            └──frame──> RunFolder (trajectory, map, tracks, ...)
+//   (--record: every sample, as it leaves SensorInput, also to SessionRecorder (thread))
 //
 // Construction opens everything that can fail on bad input (the input, the robot link, the
 // view, which creates files), before anything runs, so that a bad flag leaves nothing behind.
@@ -26,6 +27,7 @@
 #include "tools/common/run_folder.h"
 #include "tools/teleop/command_line.h"
 #include "tools/teleop/sensor_input.h"
+#include "tools/teleop/session_recorder.h"
 #include "tools/teleop/smoother_tap.h"
 #include "tools/teleop/teleop_config.h"
 #include "tools/teleop/teleop_loop.h"
@@ -50,6 +52,7 @@ class TeleopPipeline {
 
  private:
   void OpenRobot();
+  void OpenRecorder();
   RunFolder Finish(const TeleopOutcome& outcome, RunFolder run);
 
   const TeleopConfig config_;
@@ -61,6 +64,8 @@ class TeleopPipeline {
   std::unique_ptr<backend::Estimator> estimator_;
   std::unique_ptr<ViewTap> view_;
   std::unique_ptr<SmootherTap> smoother_;
+  std::unique_ptr<SessionRecorder> recorder_;       // --record
+  std::unique_ptr<RecordingSource> recording_source_;
 };
 
 // ResolveTeleopConfig(options), then a TeleopPipeline's Run: the whole of mimic_teleop but the

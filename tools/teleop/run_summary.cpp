@@ -158,6 +158,35 @@ void AddRobotNumbers(const TeleopOutcome& o, Numbers* n) {
   n->emplace_back("end_drain_s", o.end_drain_s);
 }
 
+// The command prediction (docs/teleop.md, "Command at send time").
+void AddPredictionNumbers(const TeleopConfig& config, const TeleopOutcome& o, Numbers* n) {
+  n->emplace_back("prediction_enabled", config.loop.prediction.enabled ? 1.0 : 0.0);
+  n->emplace_back("actuation_delay_s", config.loop.prediction.actuation_delay_s);
+  n->emplace_back("predicted_frames", static_cast<double>(o.predicted_frames));
+  n->emplace_back("prediction_failures", static_cast<double>(o.prediction_failures));
+  AddLatency("prediction_horizon", o.prediction_horizon, n);
+  n->emplace_back("prediction_ahead_samples_mean",
+                  o.predicted_frames > 0 ? static_cast<double>(o.prediction_ahead_samples) / o.predicted_frames : 0.0);
+}
+
+// --record and --replay_timing (docs/teleop.md, "Recording a session", "Exact replay").
+void AddRecordingSummary(const TeleopConfig& config, const SummaryInputs& in, RunFolder* run) {
+  const TeleopOptions& flags = config.flags;
+  run->summary.text.emplace_back("replay_timing", flags.replay_timing == ReplayTiming::kRecorded ? "recorded" : "stream");
+  if (flags.replay_timing == ReplayTiming::kRecorded) {
+    run->summary.numbers.emplace_back("recorded_sequence_gaps", static_cast<double>(in.recorded_sequence_gaps));
+  }
+  if (flags.record_dir.empty()) return;
+  run->summary.text.emplace_back("record", flags.record_dir);
+  run->summary.text.emplace_back("record_error", in.recorder_error);
+  const RecorderStats stats = in.recorder.value_or(RecorderStats{});
+  Numbers& n = run->summary.numbers;
+  n.emplace_back("record_samples", static_cast<double>(stats.samples));
+  n.emplace_back("record_frames", static_cast<double>(stats.frames));
+  n.emplace_back("record_dropped_full", static_cast<double>(stats.dropped_full));
+  n.emplace_back("record_queue_max", static_cast<double>(stats.max_queued));
+}
+
 }  // namespace
 
 void BuildRunSummary(const TeleopConfig& config, const TeleopOutcome& outcome,
@@ -172,6 +201,8 @@ void BuildRunSummary(const TeleopConfig& config, const TeleopOutcome& outcome,
   if (inputs.view) AddViewNumbers(*inputs.view, &n);
   // Frame out of the source -> its commands handed to the link (the estimator's share).
   AddLatency("frame_to_queued", outcome.frame_to_queued, &n);
+  AddPredictionNumbers(config, outcome, &n);
+  AddRecordingSummary(config, inputs, run);
   if (config.link) AddRobotNumbers(outcome, &n);
 }
 

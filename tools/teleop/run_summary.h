@@ -11,6 +11,7 @@
 #include "tools/common/run_folder.h"
 #include "tools/teleop/live_source.h"
 #include "tools/teleop/operator_view.h"
+#include "tools/teleop/session_recorder.h"
 #include "tools/teleop/smoother_tap.h"
 #include "tools/teleop/teleop_config.h"
 #include "tools/teleop/teleop_loop.h"
@@ -31,6 +32,10 @@ struct SummaryInputs {
   std::string view_sink = "none";
   std::string view_error;
   std::optional<OperatorViewStats> view;
+  // --record: the recorder's counts, or why the recording failed.
+  std::optional<RecorderStats> recorder;
+  std::string recorder_error;
+  std::int64_t recorded_sequence_gaps = 0;  // --replay_timing recorded
 };
 
 // Fills run->summary; run->map, run->consistency and run->smoother_updates must be in place.

@@ -190,9 +190,11 @@ class FrameLoop {
   FrameLoop(const TeleopLoopOptions& options, core::SensorSource* source,
             backend::Estimator* estimator, robot::RobotCommander* commander, robot::RobotLink* link,
             const std::atomic<bool>* stop, const FrameObserver& observer, RunFolder* run,
-            SmootherTap* smoother)
+            SmootherTap* smoother, const SendPlanner& planner)
       : options_(options), source_(source), estimator_(estimator), commander_(commander),
-        link_(link), stop_(stop), observer_(observer), run_(run), smoother_(smoother) {}
+        link_(link), stop_(stop), observer_(observer), run_(run), smoother_(smoother),
+        planner_(planner),
+        actuation_ns_(core::SecondsToNanoseconds(options.prediction.actuation_delay_s)) {}
 
   TeleopOutcome Run() {
     const Clock::time_point start = Clock::now();
@@ -239,7 +241,7 @@ class FrameLoop {
     const double total_ms =
         std::chrono::duration<double, std::milli>(Clock::now() - sample_start).count();
     const robot::EstimateHealth health = Judge(*frame);   // 2. judge
-    Command(*frame, health, arrival_ns);                  // 3. command
+    Command(std::get<core::CameraFrame>(sample), *frame, health, arrival_ns);  // 3. command
     if (smoother_ != nullptr) smoother_->OnFrame(*frame, *estimator_);  // 4. smoother
     RecordFrame(*frame, health, total_ms);                // 5. record
     const bool stop = Show(std::get<core::CameraFrame>(sample), *frame, health, arrival_ns);  // 6.
@@ -258,13 +260,14 @@ class FrameLoop {
                                          : backend::smoother::ConsistencyLevel::kConsistent);
   }
 
-  void Command(const backend::FrameResult& frame, robot::EstimateHealth health,
-               core::Timestamp_ns arrival_ns) {
+  void Command(const core::CameraFrame& image, const backend::FrameResult& frame,
+               robot::EstimateHealth health, core::Timestamp_ns arrival_ns) {
     robot::PoseInput pose;
     pose.t_ns = frame.t_ns;
     pose.p_WI_m = frame.p_WI_m;
     pose.q_WI = frame.q_WI;
     pose.health = health;
+    if (frame.bootstrapped && frame.health.ok()) PredictToSend(image, arrival_ns, &pose);
     commander_->OnPose(pose, arrival_ns);
     const core::Timestamp_ns queued_ns = robot::SteadyNow_ns();
     // The commands have left the estimator's hands: bookkeeping from here on.
@@ -272,6 +275,26 @@ class FrameLoop {
     if (SentMoveOrHead(decisions)) frame_to_queued_.Add(queued_ns - arrival_ns);
     Record(decisions, &outcome_, run_);
     last_t_ns_ = std::max(last_t_ns_, frame.t_ns);
+  }
+
+  // The pose at the send moment (docs/teleop.md, "Command at send time"); the frame's when
+  // the plan has nothing to predict over (a replay as fast as possible without an actuation
+  // delay: commands as the paper's) or the prediction fails.
+  void PredictToSend(const core::CameraFrame& image, core::Timestamp_ns arrival_ns, robot::PoseInput* pose) {
+    if (!options_.prediction.enabled || !planner_) return;
+    if (!planner_(image, arrival_ns, actuation_ns_, &plan_)) return;
+    if (plan_.horizon_ns == 0 && plan_.ahead.empty()) return;
+    const std::optional<backend::PredictedPose> predicted =
+        estimator_->PredictPose(plan_.ahead, pose->t_ns + plan_.horizon_ns);
+    if (!predicted) {
+      ++outcome_.prediction_failures;
+      return;
+    }
+    pose->p_WI_m = predicted->p_WI_m;
+    pose->q_WI = predicted->q_WI;
+    ++outcome_.predicted_frames;
+    outcome_.prediction_ahead_samples += predicted->samples_applied;
+    horizon_.Add(plan_.horizon_ns);
   }
 
   void RecordFrame(const backend::FrameResult& frame, robot::EstimateHealth health, double total_ms) {
@@ -320,6 +343,7 @@ class FrameLoop {
     outcome_.rejected_updates = estimator_->rejected_updates();
     outcome_.frame_ms_mean = outcome_.frames > 0 ? frame_ms_sum_ / outcome_.frames : 0.0;
     outcome_.frame_to_queued = frame_to_queued_.Summary();
+    outcome_.prediction_horizon = horizon_.Summary();
     // The robot stops whatever ended the loop.
     outcome_.robot_acked_shutdown = commander_->Shutdown(last_t_ns_);
     Record(commander_->last_decisions(), &outcome_, run_);
@@ -335,8 +359,12 @@ class FrameLoop {
   const FrameObserver& observer_;
   RunFolder* run_;
   SmootherTap* smoother_;
+  const SendPlanner& planner_;
+  const core::Timestamp_ns actuation_ns_;
 
   TeleopOutcome outcome_;
+  SendPlan plan_;  // reused: no allocation per frame once its vector has grown
+  robot::LatencyRecorder horizon_;
   robot::LatencyRecorder frame_to_queued_;
   double frame_ms_sum_ = 0.0;
   int unmatched_in_a_row_ = 0;
@@ -348,11 +376,12 @@ class FrameLoop {
 TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource* source,
                             backend::Estimator* estimator, robot::RobotCommander* commander,
                             robot::RobotLink* link, const std::atomic<bool>* stop,
-                            const FrameObserver& observer, RunFolder* run, SmootherTap* smoother) {
+                            const FrameObserver& observer, RunFolder* run, SmootherTap* smoother,
+                            const SendPlanner& planner) {
   CHECK(source != nullptr && estimator != nullptr && commander != nullptr && link != nullptr &&
         run != nullptr);
   if (run->timing.stage_names.empty()) run->timing.stage_names = StageNames();
-  return FrameLoop(options, source, estimator, commander, link, stop, observer, run, smoother).Run();
+  return FrameLoop(options, source, estimator, commander, link, stop, observer, run, smoother, planner).Run();
 }
 
 }  // namespace mimic::tools::teleop

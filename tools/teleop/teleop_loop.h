@@ -31,6 +31,7 @@
 #include "robot/robot_commander.h"
 #include "robot/robot_link.h"
 #include "tools/common/run_folder.h"
+#include "tools/teleop/send_plan.h"
 #include "tools/teleop/smoother_tap.h"
 #include "tools/teleop/teleop_options.h"
 
@@ -82,6 +83,14 @@ struct TeleopOutcome {
   // Camera frame out of the source -> its move/head commands handed to the link (OnPose
   // returned), over the frames that sent one.
   robot::LatencySummary frame_to_queued;
+  // The command prediction (docs/teleop.md, "Command at send time"): frames commanded with a
+  // predicted pose, the horizon (frame stamp -> the moment predicted to), the samples received
+  // after the frame that the predictions applied, and predictions that failed (the frame's
+  // pose was used).
+  std::int64_t predicted_frames = 0;
+  robot::LatencySummary prediction_horizon;
+  std::int64_t prediction_ahead_samples = 0;
+  std::int64_t prediction_failures = 0;
   // Sent decisions by kind, and suppressed ones.
   std::int64_t moves_sent = 0;
   std::int64_t heads_sent = 0;
@@ -100,11 +109,14 @@ struct TeleopOutcome {
 // feed, after the frame's commands have left; its latest consistency verdict joins the health
 // the policy sees on the next frames (doubtful: slower, inconsistent: stop). The loop does not
 // finish the smoother.
+// With a `planner` and options.prediction.enabled, the pose the policy gets for a tracked,
+// healthy frame is the estimator's prediction to the send moment (Estimator::PredictPose with
+// the planner's horizon and samples); its stamp stays the frame's.
 TeleopOutcome RunTeleopLoop(const TeleopLoopOptions& options, core::SensorSource* source,
                             backend::Estimator* estimator, robot::RobotCommander* commander,
                             robot::RobotLink* link, const std::atomic<bool>* stop,
                             const FrameObserver& observer, RunFolder* run,
-                            SmootherTap* smoother = nullptr);
+                            SmootherTap* smoother = nullptr, const SendPlanner& planner = {});
 
 // The estimator's verdict on a frame as the policy sees it. `unmatched_frames_in_a_row`
 // includes this frame. The filter's own checks, no state (waiting for the known features) and

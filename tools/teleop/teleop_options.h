@@ -8,6 +8,23 @@
 
 namespace mimic::tools {
 
+// mimic_teleop --record DIR (docs/teleop.md, "Recording a session"): the writer thread's queue.
+struct RecorderOptions {
+  // Samples (frames and inertial lines) waiting for the writer thread. A sample that finds the
+  // queue full is left out of the recording and counted; the loop never waits for the writer.
+  int queue_capacity = 1024;
+};
+
+// The pose the command policy is given (docs/teleop.md, "Command at send time").
+struct CommandPredictionOptions {
+  // true: the filter's pose predicted to the moment the command is sent plus
+  // actuation_delay_s, with the motion model and the inertial samples received since the
+  // frame; false: the frame's pose, as the paper does.
+  bool enabled = true;
+  // From the command leaving to the robot acting on it [s], added to the prediction horizon.
+  double actuation_delay_s = 0.0;
+};
+
 struct TeleopLoopOptions {
   // A progress line this often (0: none).
   int progress_every_frames = 100;
@@ -24,6 +41,8 @@ struct TeleopLoopOptions {
   double end_drain_max_s = 15.0;
   // While draining, the link is kept alive and the robot's state looked at this often [s].
   double end_drain_poll_s = 0.02;
+  CommandPredictionOptions prediction;
+  RecorderOptions record;
 };
 
 // Fills the tunables above from the `teleop:` section (progress_every_frames and
