@@ -244,6 +244,8 @@ teleop:
                                     # prediction horizon
   record_queue_capacity: 1024       # --record: samples waiting for the writer thread [samples];
                                     # one that finds the queue full is left out and counted
+  record_writer_nice_increment: 5   # --record: the writer thread's niceness above the loop's
+                                    # (0..19): PNG encoding yields the CPU to the commands
 
 # The operator's view (paper Fig. 5; tools/teleop/operator_view.h, docs/teleop.md): the camera
 # image with every feature in its status colour (measured red, failed blue, not tried green,

@@ -19,34 +19,30 @@ std::int64_t NonNegative(const core::TableReader& reader, int column, const char
   if (value < 0) reader.Fail(std::string(what) + " " + std::to_string(value) + " is negative");
   return value;
 }
-}  // namespace
-
-std::vector<RecordedArrival> ReadArrivalCsv(const std::string& path) {
+// Every row of the table at `path`, each with `columns` fields, parsed by `parse`.
+template <typename Row, typename Parse>
+std::vector<Row> ReadRows(const std::string& path, int columns, const Parse& parse) {
   core::TableReader reader(path, ',');
-  std::vector<RecordedArrival> rows;
+  std::vector<Row> rows;
   while (reader.Next()) {
-    RequireColumns(reader, kArrivalColumns);
-    RecordedArrival row;
-    row.t_ns = reader.Int64(0);
-    row.arrival_ns = reader.Int64(1);
-    row.sequence = NonNegative(reader, 2, "sequence");
-    rows.push_back(row);
+    RequireColumns(reader, columns);
+    rows.push_back(parse(reader));
   }
   return rows;
 }
+}  // namespace
+
+std::vector<RecordedArrival> ReadArrivalCsv(const std::string& path) {
+  return ReadRows<RecordedArrival>(path, kArrivalColumns, [](const core::TableReader& reader) {
+    return RecordedArrival{reader.Int64(0), reader.Int64(1), NonNegative(reader, 2, "sequence")};
+  });
+}
 
 std::vector<SendRecord> ReadSendCsv(const std::string& path) {
-  core::TableReader reader(path, ',');
-  std::vector<SendRecord> rows;
-  while (reader.Next()) {
-    RequireColumns(reader, kSendColumns);
-    SendRecord row;
-    row.frame_t_ns = reader.Int64(0);
-    row.horizon_ns = NonNegative(reader, 1, "horizon");
-    row.ahead_samples = static_cast<int>(NonNegative(reader, 2, "ahead_samples"));
-    rows.push_back(row);
-  }
-  return rows;
+  return ReadRows<SendRecord>(path, kSendColumns, [](const core::TableReader& reader) {
+    return SendRecord{reader.Int64(0), NonNegative(reader, 1, "horizon"),
+                      static_cast<int>(NonNegative(reader, 2, "ahead_samples"))};
+  });
 }
 
 }  // namespace mimic::tools::teleop

@@ -1,6 +1,12 @@
 #include "tools/teleop/session_recorder.h"
 
 #include <glog/logging.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <filesystem>
@@ -39,22 +45,28 @@ StagedOutputFolder MakeStaging(const std::string& dir, const std::string& flag) 
   }
 }
 
-void WriteArrivalCsv(const std::string& path, const std::vector<RecordedArrival>& rows) {
+// A table of `rows` under `header`, one line each by `write_row`, written atomically.
+template <typename Row, typename WriteRow>
+void WriteRows(const std::string& path, const char* header, const std::vector<Row>& rows, const WriteRow& write_row) {
   core::AtomicFileWriter writer(path);
-  writer.stream() << kArrivalHeader << "\n";
-  for (const RecordedArrival& r : rows) {
-    writer.stream() << r.t_ns << "," << r.arrival_ns << "," << r.sequence << "\n";
+  writer.stream() << header << "\n";
+  for (const Row& r : rows) {
+    write_row(writer.stream(), r);
+    writer.stream() << "\n";
   }
   writer.Commit();
 }
 
+void WriteArrivalCsv(const std::string& path, const std::vector<RecordedArrival>& rows) {
+  WriteRows(path, kArrivalHeader, rows, [](std::ostream& out, const RecordedArrival& r) {
+    out << r.t_ns << "," << r.arrival_ns << "," << r.sequence;
+  });
+}
+
 void WriteSendCsv(const std::string& path, const std::vector<SendRecord>& rows) {
-  core::AtomicFileWriter writer(path);
-  writer.stream() << kSendHeader << "\n";
-  for (const SendRecord& r : rows) {
-    writer.stream() << r.frame_t_ns << "," << r.horizon_ns << "," << r.ahead_samples << "\n";
-  }
-  writer.Commit();
+  WriteRows(path, kSendHeader, rows, [](std::ostream& out, const SendRecord& r) {
+    out << r.frame_t_ns << "," << r.horizon_ns << "," << r.ahead_samples;
+  });
 }
 
 }  // namespace
@@ -123,7 +135,23 @@ void SessionRecorder::OnSend(const SendRecord& send) {
   Push(std::move(message));
 }
 
+namespace {
+
+// The calling thread's niceness raised by `increment` (Linux: setpriority on a thread id
+// applies to that thread alone). Raising it needs no privilege; a failure only costs priority.
+void LowerThisThreadsPriority(int increment) {
+  if (increment <= 0) return;
+  const id_t tid = static_cast<id_t>(::syscall(SYS_gettid));
+  errno = 0;
+  const int nice_now = ::getpriority(PRIO_PROCESS, tid);
+  if (errno == 0 && ::setpriority(PRIO_PROCESS, tid, nice_now + increment) == 0) return;
+  LOG(WARNING) << "recorder: cannot lower the writer thread's priority: " << std::strerror(errno);
+}
+
+}  // namespace
+
 void SessionRecorder::RunWriter() {
+  LowerThisThreadsPriority(options_.writer_nice_increment);
   while (true) {
     Message message;
     {

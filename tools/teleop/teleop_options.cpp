@@ -14,6 +14,8 @@ TeleopLoopOptions LoadTeleopLoopOptions(const core::ConfigNode& node) {
       node.GetDouble("actuation_delay_s", o.prediction.actuation_delay_s, Range::AtLeast(0.0));
   o.record.queue_capacity =
       node.GetInt("record_queue_capacity", o.record.queue_capacity, Range::AtLeast(1));
+  o.record.writer_nice_increment =
+      node.GetInt("record_writer_nice_increment", o.record.writer_nice_increment, Range::Between(0, 19));
   return o;
 }
 

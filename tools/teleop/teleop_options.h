@@ -13,6 +13,9 @@ struct RecorderOptions {
   // Samples (frames and inertial lines) waiting for the writer thread. A sample that finds the
   // queue full is left out of the recording and counted; the loop never waits for the writer.
   int queue_capacity = 1024;
+  // The writer thread's niceness above the loop's (Linux, per thread): encoding PNGs yields
+  // the CPU to the estimator and the commands; the queue absorbs what it defers. 0: the same.
+  int writer_nice_increment = 5;
 };
 
 // The pose the command policy is given (docs/teleop.md, "Command at send time").
