@@ -166,7 +166,10 @@ TEST(PacedSource, ACameraDelayHoldsTheFrameAndTheSamplesBehindItCountAsReceived)
   constexpr core::Timestamp_ns kMs = 1000000;
   core::CameraFrame frame;
   frame.t_ns = 10 * kMs;
-  ListSource list({InertialAt(0), frame, InertialAt(20 * kMs), InertialAt(30 * kMs), InertialAt(40 * kMs)});
+  core::CameraFrame next_frame;
+  next_frame.t_ns = 35 * kMs;  // due at 85 ms: read ahead, not received, and not in the way
+  ListSource list({InertialAt(0), frame, InertialAt(20 * kMs), InertialAt(30 * kMs), next_frame,
+                   InertialAt(40 * kMs), InertialAt(50 * kMs)});
   PacingOptions pacing;
   pacing.camera_delay_s = 0.05;
   PacedSource paced(&list, nullptr, pacing);
@@ -178,11 +181,12 @@ TEST(PacedSource, ACameraDelayHoldsTheFrameAndTheSamplesBehindItCountAsReceived)
   EXPECT_GE(robot::SteadyNow_ns() - start_ns, 55 * kMs) << "10 ms stamp + 50 ms delay, less the first's 5 ms margin";
   EXPECT_GE(paced.SensorNow(robot::SteadyNow_ns()), 60 * kMs);
   std::vector<core::SensorSample> ahead;
-  paced.ReceivedAhead(10 * kMs, 35 * kMs, &ahead);
-  ASSERT_EQ(ahead.size(), 2u) << "20 and 30 ms; 40 ms is past the horizon";
+  paced.ReceivedAhead(10 * kMs, 45 * kMs, &ahead);
+  ASSERT_EQ(ahead.size(), 3u) << "20, 30 and 40 ms (behind the next frame); 50 ms is past the horizon";
   EXPECT_EQ(core::TimestampOf(ahead[0]), 20 * kMs);
   EXPECT_EQ(core::TimestampOf(ahead[1]), 30 * kMs);
-  for (core::Timestamp_ns t : {20 * kMs, 30 * kMs, 40 * kMs}) {
+  EXPECT_EQ(core::TimestampOf(ahead[2]), 40 * kMs);
+  for (core::Timestamp_ns t : {20 * kMs, 30 * kMs, 35 * kMs, 40 * kMs, 50 * kMs}) {
     ASSERT_TRUE(paced.Next(&s));
     EXPECT_EQ(core::TimestampOf(s), t);
   }

@@ -36,7 +36,8 @@ bool PacedSource::ReadOne() {
     start_steady_ns_ = robot::SteadyNow_ns();
   }
   const bool frame = std::holds_alternative<core::CameraFrame>(next.sample);
-  next.due_ns = start_steady_ns_ + (t_ns - first_sample_ns_) + (frame ? camera_delay_ns_ : 0);
+  last_read_stamp_due_ns_ = start_steady_ns_ + (t_ns - first_sample_ns_);
+  next.due_ns = last_read_stamp_due_ns_ + (frame ? camera_delay_ns_ : 0);
   pending_.push_back(std::move(next));
   return true;
 }
@@ -64,7 +65,9 @@ bool PacedSource::Next(core::SensorSample* out) {
 void PacedSource::ReceivedAhead(core::Timestamp_ns from_ns, core::Timestamp_ns to_ns,
                                 std::vector<core::SensorSample>* out) {
   const core::Timestamp_ns now_ns = robot::SteadyNow_ns();
-  while ((pending_.empty() || pending_.back().due_ns <= now_ns) && ReadOne()) {
+  // Read on while the stream's time has not passed now: a delayed frame read ahead is not due
+  // yet, but the samples behind it may be.
+  while ((pending_.empty() || last_read_stamp_due_ns_ <= now_ns) && ReadOne()) {
   }
   for (const Pending& p : pending_) {
     if (p.due_ns > now_ns) continue;  // not received yet

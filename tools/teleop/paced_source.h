@@ -63,6 +63,8 @@ class PacedSource final : public core::SensorSource {
   core::Timestamp_ns camera_delay_ns_;
   std::deque<Pending> pending_;  // pulled, not yet released
   bool inner_ended_ = false;
+  // The due time of the last sample read, by its stamp (without the camera delay).
+  core::Timestamp_ns last_read_stamp_due_ns_ = 0;
   bool started_ = false;
   core::Timestamp_ns first_sample_ns_ = 0;  // dataset time of the first sample
   core::Timestamp_ns start_steady_ns_ = 0;  // steady clock when it was released
