@@ -184,6 +184,7 @@ void AddRecordingSummary(const TeleopConfig& config, const SummaryInputs& in, Ru
   n.emplace_back("record_samples", static_cast<double>(stats.samples));
   n.emplace_back("record_frames", static_cast<double>(stats.frames));
   n.emplace_back("record_dropped_full", static_cast<double>(stats.dropped_full));
+  n.emplace_back("record_send_plans_dropped_full", static_cast<double>(stats.sends_dropped_full));
   n.emplace_back("record_queue_max", static_cast<double>(stats.max_queued));
 }
 

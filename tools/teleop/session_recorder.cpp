@@ -73,7 +73,7 @@ void WriteSendCsv(const std::string& path, const std::vector<SendRecord>& rows) 
 
 SessionRecorder::SessionRecorder(const std::string& dir, const std::string& flag, RecordingSetup setup,
                                  const RecorderOptions& options)
-    : dir_(dir), flag_(flag), setup_(std::move(setup)), options_(options), staging_(MakeStaging(dir, flag)) {
+    : flag_(flag), setup_(std::move(setup)), options_(options), staging_(MakeStaging(dir, flag)) {
   CHECK_GE(options_.queue_capacity, 1);
   std::error_code ec;
   fs::copy_file(setup_.config_file, staging_.path() / kRecordedConfig, ec);
@@ -104,7 +104,7 @@ void SessionRecorder::Push(Message message) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (closing_) return;
     if (static_cast<int>(queue_.size()) >= options_.queue_capacity) {
-      if (message.sample) ++stats_.dropped_full;
+      ++(message.sample ? stats_.dropped_full : stats_.sends_dropped_full);
       return;
     }
     queue_.push_back(std::move(message));
@@ -206,6 +206,7 @@ void SessionRecorder::WriteTables() {
   document["samples_recorded"] = stats_.samples;
   document["frames_recorded"] = stats_.frames;
   document["samples_dropped_queue_full"] = stats_.dropped_full;
+  document["send_plans_dropped_queue_full"] = stats_.sends_dropped_full;
   document["queue_max"] = stats_.max_queued;
   document["queue_capacity"] = options_.queue_capacity;
   WriteJsonFile((staging_.path() / kRecordingJson).string(), document);

@@ -60,7 +60,8 @@ struct RecordingSetup {
 struct RecorderStats {
   std::int64_t samples = 0;  // written
   std::int64_t frames = 0;
-  std::int64_t dropped_full = 0;  // left out: the queue was full
+  std::int64_t dropped_full = 0;  // samples left out: the queue was full
+  std::int64_t sends_dropped_full = 0;  // send plans left out (the replay predicts nothing there)
   std::int64_t max_queued = 0;    // the most samples waiting at once
 };
 
@@ -97,7 +98,6 @@ class SessionRecorder {
   void Write(const Message& message);
   void WriteTables();
 
-  std::string dir_;
   std::string flag_;
   RecordingSetup setup_;
   RecorderOptions options_;
