@@ -27,6 +27,10 @@ find_package(glog REQUIRED)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+# mimic_teleop --web's HTTP server (docs/web.md): Debian's libcpp-httplib-dev, a compiled
+# library whose pkg-config file carries the defines its header must be read with.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # Sources include each other by folder: #include "core/rotation.h".
 set(MIMIC_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})

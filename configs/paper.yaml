@@ -270,6 +270,21 @@ view:
   draw_text: true                   # the status lines (time, p_WI, counts, robot, health)
   font_scale: 0.45                  # their size (cv::putText font scale)
 
+# The operator page (mimic_teleop --web HOST:PORT [--web_token T]; tools/teleop/web_*.h,
+# docs/web.md): the live operator view (drawn with the view: section above) as MJPEG, the
+# status as server-sent events, and the emergency stop. Its own threads: the estimator only
+# queues each frame.
+web:
+  frame_queue_capacity: 2           # frames waiting to be drawn; a newer one drops the oldest
+                                    # (counted) [frames]
+  jpeg_quality: 80                  # the live view's JPEG quality, 1..100
+  stream_max_fps: 15.0              # at most this many view frames encoded per second [Hz]
+  status_period_s: 0.2              # the status (health, pose, commands, latency) pushed this often [s]
+  recent_commands: 10               # sent commands the page lists, newest first
+  worker_threads: 8                 # HTTP threads: each open stream holds one (a page: two) [threads]
+  client_write_timeout_s: 2.0       # a client that stops reading is given up after this [s]
+  generated_token_bytes: 16         # random bytes of a generated token (non-loopback, no --web_token)
+
 # The smoother (backend/smoother/, issue #7): a Ceres factor graph over keyframes with the
 # same measurements as the filter (reprojections, orientation sensor, accelerometer,
 # gyroscope). Its residual noises are not set here: they are the filter's (measurement_noise:

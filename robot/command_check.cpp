@@ -85,8 +85,9 @@ class Checker {
   // covers, and those reasons come from no other verdict. With the fault rules below this
   // makes an inconsistent filter stop the robot at once and send nothing while it lasts.
   void HealthVerdict(const CommandDecision& d) {
-    // The shutdown stop is the caller's, whatever the last verdict was.
-    if (d.reason == DecisionReason::kShutdown) return;
+    // The shutdown stop is the caller's, whatever the last verdict was; the operator's stop
+    // overrides every verdict (CommandPolicy::FaultOf).
+    if (d.reason == DecisionReason::kShutdown || d.reason == DecisionReason::kOperatorStop) return;
     const std::optional<DecisionReason> required = HealthFault(d.health);
     // A bootstrap on probation holds every move and head, and only it does.
     const bool on_probation = d.health == EstimateHealth::kVerifyingBootstrap;

@@ -57,6 +57,7 @@ constexpr EnumName<DecisionReason> kReasonNames[] = {
     {DecisionReason::kLinkRejected, "link_rejected"},
     {DecisionReason::kWaitingForKnownFeatures, "waiting_for_known_features"},
     {DecisionReason::kBootstrapHold, "bootstrap_hold"},
+    {DecisionReason::kOperatorStop, "operator_stop"},
 };
 
 constexpr EnumName<EstimateHealth> kHealthNames[] = {
@@ -112,6 +113,7 @@ bool IsStopReason(DecisionReason reason) {
     case DecisionReason::kFilterUnhealthy:
     case DecisionReason::kInconsistent:
     case DecisionReason::kWaitingForKnownFeatures:
+    case DecisionReason::kOperatorStop:
     case DecisionReason::kNonFinitePose:
     case DecisionReason::kOutsideWorkspace:
     case DecisionReason::kShutdown: return true;
@@ -180,6 +182,9 @@ std::vector<CommandDecision> CommandPolicy::Decide(const PoseInput& pose) {
 
 std::optional<DecisionReason> CommandPolicy::FaultOf(const PoseInput& pose,
                                                      const Eigen::Vector2d& target) const {
+  // The operator's stop before anything the estimator says: it is a person's decision, and it
+  // must hold whatever the estimate does meanwhile.
+  if (pose.operator_stop) return DecisionReason::kOperatorStop;
   // The estimator's own verdict first: it explains a garbage pose better than the pose does.
   if (const std::optional<DecisionReason> verdict = HealthFault(pose.health)) return verdict;
   if (!PoseIsFinite(pose)) return DecisionReason::kNonFinitePose;

@@ -43,6 +43,9 @@ struct PoseInput {
   Eigen::Vector3d p_WI_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_WI = Eigen::Quaterniond::Identity();
   EstimateHealth health = EstimateHealth::kTracking;
+  // The operator's emergency stop is engaged (mimic_teleop --web; RobotCommander's
+  // EngageOperatorStop): a fault like the estimator's, which overrides every verdict.
+  bool operator_stop = false;
 };
 
 enum class DecisionReason {
@@ -62,6 +65,7 @@ enum class DecisionReason {
   kOutsideWorkspace,  // the move target lies beyond max_target_abs_m
   kShutdown,          // the policy was shut down (a stop, then nothing)
   kWaitingForKnownFeatures,  // no estimate yet (health waiting_for_known_features)
+  kOperatorStop,             // the operator's emergency stop is engaged (under any health)
   // Why a move or head command was suppressed.
   kRateLimit,       // less than move_period_s (head_period_s) since the last one sent
   kBelowThreshold,  // move: not moved enough along either axis since the last target
@@ -74,7 +78,8 @@ enum class DecisionReason {
 std::string DecisionReasonName(DecisionReason reason);  // "moved_longitudinal", ...
 bool ParseDecisionReason(const std::string& name, DecisionReason* reason);
 // True for the reasons that stop the robot: tracking lost, filter unhealthy, inconsistent,
-// waiting for the known features, non-finite pose, outside the workspace, shutdown.
+// waiting for the known features, the operator's stop, non-finite pose, outside the workspace,
+// shutdown.
 bool IsStopReason(DecisionReason reason);
 
 // The stop reason the estimator's verdict calls for: tracking_lost, filter_unhealthy,

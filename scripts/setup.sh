@@ -10,6 +10,8 @@ PACKAGES=(
   build-essential cmake pkg-config
   libeigen3-dev libopencv-dev libceres-dev libgflags-dev libgoogle-glog-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libcpp-httplib-dev  # mimic_teleop --web: the operator page's HTTP server
+  chromium            # the operator page's browser test (tests/tools/web_browser_test.sh)
 )
 
 missing=()

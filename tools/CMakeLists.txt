@@ -25,6 +25,10 @@ foreach(main ${MIMIC_TOOL_MAINS})
   endif()
 endforeach()
 set(MIMIC_TOOL_LIBRARIES ${MIMIC_TOOL_LIBRARIES} PARENT_SCOPE)
+# mimic_teleop --web serves the operator page over HTTP.
+if(TARGET mimic_tool_teleop)
+  target_link_libraries(mimic_tool_teleop PUBLIC PkgConfig::CPP_HTTPLIB)
+endif()
 # mimic_robot_path plots with the report's canvas and reads the simulator's state log.
 if(TARGET mimic_tool_robot_path)
   target_link_libraries(mimic_tool_robot_path PUBLIC mimic_tool_eval mimic_tool_robot_sim)

@@ -242,10 +242,11 @@ TEST(PaperConfig, EveryDefaultInCodeIsThePaperFilesValue) {
   // Every tool's sections: the shared ones and mimic_teleop's own.
   TeleopLoopOptions loop;
   OperatorViewOptions view;
+  WebOptions web;
   const core::ConfigFile code_file = core::ConfigFile::Open(skeleton);
-  LoadAppConfig(code_file, teleop::TeleopSections(&loop, &view));
+  LoadAppConfig(code_file, teleop::TeleopSections(&loop, &view, &web));
   const core::ConfigFile paper_file = core::ConfigFile::Open(kPaperConfig);
-  LoadAppConfig(paper_file, teleop::TeleopSections(&loop, &view));
+  LoadAppConfig(paper_file, teleop::TeleopSections(&loop, &view, &web));
   const std::map<std::string, core::ConfigKeyUse>& code = code_file.Keys();
   const std::map<std::string, core::ConfigKeyUse>& paper = paper_file.Keys();
   const std::map<std::string, std::string> texts = WrittenTexts(kPaperConfig);

@@ -5,7 +5,7 @@
 namespace mimic::tools {
 
 const std::vector<std::string>& ToolOwnedSections() {
-  static const std::vector<std::string> sections = {"teleop", "view"};
+  static const std::vector<std::string> sections = {"teleop", "view", "web"};
   return sections;
 }
 

@@ -37,7 +37,7 @@ struct AppConfig {
   backend::smoother::RefineOptions refine;
 };
 
-// The top-level sections that belong to one tool (mimic_teleop's `teleop:` and `view:`): a tool
+// The top-level sections that belong to one tool (mimic_teleop's `teleop:`, `view:` and `web:`): a tool
 // that does not read them passes over them, and the tool they belong to validates them.
 const std::vector<std::string>& ToolOwnedSections();
 

@@ -4,7 +4,9 @@
 #include <string>
 
 #include "core/number_format.h"
+#include "core/error.h"
 #include "robot/link_options.h"
+#include "tools/teleop/web_options.h"
 
 namespace mimic::tools::teleop {
 
@@ -17,6 +19,7 @@ const char* Usage() {
          "                [--camera_yaml FILE] [--live_timestamps arrival|sender]\n"
          "                [--camera_latency_s S] [--imu_latency_s S])\n"
          "             [--robot tcp://HOST:PORT] [--view | --headless --view_out DIR]\n"
+         "             [--web HOST:PORT [--web_token TOKEN]]\n"
          "             [--no-inertial] [--no-vision] [--smoother] [--progress_every N]\n"
          "  exit status: 0 done; 1 some frame's filter failed its health check; 2 bad input;\n"
          "  130 / 143 stopped by SIGINT / SIGTERM (robot stopped, run folder written)";
@@ -63,6 +66,18 @@ std::string CheckViewFlags(const TeleopOptions& o) {
   return "";
 }
 
+// --web's address parses (HOST:PORT), and --web_token needs --web.
+std::string CheckWebFlags(const TeleopOptions& o) {
+  if (o.web_address.empty()) return o.web_token.empty() ? "" : "--web_token: only with --web HOST:PORT";
+  try {
+    WebOptions web;
+    ParseWebAddress(o.web_address, "--web", &web);
+  } catch (const core::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string CheckTeleopOptions(const TeleopOptions& o, const LiveFlagsGiven& given) {
@@ -72,7 +87,8 @@ std::string CheckTeleopOptions(const TeleopOptions& o, const LiveFlagsGiven& giv
   }
   for (const std::string& problem : {CheckLatency("--camera_latency_s", o.camera_latency_s),
                                      CheckLatency("--imu_latency_s", o.imu_latency_s),
-                                     CheckInputFlags(o, given), CheckViewFlags(o)}) {
+                                     CheckInputFlags(o, given), CheckViewFlags(o),
+                                     CheckWebFlags(o)}) {
     if (!problem.empty()) return problem;
   }
   if (o.config_file.empty()) return "--config: required (e.g. configs/paper.yaml)";

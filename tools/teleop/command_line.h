@@ -52,6 +52,16 @@ struct TeleopOptions {
   bool headless = false;
   std::string view_out;
 
+  // The operator page (docs/web.md): --web HOST:PORT serves it (port 0: a free one, given to
+  // on_web_ready and logged); --web_token the token its stop, resume and streams require (on a
+  // non-loopback host one is generated and logged when none is given). The config's `web:`
+  // section holds the rest.
+  std::string web_address;
+  std::string web_token;
+  // Called once the page is listening, before the first sample: its port and its address (with
+  // the token). Tests use it; mimic_teleop logs the address instead.
+  std::function<void(int port, const std::string& url)> on_web_ready;
+
   bool live() const { return !camera.empty() || !imu.empty(); }
 };
 

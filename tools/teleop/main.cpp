@@ -8,6 +8,7 @@
 //                (--dataset DIR [--realtime] | --camera SRC [--imu SRC] [--camera_yaml FILE]
 //                 [--live_timestamps arrival|sender] [--camera_latency_s S] [--imu_latency_s S])
 //                [--robot tcp://HOST:PORT] [--view | --headless --view_out DIR]
+//                [--web HOST:PORT [--web_token TOKEN]]
 //                [--no-inertial] [--no-vision] [--progress_every N]
 // Exit status 0 on success, 1 when some frame's filter state failed its health check, 2 on bad
 // input (naming the flag or file), 128 + the signal's number after SIGINT (130) or SIGTERM
@@ -46,6 +47,8 @@ DEFINE_string(live_timestamps, "arrival",
 DEFINE_double(camera_latency_s, 0.0, "arrival stamps: a frame's exposure to its arrival [s]");
 DEFINE_double(imu_latency_s, 0.0, "arrival stamps: an inertial reading to its arrival [s]");
 DEFINE_string(robot, "", "tcp://HOST:PORT of a robot speaking the robot protocol; empty: none");
+DEFINE_string(web, "", "HOST:PORT: serve the operator page with its emergency stop (docs/web.md); empty: none");
+DEFINE_string(web_token, "", "with --web: the token the page's stop, resume and streams require");
 DEFINE_bool(view, false, "the operator's view in a window");
 DEFINE_bool(headless, false, "the operator's view as files in --view_out");
 DEFINE_string(view_out, "", "with --headless: the folder of the view's video and snapshots");
@@ -82,6 +85,8 @@ teleop::TeleopOptions OptionsFromFlags() {
   o.view = FLAGS_view;
   o.headless = FLAGS_headless;
   o.view_out = FLAGS_view_out;
+  o.web_address = FLAGS_web;
+  o.web_token = FLAGS_web_token;
   return o;
 }
 

@@ -40,10 +40,14 @@ TeleopPipeline::TeleopPipeline(TeleopConfig config, const std::atomic<bool>* sto
   camera_ = core::MakeCamera(input_->camera());
   OpenRobot();
   estimator_ = std::make_unique<backend::Estimator>(app.filter, app.frontend, *camera_, app.filter.q_IS);
+  const cv::Size image_size(input_->camera().width_px, input_->camera().height_px);
+  if (config_.web) {
+    web_ = std::make_unique<WebTap>(*config_.web, config_.view_drawing, image_size, app.robot,
+                                    commander_.get(), link_.get(), "--web " + config_.flags.web_address);
+  }
   // The view after everything that can fail on bad input: it creates files (the smoother's
   // tap below cannot fail).
   if (config_.view) {
-    const cv::Size image_size(input_->camera().width_px, input_->camera().height_px);
     view_ = std::make_unique<ViewTap>(*config_.view, image_size, app.robot, config_.view_flag);
   }
   if (config_.flags.smoother) {
@@ -70,9 +74,11 @@ RunFolder TeleopPipeline::Run(const FrameObserver& observer, TeleopOutcome* outc
   loop.expected_frames = input_->expected_frames();
   const FrameObserver frame_observer = [&](FrameView& frame) {
     if (view_) view_->OnFrame(&frame);
+    if (web_) web_->OnFrame(frame);
     if (observer) observer(frame);
   };
   if (config_.flags.on_live_ready && input_->live()) config_.flags.on_live_ready(input_->udp_port());
+  if (config_.flags.on_web_ready && web_) config_.flags.on_web_ready(web_->port(), web_->url());
 
   RunFolder run;
   run.timing.stage_names = StageNames();
@@ -95,6 +101,7 @@ RunFolder TeleopPipeline::Finish(const TeleopOutcome& outcome, RunFolder run) {
     summary.smoother_feed = smoother_->stats();
   }
   input_->Stop();
+  if (web_) web_->Close();
   if (view_) {
     view_->Close();
     summary.view_sink = view_->sink();

@@ -9,10 +9,12 @@
 //                                            │                      BackgroundSmoother (thread)
 //                                            │                      <──verdict (lock-free)──┘
 //                                            ├──frame──> ViewTap ──> AsyncOperatorView (thread)
+//                                            ├──frame──> WebTap ──> WebFeed (thread) ──> WebServer
+//                                            │   (threads; its stop ──> RobotCommander)
 //                                            └──frame──> RunFolder (trajectory, map, tracks, ...)
 //
 // Construction opens everything that can fail on bad input (the input, the robot link, the
-// view, which creates files), before anything runs, so that a bad flag leaves nothing behind.
+// operator page's address, the view, which creates files), before anything runs, so that a bad flag leaves nothing behind.
 // Run() runs the per-frame loop (teleop_loop.h) until the input ends or the stop flag is set,
 // stops the robot, and returns the run folder (written by the caller: run_output.h).
 
@@ -30,6 +32,7 @@
 #include "tools/teleop/teleop_config.h"
 #include "tools/teleop/teleop_loop.h"
 #include "tools/teleop/view_tap.h"
+#include "tools/teleop/web_tap.h"
 
 namespace mimic::tools::teleop {
 
@@ -60,6 +63,7 @@ class TeleopPipeline {
   std::unique_ptr<robot::RobotCommander> commander_;
   std::unique_ptr<backend::Estimator> estimator_;
   std::unique_ptr<ViewTap> view_;
+  std::unique_ptr<WebTap> web_;  // after the commander: the page's stop goes to it
   std::unique_ptr<SmootherTap> smoother_;
 };
 

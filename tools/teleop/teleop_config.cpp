@@ -46,12 +46,13 @@ robot::LinkOptions LinkOptionsFor(const std::string& address, robot::LinkOptions
 
 }  // namespace
 
-ToolSections TeleopSections(TeleopLoopOptions* loop, OperatorViewOptions* view) {
+ToolSections TeleopSections(TeleopLoopOptions* loop, OperatorViewOptions* view, WebOptions* web) {
   ToolSections own;
-  own.names = {"teleop", "view"};
-  own.read = [loop, view](const core::ConfigNode& root) {
+  own.names = {"teleop", "view", "web"};
+  own.read = [loop, view, web](const core::ConfigNode& root) {
     if (root.Has("teleop")) *loop = LoadTeleopLoopOptions(root.Section("teleop"));
     if (root.Has("view")) *view = LoadOperatorViewOptions(root.Section("view"));
+    if (root.Has("web")) *web = LoadWebOptions(root.Section("web"));
   };
   return own;
 }
@@ -60,7 +61,8 @@ TeleopConfig ResolveTeleopConfig(const TeleopOptions& flags) {
   TeleopConfig c;
   c.flags = flags;
   OperatorViewOptions view;
-  c.app = LoadAppConfig(flags.config_file, TeleopSections(&c.loop, &view));
+  WebOptions web;
+  c.app = LoadAppConfig(flags.config_file, TeleopSections(&c.loop, &view, &web));
 
   backend::SensorSwitches& sensors = c.app.filter.sensors;
   sensors.use_orientation = sensors.use_orientation && flags.use_inertial;
@@ -74,6 +76,12 @@ TeleopConfig ResolveTeleopConfig(const TeleopOptions& flags) {
   c.loop.progress_every_frames = flags.loop.progress_every_frames;
   if (!sensors.use_vision) c.loop.lost_after_unmatched_frames = 0;
   c.view = ViewOptionsFor(flags, view);
+  c.view_drawing = view;
+  if (!flags.web_address.empty()) {
+    ParseWebAddress(flags.web_address, "--web", &web);
+    web.token = flags.web_token;
+    c.web = web;
+  }
   c.view_flag = ViewFlag(flags, c.app.file);
   if (!flags.robot_address.empty()) c.link = LinkOptionsFor(flags.robot_address, c.app.robot.link);
   return c;

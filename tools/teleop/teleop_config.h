@@ -14,6 +14,7 @@
 #include "tools/teleop/command_line.h"
 #include "tools/teleop/teleop_options.h"
 #include "tools/teleop/view_options.h"
+#include "tools/teleop/web_options.h"
 
 namespace mimic::tools::teleop {
 
@@ -26,14 +27,18 @@ struct TeleopConfig {
   TeleopLoopOptions loop;
   std::optional<OperatorViewOptions> view;  // `view:` with --view / --headless; none: no view
   std::string view_flag;                    // what a view error names
+  // The `view:` section as read, whatever the sink: the operator page draws with it.
+  OperatorViewOptions view_drawing;
+  // `web:` with --web's address and --web_token; none: no operator page.
+  std::optional<WebOptions> web;
   std::optional<robot::LinkOptions> link;   // --robot's address on `robot.link`; none: no robot
   // Any of the inertial sensors on: the orientation stream (orient0, the AHRS or live) is read.
   bool need_orientation = false;
 };
 
-// mimic_teleop's own sections of the config (`teleop:` and `view:`), read into *loop and *view
-// (both must outlive the returned reader's use).
-ToolSections TeleopSections(TeleopLoopOptions* loop, OperatorViewOptions* view);
+// mimic_teleop's own sections of the config (`teleop:`, `view:` and `web:`), read into *loop,
+// *view and *web (all must outlive the returned reader's use).
+ToolSections TeleopSections(TeleopLoopOptions* loop, OperatorViewOptions* view, WebOptions* web);
 
 // Loads `flags.config_file` and applies the flags. Throws core::Error naming the file and key,
 // or the flag, on bad input.
