@@ -20,9 +20,14 @@ foreach(source ${MIMIC_TEST_SOURCES})
     mimic::core mimic::frontend mimic::backend mimic::robot mimic_tools_common
     ${MIMIC_TOOL_LIBRARIES})
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  # The headless-Chromium test of the operator page also carries the label `browser`.
+  set(labels "${module}")
+  if(name STREQUAL "test_web_browser")
+    list(APPEND labels browser)
+  endif()
   gtest_discover_tests(${target}
     TEST_PREFIX "${module}."
-    PROPERTIES LABELS "${module}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+    PROPERTIES LABELS "${labels}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_TIMEOUT 60)
 endforeach()

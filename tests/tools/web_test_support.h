@@ -4,12 +4,14 @@
 // camera frames whose every value the test chose.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "robot/clock.h"
 #include "robot/recording_robot_link.h"
 #include "robot/robot_commander.h"
 #include "tools/teleop/web_feed.h"
@@ -43,8 +45,11 @@ inline tools::teleop::WebFrame SyntheticWebFrame(int index, robot::EstimateHealt
   f.view.result.p_WI_m = Eigen::Vector3d(0.0, 0.0, 0.5 * index / kWebFrameRate_hz);
   f.view.result.features_in_map = 17;
   f.view.result.features_measured = 9;
+  f.view.result.times.update_ms = 0.25;
   f.view.health = health;
   f.frame_index = index;
+  f.arrival_ns = robot::SteadyNow_ns();
+  f.handed_ns = f.arrival_ns;
   return f;
 }
 
@@ -56,14 +61,19 @@ struct WebRig {
         feed(options, tools::OperatorViewOptions(), cv::Size(kWebImageWidth, kWebImageHeight)),
         server(options, options.token, &feed, &commander, "--web") {}
 
-  // Submits frames from a thread of its own until StopFeeding (at most `max_frames`).
-  void FeedContinuously(robot::EstimateHealth health, int max_frames) {
-    feeder = std::thread([this, health, max_frames] {
+  // Submits make(i) for i = 0, 1, ... from a thread of its own, at about the camera's rate,
+  // until StopFeeding (at most `max_frames`).
+  void FeedContinuously(std::function<tools::teleop::WebFrame(int)> make, int max_frames) {
+    feeder = std::thread([this, make, max_frames] {
       for (int i = 0; i < max_frames && !stop_feeding.load(); ++i) {
-        feed.Submit(SyntheticWebFrame(i, health));
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));  // pacing, not a measurement
+        feed.Submit(make(i));
+        // Pacing, not a measurement.
+        std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / kWebFrameRate_hz));
       }
     });
+  }
+  void FeedContinuously(robot::EstimateHealth health, int max_frames) {
+    FeedContinuously([health](int i) { return SyntheticWebFrame(i, health); }, max_frames);
   }
   void StopFeeding() {
     stop_feeding.store(true);

@@ -28,9 +28,10 @@ constexpr char kPage[] = R"HTML(<!DOCTYPE html>
   #stop { background: #d32f2f; color: #fff; font-size: 22px; padding: 12px 34px; }
   #resume { background: #3c6e3c; color: #fff; }
   #estop { font-weight: bold; }
-  main { display: flex; flex-wrap: wrap; gap: 14px; padding: 14px; }
-  #view { max-width: 100%; background: #000; border: 1px solid #333; min-width: 320px; min-height: 120px; }
-  section { background: #1d2126; padding: 10px 14px; border-radius: 6px; min-width: 280px; }
+  main { display: flex; flex-wrap: wrap; gap: 14px; padding: 14px; align-items: flex-start; }
+  main > div { flex: 1 1 640px; min-width: 320px; }
+  #view { width: 100%; height: auto; background: #000; border: 1px solid #333; min-height: 120px; }
+  section { flex: 0 1 360px; background: #1d2126; padding: 10px 14px; border-radius: 6px; min-width: 280px; }
   h2 { font-size: 15px; margin: 4px 0 8px; color: #9ab; }
   table { border-collapse: collapse; } td { padding: 1px 10px 1px 0; vertical-align: top; }
   td:first-child { color: #9ab; }

@@ -150,19 +150,27 @@ nlohmann::json WebServer::Status() const {
                     {"encode_ms_mean", s.encode_ms_mean},
                     {"encode_ms_max", s.encode_ms_max}};
   status["requests_refused"] = refused_.load();
+  status["streams_open"] = streams_open_.load();
   return status;
 }
 
 void WebServer::ServeStream(httplib::Response* response) {
   response->set_header("Cache-Control", "no-store");
   auto last_seq = std::make_shared<std::uint64_t>(0);
+  streams_opened_.fetch_add(1);
+  streams_open_.fetch_add(1);
   response->set_chunked_content_provider(
       std::string("multipart/x-mixed-replace; boundary=") + kBoundary,
       [this, last_seq](std::size_t /*offset*/, httplib::DataSink& sink) {
         WebJpeg jpeg;
         // Waits for the next JPEG a period at a time, so a stopping server ends the stream.
         while (!feed_->WaitJpeg(*last_seq, options_.status_period_s, &jpeg)) {
-          if (feed_->closed() || stopping()) return false;
+          if (feed_->closed() || stopping()) {
+            // The run is over: the closing boundary, so the client sees a finished stream.
+            const std::string end = std::string("--") + kBoundary + "--\r\n";
+            if (sink.write(end.data(), end.size())) sink.done();
+            return true;
+          }
         }
         // Those published since this client's last one never reach it: it is slower.
         if (*last_seq != 0 && jpeg.seq > *last_seq + 1) {
@@ -175,18 +183,23 @@ void WebServer::ServeStream(httplib::Response* response) {
                                  std::to_string(jpeg.seq) + "\r\n\r\n";
         return sink.write(head.data(), head.size()) &&
                sink.write(jpeg.bytes->data(), jpeg.bytes->size()) && sink.write("\r\n", 2);
-      });
+      },
+      [this](bool /*success*/) { streams_open_.fetch_sub(1); });
 }
 
 void WebServer::ServeEvents(httplib::Response* response) {
   response->set_header("Cache-Control", "no-store");
+  streams_opened_.fetch_add(1);
+  streams_open_.fetch_add(1);
   response->set_chunked_content_provider(
-      "text/event-stream", [this](std::size_t offset, httplib::DataSink& sink) {
+      "text/event-stream",
+      [this](std::size_t offset, httplib::DataSink& sink) {
         // The first event at once, then one a period.
         if (offset > 0 && !WaitPeriod()) return false;
         const std::string event = "data: " + Status().dump() + "\n\n";
         return sink.write(event.data(), event.size());
-      });
+      },
+      [this](bool /*success*/) { streams_open_.fetch_sub(1); });
 }
 
 void WebServer::ServeAction(bool stop, httplib::Response* response) {

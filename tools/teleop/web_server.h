@@ -49,6 +49,9 @@ class WebServer {
   // The status as /status.json serves it: the feed's, the stop's state, the feed's counts.
   nlohmann::json Status() const;
   std::int64_t requests_refused() const { return refused_.load(); }
+  // Streams (/stream.mjpg and /events) opened so far, and open now.
+  std::int64_t streams_opened() const { return streams_opened_.load(); }
+  std::int64_t streams_open() const { return streams_open_.load(); }
 
  private:
   bool Authorized(const httplib::Request& request) const;
@@ -68,6 +71,8 @@ class WebServer {
   std::unique_ptr<httplib::Server> server_;
   int port_ = 0;
   std::atomic<std::int64_t> refused_{0};
+  std::atomic<std::int64_t> streams_opened_{0};
+  std::atomic<std::int64_t> streams_open_{0};
   mutable std::mutex stop_mutex_;
   std::condition_variable stop_cv_;
   bool stopping_ = false;
