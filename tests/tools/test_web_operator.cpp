@@ -283,7 +283,10 @@ TEST(WebOptions, AddressesTokensAndTheConfigAreChecked) {
   ParseWebAddress("[::1]:0", "--web", &o);
   EXPECT_EQ(o.host, "::1");
   EXPECT_EQ(o.port, 0);
-  for (const std::string bad : {"8080", "host:", ":80", "host:99999", "::1:80", "host:8o", "[::1:80"}) {
+  ParseWebAddress(":8081", "--web", &o);
+  EXPECT_EQ(o.host, "127.0.0.1") << "no host: loopback";
+  EXPECT_EQ(o.port, 8081);
+  for (const std::string bad : {"8080", "host:", ":", "host:99999", "::1:80", "host:8o", "[::1:80"}) {
     try {
       ParseWebAddress(bad, "--web", &o);
       ADD_FAILURE() << bad << " was accepted";

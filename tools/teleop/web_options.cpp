@@ -12,6 +12,7 @@ namespace {
 
 constexpr int kMaxPort = 65535;
 constexpr int kMaxJpegQuality = 100;
+constexpr char kDefaultHost[] = "127.0.0.1";
 
 [[noreturn]] void FailOption(const std::string& name, const std::string& message) {
   throw core::Error("web." + name + ": " + message);
@@ -65,9 +66,11 @@ void ParseWebAddress(const std::string& address, const std::string& flag, WebOpt
     throw core::Error(flag + " " + address + ": " + why + " (expected HOST:PORT, e.g. 127.0.0.1:8080)");
   };
   const std::size_t colon = address.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == address.size()) fail("no HOST:PORT");
+  if (colon == std::string::npos || colon + 1 == address.size()) fail("no HOST:PORT");
   std::string host = address.substr(0, colon);
-  if (host.front() == '[') {
+  if (host.empty()) {
+    host = kDefaultHost;  // ":PORT": loopback, the safe default
+  } else if (host.front() == '[') {
     if (host.back() != ']' || host.size() < 3) fail("an IPv6 host needs both brackets");
     host = host.substr(1, host.size() - 2);
   } else if (host.find(':') != std::string::npos) {

@@ -43,7 +43,8 @@ void Validate(const WebOptions& options);
 // throws core::Error naming the file and key.
 WebOptions LoadWebOptions(const core::ConfigNode& node);
 
-// "HOST:PORT" (an IPv6 host in brackets, "[::1]:8080") into options->host and ->port; throws
+// "HOST:PORT" (an IPv6 host in brackets, "[::1]:8080"; ":PORT" is 127.0.0.1:PORT, loopback
+// being the default) into options->host and ->port; throws
 // core::Error naming `flag` when it does not parse or the port is outside 0..65535.
 void ParseWebAddress(const std::string& address, const std::string& flag, WebOptions* options);
 
