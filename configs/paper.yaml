@@ -282,6 +282,8 @@ web:
   status_period_s: 0.2              # the status (health, pose, commands, latency) pushed this often [s]
   recent_commands: 10               # sent commands the page lists, newest first
   worker_threads: 8                 # HTTP threads: each open stream holds one (a page: two) [threads]
+  max_streams: 6                    # streams open at once (3 pages); more are refused (503), so
+                                    # two workers stay free for stop/resume (<= worker_threads - 2)
   client_write_timeout_s: 2.0       # a client that stops reading is given up after this [s]
   generated_token_bytes: 16         # random bytes of a generated token (non-loopback, no --web_token)
 

@@ -12,6 +12,8 @@
 #include <regex>
 
 #include "core/error.h"
+#include "tests/robot/wait_helpers.h"
+#include "tools/teleop/command_line.h"
 #include "tools/teleop/operator_view.h"
 #include "tools/teleop/web_options.h"
 #include "tools/teleop/web_page.h"
@@ -322,6 +324,54 @@ TEST(WebOptions, AddressesTokensAndTheConfigAreChecked) {
   WebOptions bad_quality;
   bad_quality.jpeg_quality = 101;
   EXPECT_THROW(Validate(bad_quality), core::Error);
+  WebOptions no_free_worker;
+  no_free_worker.max_streams = no_free_worker.worker_threads - 1;
+  EXPECT_THROW(Validate(no_free_worker), core::Error);
+}
+
+// More streams than web.max_streams are refused, and the stop is answered while the allowed
+// ones hold their workers; closed streams are counted closed again.
+TEST(WebOperator, StreamsBeyondTheLimitAreRefusedAndTheStopIsStillAnswered) {
+  tools::WebOptions options = test::LoopbackWebOptions();
+  options.worker_threads = 4;
+  options.max_streams = 2;
+  WebRig rig(options);
+  rig.FeedContinuously(EstimateHealth::kTracking, 20000);
+  std::atomic<bool> hang_up{false};
+  std::vector<std::thread> viewers;
+  for (int i = 0; i < 2; ++i) {
+    viewers.emplace_back([&] {
+      httplib::Client client = rig.Client();
+      client.Get("/stream.mjpg", [&](const char*, std::size_t) { return !hang_up.load(); });
+    });
+  }
+  ASSERT_TRUE(test::WaitFor([&] { return rig.server.streams_open() == 2; }, 10.0));
+  httplib::Client client = rig.Client();
+  const httplib::Result third = client.Get("/events");
+  ASSERT_TRUE(third);
+  EXPECT_EQ(third->status, 503);
+  const httplib::Result stop = client.Post("/stop");
+  ASSERT_TRUE(stop);
+  EXPECT_EQ(stop->status, 200);
+  EXPECT_TRUE(rig.commander.operator_stopped());
+  hang_up.store(true);
+  for (std::thread& t : viewers) t.join();
+  EXPECT_TRUE(test::WaitFor([&] { return rig.server.streams_open() == 0; }, 10.0));
+  rig.StopFeeding();
+}
+
+TEST(WebOptions, TheCommandLineRefusesABadWebFlagNamingIt) {
+  TeleopOptions o;
+  o.dataset_dir = "data";
+  o.config_file = "configs/paper.yaml";
+  o.out_dir = "run";
+  EXPECT_EQ(CheckTeleopOptions(o, {}), "");
+  o.web_token = "t";
+  EXPECT_EQ(CheckTeleopOptions(o, {}).rfind("--web_token: only with --web", 0), 0u);
+  o.web_address = "8080";
+  EXPECT_EQ(CheckTeleopOptions(o, {}).rfind("--web 8080: ", 0), 0u) << CheckTeleopOptions(o, {});
+  o.web_address = ":8080";
+  EXPECT_EQ(CheckTeleopOptions(o, {}), "");
 }
 
 TEST(WebOperator, AnAddressInUseIsRefusedNamingTheFlag) {

@@ -7,6 +7,19 @@
 
 namespace mimic::tools::teleop {
 
+OperatorViewFrame ViewFrameOf(const FrameView& frame, const robot::PolicyOptions& robot) {
+  OperatorViewFrame shown;
+  shown.image = frame.frame->image;  // shared, not copied: the loop never writes into it
+  shown.result = *frame.result;
+  shown.map_points = frame.estimator->MapPoints();
+  shown.health = frame.health;  // the policy's verdict, the consistency monitor's included
+  if (frame.robot_state) {
+    const robot::RobotStateMessage& r = frame.robot_state->reported;
+    shown.p_W_robot_m = robot::RobotPositionInW(Eigen::Vector2d(r.x_m, r.y_m), robot);
+  }
+  return shown;
+}
+
 ViewTap::ViewTap(const OperatorViewOptions& options, cv::Size image_size,
                  const robot::PolicyOptions& robot, const std::string& flag)
     : robot_(robot), sink_(options.sink == ViewSink::kWindow ? "window" : "headless") {
@@ -24,16 +37,7 @@ ViewTap::ViewTap(const OperatorViewOptions& options, cv::Size image_size,
 void ViewTap::OnFrame(FrameView* frame) {
   if (!error_.empty()) return;
   try {
-    OperatorViewFrame shown;
-    shown.image = frame->frame->image;  // shared, not copied: the loop never writes into it
-    shown.result = *frame->result;
-    shown.map_points = frame->estimator->MapPoints();
-    shown.health = frame->health;  // the policy's verdict, the consistency monitor's included
-    if (frame->robot_state) {
-      const robot::RobotStateMessage& r = frame->robot_state->reported;
-      shown.p_W_robot_m = robot::RobotPositionInW(Eigen::Vector2d(r.x_m, r.y_m), robot_);
-    }
-    view_->Submit(std::move(shown));
+    view_->Submit(ViewFrameOf(*frame, robot_));
     if (view_->quit_requested()) {
       LOG(INFO) << "operator view closed (q / Esc): stopping";
       frame->stop_requested = true;

@@ -13,6 +13,11 @@
 
 namespace mimic::tools::teleop {
 
+// What the operator view draws of one loop frame (the window's, the files' and the page's):
+// the image (shared, not copied), the result, the map, the policy's verdict, and the robot's
+// reported position in W (`robot` places its frame WE).
+OperatorViewFrame ViewFrameOf(const FrameView& frame, const robot::PolicyOptions& robot);
+
 class ViewTap {
  public:
   // Opens the view (it creates its files). Throws core::Error naming `flag` when it cannot.

@@ -13,6 +13,8 @@ namespace {
 constexpr int kMaxPort = 65535;
 constexpr int kMaxJpegQuality = 100;
 constexpr char kDefaultHost[] = "127.0.0.1";
+// Workers no stream may take: the stop and the resume are always answered at once.
+constexpr int kFreeWorkers = 2;
 
 [[noreturn]] void FailOption(const std::string& name, const std::string& message) {
   throw core::Error("web." + name + ": " + message);
@@ -34,8 +36,11 @@ void Validate(const WebOptions& o) {
   RequirePositive("stream_max_fps", o.stream_max_fps);
   RequirePositive("status_period_s", o.status_period_s);
   RequireAtLeast("recent_commands", o.recent_commands, 1);
-  // A page holds two streams; one more worker answers its stop button meanwhile.
   RequireAtLeast("worker_threads", o.worker_threads, 3);
+  RequireAtLeast("max_streams", o.max_streams, 1);
+  if (o.max_streams > o.worker_threads - kFreeWorkers) {
+    FailOption("max_streams", "at most worker_threads - 2 (two workers stay free for stop and resume)");
+  }
   RequirePositive("client_write_timeout_s", o.client_write_timeout_s);
   RequireAtLeast("generated_token_bytes", o.generated_token_bytes, 8);
 }
@@ -49,6 +54,7 @@ WebOptions LoadWebOptions(const core::ConfigNode& node) {
   o.status_period_s = node.GetDouble("status_period_s", o.status_period_s, core::Range::Positive());
   o.recent_commands = node.GetInt("recent_commands", o.recent_commands, core::Range::AtLeast(1));
   o.worker_threads = node.GetInt("worker_threads", o.worker_threads, core::Range::AtLeast(3));
+  o.max_streams = node.GetInt("max_streams", o.max_streams, core::Range::AtLeast(1));
   o.client_write_timeout_s =
       node.GetDouble("client_write_timeout_s", o.client_write_timeout_s, core::Range::Positive());
   o.generated_token_bytes =

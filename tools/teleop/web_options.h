@@ -27,9 +27,11 @@ struct WebOptions {
   // The status (health, pose, commands, latency) is pushed to each page this often [s].
   double status_period_s = 0.2;
   int recent_commands = 10;  // the sent commands the page lists, newest first
-  // HTTP worker threads: each open stream holds one, so this bounds the clients at once
-  // (two streams per page: the view and the status), plus the actions.
+  // HTTP worker threads: each open stream holds one (two per page: the view and the status).
   int worker_threads = 8;
+  // Streams open at once (3 pages); one more is refused (503), so that at least two workers
+  // are always free for the stop and the resume: at most worker_threads - 2.
+  int max_streams = 6;
   // A stream whose client stopped reading is given up after this long [s] (the socket's
   // write timeout), freeing its worker.
   double client_write_timeout_s = 2.0;

@@ -17,6 +17,7 @@ constexpr char kBoundary[] = "mimicframe";
 constexpr char kTokenHeader[] = "X-Mimic-Token";
 constexpr char kTokenParam[] = "token";
 constexpr int kForbidden = 403;
+constexpr int kUnavailable = 503;
 
 // Compares in time independent of where the strings differ (a token must not be guessable by
 // timing the refusals).
@@ -53,6 +54,9 @@ WebServer::WebServer(const WebOptions& options, std::string token, WebFeed* feed
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
   });
+  // One request per connection: an idle keep-alive connection would hold a worker for seconds,
+  // which the stop button may need.
+  server_->set_keep_alive_max_count(1);
   const auto [sec, usec] = SecondsAndMicroseconds(options_.client_write_timeout_s);
   server_->set_write_timeout(sec, usec);
 
@@ -65,10 +69,10 @@ WebServer::WebServer(const WebOptions& options, std::string token, WebFeed* feed
                          "text/html; charset=utf-8");
   });
   server_->Get("/stream.mjpg", [this](const httplib::Request& request, httplib::Response& response) {
-    if (Guard(request, &response)) ServeStream(&response);
+    if (Guard(request, &response) && Admit(&response)) ServeStream(&response);
   });
   server_->Get("/events", [this](const httplib::Request& request, httplib::Response& response) {
-    if (Guard(request, &response)) ServeEvents(&response);
+    if (Guard(request, &response) && Admit(&response)) ServeEvents(&response);
   });
   server_->Get("/status.json", [this](const httplib::Request& request, httplib::Response& response) {
     if (Guard(request, &response)) SetJson(Status(), &response);
@@ -130,6 +134,17 @@ bool WebServer::Guard(const httplib::Request& request, httplib::Response* respon
   return false;
 }
 
+bool WebServer::Admit(httplib::Response* response) {
+  // Counted here, on the handler's thread, so that two requests at once cannot both pass.
+  if (streams_open_.fetch_add(1) < options_.max_streams) return true;
+  streams_open_.fetch_sub(1);
+  response->status = kUnavailable;
+  SetJson({{"error", "too many streams open (web.max_streams " + std::to_string(options_.max_streams) +
+                         "): close a page"}},
+          response);
+  return false;
+}
+
 bool WebServer::WaitPeriod() {
   std::unique_lock<std::mutex> lock(stop_mutex_);
   return !stop_cv_.wait_for(lock, std::chrono::duration<double>(options_.status_period_s),
@@ -158,7 +173,6 @@ void WebServer::ServeStream(httplib::Response* response) {
   response->set_header("Cache-Control", "no-store");
   auto last_seq = std::make_shared<std::uint64_t>(0);
   streams_opened_.fetch_add(1);
-  streams_open_.fetch_add(1);
   response->set_chunked_content_provider(
       std::string("multipart/x-mixed-replace; boundary=") + kBoundary,
       [this, last_seq](std::size_t /*offset*/, httplib::DataSink& sink) {
@@ -190,7 +204,6 @@ void WebServer::ServeStream(httplib::Response* response) {
 void WebServer::ServeEvents(httplib::Response* response) {
   response->set_header("Cache-Control", "no-store");
   streams_opened_.fetch_add(1);
-  streams_open_.fetch_add(1);
   response->set_chunked_content_provider(
       "text/event-stream",
       [this](std::size_t offset, httplib::DataSink& sink) {

@@ -9,7 +9,8 @@
 //   POST /resume       the policy's commands go out again                         (token)
 // "(token)": when a token is set, the request must carry it (query ?token=, or the header
 // X-Mimic-Token), else 403. Its own threads (web.worker_threads) serve the requests; nothing
-// here runs on the estimator's thread.
+// here runs on the estimator's thread. Streams beyond web.max_streams are refused (503), so
+// that the stop is always answered at once.
 
 #include <atomic>
 #include <condition_variable>
@@ -57,6 +58,9 @@ class WebServer {
   bool Authorized(const httplib::Request& request) const;
   // False (and a 403 in *response) when the request lacks the token.
   bool Guard(const httplib::Request& request, httplib::Response* response);
+  // False (and a 503) when web.max_streams streams are open already; else counts this one
+  // open (its releaser counts it closed).
+  bool Admit(httplib::Response* response);
   void ServeStream(httplib::Response* response);
   void ServeEvents(httplib::Response* response);
   void ServeAction(bool stop, httplib::Response* response);

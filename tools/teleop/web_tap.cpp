@@ -4,6 +4,7 @@
 
 #include "robot/clock.h"
 #include "robot/command_policy.h"
+#include "tools/teleop/view_tap.h"
 
 namespace mimic::tools::teleop {
 
@@ -32,10 +33,7 @@ std::string WebTap::url() const {
 void WebTap::OnFrame(const FrameView& frame) {
   try {
     WebFrame web;
-    web.view.image = frame.frame->image;  // shared, not copied: the loop never writes into it
-    web.view.result = *frame.result;
-    web.view.map_points = frame.estimator->MapPoints();
-    web.view.health = frame.health;
+    web.view = ViewFrameOf(frame, robot_);
     web.frame_index = frame.frame_index;
     web.arrival_ns = frame.arrival_ns;
     web.handed_ns = robot::SteadyNow_ns();
@@ -45,10 +43,6 @@ void WebTap::OnFrame(const FrameView& frame) {
       }
     }
     web.robot_state = frame.robot_state;
-    if (frame.robot_state) {
-      const robot::RobotStateMessage& r = frame.robot_state->reported;
-      web.view.p_W_robot_m = robot::RobotPositionInW(Eigen::Vector2d(r.x_m, r.y_m), robot_);
-    }
     web.robot_connected = link_->connected();
     feed_->Submit(std::move(web));
   } catch (const std::exception& e) {
