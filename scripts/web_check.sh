@@ -17,29 +17,31 @@ BIN="${2:-build/bin}"
 OUT="${3:-out/web_check}"
 rm -rf "$OUT" && mkdir -p "$OUT"
 
+# What the grep -o PATTERN of FILE finds, with PREFIX removed, polled every 0.1 s for at most
+# TRIES times; fails naming WHAT.
+wait_for() {
+  local pattern="$1" file="$2" prefix="$3" tries="$4" what="$5" found=""
+  for _ in $(seq 1 "$tries"); do
+    found=$(grep -o "$pattern" "$file" 2>/dev/null | sed "s|$prefix||" || true)
+    [ -n "$found" ] && { echo "$found"; return 0; }
+    sleep 0.1
+  done
+  echo "web_check: $what" >&2
+  return 1
+}
+
 "$BIN/mimic_robot_sim" --listen 127.0.0.1:0 --config configs/robot_sim.yaml \
   --state_csv "$OUT/robot_state.csv" > "$OUT/robot_sim.stdout" 2> "$OUT/robot_sim.log" &
 SIM=$!
 TELEOP=""
 trap 'kill $SIM ${TELEOP:+$TELEOP} 2>/dev/null || true' EXIT
-PORT=""
-for _ in $(seq 1 100); do
-  PORT=$(grep -o 'listening on .*:[0-9]*' "$OUT/robot_sim.stdout" 2>/dev/null | sed 's/.*://' || true)
-  [ -n "$PORT" ] && break
-  sleep 0.1
-done
-[ -n "$PORT" ] || { echo "web_check: mimic_robot_sim did not start"; exit 1; }
+PORT=$(wait_for 'listening on .*:[0-9]*' "$OUT/robot_sim.stdout" '.*:' 100 "mimic_robot_sim did not start")
 
 "$BIN/mimic_teleop" --dataset "$DATA" --config configs/paper.yaml --out "$OUT/run_web" --realtime \
   --robot "tcp://127.0.0.1:$PORT" --web 127.0.0.1:0 --progress_every 0 2> "$OUT/teleop_web.log" &
 TELEOP=$!
-URL=""
-for _ in $(seq 1 300); do
-  URL=$(grep -o 'operator page: http://[^ ]*' "$OUT/teleop_web.log" 2>/dev/null | sed 's/operator page: //' || true)
-  [ -n "$URL" ] && break
-  sleep 0.1
-done
-[ -n "$URL" ] || { echo "web_check: mimic_teleop did not serve the page"; exit 1; }
+URL=$(wait_for 'operator page: http://[^ ]*' "$OUT/teleop_web.log" 'operator page: ' 300 \
+  "mimic_teleop did not serve the page")
 
 python3 - "$URL" "$OUT/robot_state.csv" "$OUT/operator.json" <<'PY'
 import json, sys, threading, time, urllib.request

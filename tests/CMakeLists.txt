@@ -20,10 +20,11 @@ foreach(source ${MIMIC_TEST_SOURCES})
     mimic::core mimic::frontend mimic::backend mimic::robot mimic_tools_common
     ${MIMIC_TOOL_LIBRARIES})
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  # The headless-Chromium test of the operator page also carries the label `browser`.
+  # The headless-Chromium test of the operator page carries the label `browser` instead (one
+  # label: a list would be split into separate PROPERTIES arguments).
   set(labels "${module}")
   if(name STREQUAL "test_web_browser")
-    list(APPEND labels browser)
+    set(labels browser)
   endif()
   gtest_discover_tests(${target}
     TEST_PREFIX "${module}."

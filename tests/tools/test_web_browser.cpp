@@ -2,8 +2,8 @@
 // loopback, runs its script (the status events fill in the health, the feed's counts and the
 // commands, which only the script writes), and takes a screenshot, kept in
 // build/tests/artifacts/operator_page.png. Skipped, saying so, where Chromium is not installed
-// (scripts/setup.sh installs it). About 5-10 s: in the default run, label `browser`
-// (ctest -L browser runs it alone).
+// (scripts/setup.sh installs it). About 10-20 s: in the default run, with the label `browser`
+// (instead of `tools`; ctest -L browser runs it alone).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
