@@ -9,11 +9,13 @@
 //                                            │                      BackgroundSmoother (thread)
 //                                            │                      <──verdict (lock-free)──┘
 //                                            ├──frame──> ViewTap ──> AsyncOperatorView (thread)
+//                                            ├──frame──> WebTap ──> WebFeed (thread) ──> WebServer
+//                                            │   (threads; its stop ──> RobotCommander)
 //                                            └──frame──> RunFolder (trajectory, map, tracks, ...)
 //   (--record: every sample, as it leaves SensorInput, also to SessionRecorder (thread))
 //
 // Construction opens everything that can fail on bad input (the input, the robot link, the
-// view, which creates files), before anything runs, so that a bad flag leaves nothing behind.
+// operator page's address, the view, which creates files), before anything runs, so that a bad flag leaves nothing behind.
 // Run() runs the per-frame loop (teleop_loop.h) until the input ends or the stop flag is set,
 // stops the robot, and returns the run folder (written by the caller: run_output.h).
 
@@ -32,6 +34,7 @@
 #include "tools/teleop/teleop_config.h"
 #include "tools/teleop/teleop_loop.h"
 #include "tools/teleop/view_tap.h"
+#include "tools/teleop/web_tap.h"
 
 namespace mimic::tools::teleop {
 
@@ -63,6 +66,7 @@ class TeleopPipeline {
   std::unique_ptr<robot::RobotCommander> commander_;
   std::unique_ptr<backend::Estimator> estimator_;
   std::unique_ptr<ViewTap> view_;
+  std::unique_ptr<WebTap> web_;  // after the commander: the page's stop goes to it
   std::unique_ptr<SmootherTap> smoother_;
   std::unique_ptr<SessionRecorder> recorder_;       // --record
   std::unique_ptr<RecordingSource> recording_source_;
