@@ -4,16 +4,34 @@
 // known object's feature within 0.05 m of truth (the paper: about 0.1 m), no divergence.
 // Figures as mimic_eval computes them (tools/eval), from the estimator's own output.
 //
-// The bug class this run must catch: an estimator that is wrong as a whole over a long run (an
-// innovation of the wrong sign, a wrong motion-model or measurement Jacobian, a broken map
-// initialization), which takes the worst frame far past 0.15 m and the markers past 0.05 m.
-// The bounds are the issue's acceptance (markers) and a "no divergence" margin of about twice
-// the clean worst frame (0.067 m, issue 24's measurement; one seed, its spread not measured).
-// It cannot see the accelerometer bias dropped from the measurement prediction: this scene's
-// bias (0.05 m/s², configs/scenarios/paper_markers.yaml) moves the worst frame only from
-// 0.067 to 0.070 m (issue 24), inside the noise; the unit test
-// EkfUpdateByHand.TheAccelerometerPredictionIncludesTheBias catches that one
-// (scripts/mutation.sh, docs/testing.md).
+// The bug class this run must catch: an estimator that is wrong as a whole over a long run,
+// what shows only when the pose is carried for a minute through a map the filter built itself:
+// a wrong motion-model Jacobian (flipped-f-block), an innovation of the wrong sign
+// (innovation-sign); tests/mutation/mutations.tsv, figures in docs/testing.md. Not caught: a
+// new ray initialized without its correlation to the pose (planted, the worst frame 0.065 m):
+// when a ray is born the known corners hold the pose's covariance far below the ray's own, so
+// the missing correlation hardly changes the run; it is a gap for a unit test.
+// The bounds, from the geometry and the pixel noise (f = 195 px; σ = 0.35 px, the matching
+// error of these renderings, test_pipeline_consistency.cpp):
+//   - each marker 0.05 m (the issue's acceptance). At each marker event the interface faces
+//     the screen, from 2.5, 2 and 4 m, and its horizontal error is mostly the depth error from
+//     the four known corners: Z² σ / (f r) / √4 per frame (r = 0.76 m, the corners' distance
+//     from the screen's centre), 5 mm at 2 m and 19 mm at 4 m; plus the matching's pull of each
+//     corner toward the dark screen, 0.1-0.15 px, which shrinks the screen's image (r f / Z =
+//     37 px at 4 m) and lengthens Z by Z · 0.15 / 37 = 16 mm at 4 m. 0.035 m at marker 3.
+//   - the known object's feature 0.05 m (the issue's acceptance): the box corner is mapped from
+//     about 1.7 m with the 0.5 m of parallax the walk around it gives, Z² σ / (f b) = 10 mm
+//     per view pair, plus the pose's own error there (the markers' 0.01-0.03 m).
+//   - the worst frame 0.15 m, "no divergence", as lost is defined in test_paper_rapid.cpp:
+//     0.15 m at the room's 2-3 m is 0.05-0.075 rad of view, 10-15 px at f = 195 px, beyond the
+//     search regions the filter opens (3 σ of its 1 px noise plus the pose's uncertainty):
+//     features are no longer found where predicted.
+// Measured 2026-12-22 (seed 1): markers 0.016, 0.012, 0.038 m, the object 0.038 m, the worst
+// frame 0.067 m.
+// It cannot see the accelerometer bias dropped from the prediction (accel-bias-dropped):
+// vision updates every 1/30 s, over which an unmodelled bias of this scene's 0.07 m/s² moves
+// the pose by 0.5 b dt² = 0.04 mm; the run with a covered lens in test_accel_bias_outage.cpp
+// catches it, and so do the unit tests EkfUpdateByHand and AccelerationMeasurement.
 
 #include <glog/logging.h>
 #include <gtest/gtest.h>
