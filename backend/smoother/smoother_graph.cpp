@@ -39,6 +39,7 @@ struct SmootherGraph::PointNode {
   double p[3];
   bool known = false;
   bool in_problem = false;
+  bool removed = false;  // taken out by RemovePoint: never enters again
   // The filter's covariance of the point when it was first seen in the window (the prior).
   Eigen::Matrix3d P_entry_m2 = Eigen::Matrix3d::Zero();
   ceres::ResidualBlockId prior_id = nullptr;
@@ -226,6 +227,7 @@ void SmootherGraph::AddObservation(KeyframeNode* node, const FeatureObservation&
   const auto it = points_.find(observation.feature_id);
   if (it == points_.end()) return;  // not a point of the filter's map (a ray)
   PointNode* point = it->second.get();
+  if (point->removed) return;
   if (point->in_problem) {
     AddReprojection(node, point, observation.uv_px);
     return;
@@ -357,42 +359,104 @@ std::map<int, Eigen::Vector3d> SmootherGraph::Points() const {
 
 int SmootherGraph::ObservationCount(int point_id) const {
   const auto it = points_.find(point_id);
-  if (it == points_.end() || !it->second->in_problem) return 0;
-  std::vector<ceres::ResidualBlockId> ids;
-  problem_.GetResidualBlocksForParameterBlock(it->second->p, &ids);
-  return static_cast<int>(std::count_if(ids.begin(), ids.end(), [&](ceres::ResidualBlockId r) {
-    return kinds_.at(r) == ResidualKind::kReprojection;
-  }));
+  if (it == points_.end()) return 0;
+  return static_cast<int>(ReprojectionsOf(*it->second).size());
 }
 
-std::vector<int> SmootherGraph::HoldPointsBelowParallax(double min_angle_rad) {
-  std::vector<int> held;
-  for (auto& [id, point] : points_) {
+std::vector<ceres::ResidualBlockId> SmootherGraph::ReprojectionsOf(const PointNode& point) const {
+  std::vector<ceres::ResidualBlockId> ids;
+  if (!point.in_problem) return ids;
+  problem_.GetResidualBlocksForParameterBlock(point.p, &ids);
+  ids.erase(std::remove_if(ids.begin(), ids.end(),
+                           [&](ceres::ResidualBlockId r) {
+                             return kinds_.at(r) != ResidualKind::kReprojection;
+                           }),
+            ids.end());
+  return ids;
+}
+
+double SmootherGraph::PointParallax(int point_id) const {
+  const auto it = points_.find(point_id);
+  if (it == points_.end()) return 0.0;
+  const PointNode& point = *it->second;
+  const Eigen::Vector3d p_W = Eigen::Map<const Eigen::Vector3d>(point.p);
+  std::vector<Eigen::Vector3d> rays;
+  for (const ceres::ResidualBlockId r : ReprojectionsOf(point)) {
+    std::vector<double*> blocks;
+    problem_.GetParameterBlocksForResidualBlock(r, &blocks);
+    rays.push_back((p_W - Eigen::Map<const Eigen::Vector3d>(blocks[0])).normalized());  // p_WI
+  }
+  // The widest pair: cos is smallest there.
+  double min_cos = 1.0;
+  for (size_t a = 0; a < rays.size(); ++a) {
+    for (size_t b = a + 1; b < rays.size(); ++b) min_cos = std::min(min_cos, rays[a].dot(rays[b]));
+  }
+  return std::acos(std::clamp(min_cos, -1.0, 1.0));
+}
+
+std::vector<PointDiagnostics> SmootherGraph::DiagnosePoints(bool with_covariance) {
+  std::vector<PointDiagnostics> out;
+  std::vector<std::pair<const double*, const double*>> blocks;
+  for (const auto& [id, point] : points_) {
     if (!point->in_problem || point->known) continue;
-    const Eigen::Vector3d p_W = Eigen::Map<const Eigen::Vector3d>(point->p);
-    std::vector<ceres::ResidualBlockId> ids;
-    problem_.GetResidualBlocksForParameterBlock(point->p, &ids);
-    std::vector<Eigen::Vector3d> rays;
-    for (const ceres::ResidualBlockId r : ids) {
-      if (kinds_.at(r) != ResidualKind::kReprojection) continue;
-      std::vector<double*> blocks;
-      problem_.GetParameterBlocksForResidualBlock(r, &blocks);
-      rays.push_back((p_W - Eigen::Map<const Eigen::Vector3d>(blocks[0])).normalized());  // p_WI
+    PointDiagnostics d;
+    d.id = id;
+    d.parallax_rad = PointParallax(id);
+    double sum_squares = 0.0;
+    int components = 0;
+    for (const ceres::ResidualBlockId r : ReprojectionsOf(*point)) {
+      double cost = 0.0;
+      Eigen::Vector2d residual;
+      if (!problem_.EvaluateResidualBlock(r, /*apply_loss_function=*/false, &cost, residual.data(),
+                                          nullptr)) {
+        continue;
+      }
+      ++d.observations;
+      sum_squares += residual.squaredNorm();
+      components += 2;
+      d.max_residual_sigma = std::max(d.max_residual_sigma, residual.norm());
     }
-    // The widest pair: cos is smallest there.
-    double min_cos = 1.0;
-    for (size_t a = 0; a < rays.size(); ++a) {
-      for (size_t b = a + 1; b < rays.size(); ++b) min_cos = std::min(min_cos, rays[a].dot(rays[b]));
-    }
-    const double angle_rad = std::acos(std::clamp(min_cos, -1.0, 1.0));
-    VLOG(1) << "smoother: point " << id << " seen from " << rays.size()
-            << " keyframes over " << angle_rad << " rad";
-    if (angle_rad < min_angle_rad) {
-      problem_.SetParameterBlockConstant(point->p);
-      held.push_back(id);
+    if (components > 0) d.rms_residual_sigma = std::sqrt(sum_squares / components);
+    out.push_back(d);
+    blocks.emplace_back(point->p, point->p);
+  }
+  if (blocks.empty() || !with_covariance) return out;
+  ceres::Covariance::Options o;
+  o.algorithm_type = ceres::SPARSE_QR;  // as FocalScaleVariance: the Jacobian is sparse
+  o.apply_loss_function = true;         // as the solver weighs the residuals
+  ceres::Covariance covariance(o);
+  if (!covariance.Compute(blocks, &problem_)) {
+    LOG(WARNING) << "smoother: no covariance of the points (rank-deficient problem)";
+    return out;
+  }
+  for (size_t i = 0; i < out.size(); ++i) {
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> P;
+    if (covariance.GetCovarianceBlock(blocks[i].first, blocks[i].second, P.data()) &&
+        P.allFinite()) {
+      out[i].covariance_W_m2 = P;
     }
   }
-  return held;
+  return out;
+}
+
+void SmootherGraph::RemovePoint(int point_id) {
+  const auto it = points_.find(point_id);
+  CHECK(it != points_.end()) << "no point " << point_id;
+  PointNode& point = *it->second;
+  CHECK(!point.known) << "known point " << point_id << " cannot be removed";
+  if (point.in_problem) {
+    std::vector<ceres::ResidualBlockId> ids;
+    problem_.GetResidualBlocksForParameterBlock(point.p, &ids);
+    for (const ceres::ResidualBlockId r : ids) {
+      kinds_.erase(r);
+      problem_.RemoveResidualBlock(r);
+    }
+    problem_.RemoveParameterBlock(point.p);
+  }
+  point.in_problem = false;
+  point.prior_id = nullptr;
+  point.pending.clear();
+  point.removed = true;
 }
 
 Eigen::Vector3d SmootherGraph::alignment_rad() const {

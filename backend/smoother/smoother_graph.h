@@ -55,6 +55,21 @@ struct ResidualStatistics {
   int gyro_residuals = 0;
 };
 
+// What the problem says of one point after a solve (SmootherGraph::DiagnosePoints): how well
+// its observations agree with it and how well they fix it.
+struct PointDiagnostics {
+  int id = 0;
+  int observations = 0;  // its reprojection residuals
+  // Over its reprojection residuals, whitened (in σ_px), without the robust loss: the RMS of
+  // the residual components, and the largest residual norm.
+  double rms_residual_sigma = 0.0;
+  double max_residual_sigma = 0.0;
+  double parallax_rad = 0.0;  // the widest angle between two observing keyframes' rays
+  // Its marginal covariance in W given everything in the problem (poses, the other points,
+  // the priors), linearized at the current values; nullopt when Ceres cannot compute it.
+  std::optional<Eigen::Matrix3d> covariance_W_m2;
+};
+
 // How many residual blocks of each measurement kind the problem holds.
 struct ResidualCounts {
   int reprojection = 0;
@@ -95,11 +110,18 @@ class SmootherGraph {
   // the first keyframe, or when the covariance cannot be computed (a rank-deficient problem:
   // Ceres logs it itself).
   std::optional<double> FocalScaleVariance();
-  // Holds constant (at their current values) the points whose observing rays span less than
-  // min_angle_rad: the largest angle between two keyframes' rays to the point. Their depth is
-  // not observed, so the solve would move them along the ray by the noise alone. Returns the
-  // held points' ids.
-  std::vector<int> HoldPointsBelowParallax(double min_angle_rad);
+  // The widest angle between two observing keyframes' rays to the point at the current values
+  // [rad] (0 for a point seen once, or not in the problem): below a few degrees its depth is
+  // not observed, and a solve moves it along the ray by the noise alone.
+  double PointParallax(int point_id) const;
+  // Every non-known point in the problem, in id order: its residuals, parallax and, with
+  // `with_covariance`, marginal covariance (one ceres::Covariance computation for all;
+  // covariance_W_m2 stays empty for all when the problem is rank-deficient).
+  std::vector<PointDiagnostics> DiagnosePoints(bool with_covariance);
+  // Takes a non-known point out of the problem for good, with its residuals and prior (and
+  // any observation added later): it no longer constrains the poses, and Points() no longer
+  // holds it.
+  void RemovePoint(int point_id);
   ResidualStatistics Statistics();
   ResidualCounts CountResiduals() const;
   int num_residual_blocks() const { return problem_.NumResidualBlocks(); }
@@ -122,6 +144,7 @@ class SmootherGraph {
   void AddResidual(ResidualKind kind, ceres::CostFunction* cost, ceres::LossFunction* loss,
                    const std::vector<double*>& blocks);
   void SetPrior(std::unique_ptr<LinearPriorCost> prior);
+  std::vector<ceres::ResidualBlockId> ReprojectionsOf(const PointNode& point) const;
 
   SmootherOptions options_;
   const core::CameraModel& camera_;

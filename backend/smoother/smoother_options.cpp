@@ -97,6 +97,9 @@ RefineOptions LoadRefineOptions(const core::ConfigNode& node) {
       node.GetDouble("point_prior_sigma_m", o.point_prior_sigma_m, Range::AtLeast(0.0));
   o.min_triangulation_angle_deg = node.GetDouble(
       "min_triangulation_angle_deg", o.min_triangulation_angle_deg, Range::Between(0.0, 90.0));
+  o.max_reprojection_rms_sigma = node.GetDouble("max_reprojection_rms_sigma",
+                                                o.max_reprojection_rms_sigma, Range::Positive());
+  o.max_point_sigma_m = node.GetDouble("max_point_sigma_m", o.max_point_sigma_m, Range::Positive());
   return o;
 }
 

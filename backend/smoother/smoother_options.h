@@ -106,9 +106,18 @@ struct RefineOptions {
   // keeps only this weak regularizer, which holds the depth of a point seen without
   // parallax. 0: the filter's final covariance after all.
   double point_prior_sigma_m = 1.0;
-  // Points whose observing rays span less than this stay at the filter's estimate (their depth
-  // is not observed; SmootherGraph::HoldPointsBelowParallax) [deg].
+  // The map's cleaning (docs/refine.md, "Cleaning the map"): a point leaves the refined map
+  // when its observing keyframes' rays span less than this (its depth is not observed;
+  // SmootherGraph::PointParallax) [deg] ...
   double min_triangulation_angle_deg = 2.0;
+  // ... when the RMS of its whitened reprojection residual components exceeds this: its
+  // observations do not agree on one point (a track that slid, a moving or occluding-contour
+  // feature) [σ_px] ...
+  double max_reprojection_rms_sigma = 3.0;
+  // ... or when the largest standard deviation of its marginal covariance after the solve
+  // exceeds this: the window does not fix it (too little parallax for its depth, poses that
+  // are themselves loose) [m].
+  double max_point_sigma_m = 0.05;
 };
 
 // `node` is the `smoother:` section (absent keys take the defaults above); the noises come

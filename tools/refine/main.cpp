@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
     // Everything that can fail on the input is checked before the solve.
     refine::CheckOutputFolder(report.flags.out_dir);
     const mimic::tools::AppConfig config = mimic::tools::LoadAppConfig(report.flags.config_file);
+    report.cleaning = config.refine;
     refine::CheckInputFolders(report.flags);
     report.before = refine::EvaluateRunFolder(report.flags, report.flags.run_dir,
                                               !report.flags.scenario_file.empty());
@@ -91,8 +92,13 @@ int main(int argc, char** argv) {
                              std::to_string(report.result.keyframes) + " of the run's " +
                              std::to_string(report.result.frames) + " frames (refine.keyframes)");
     }
-    report.notes.push_back("map.csv's covariances are the filter's (the batch computes none); "
-                           "pose_covariance.csv is left out, so mimic_eval computes no NEES");
+    report.notes.push_back(report.result.solve.point_covariance
+                               ? "map.csv's covariances of the refined features are the batch's "
+                                 "marginal ones; pose_covariance.csv is left out, so mimic_eval "
+                                 "computes no NEES"
+                               : "the points' covariance could not be computed: map.csv keeps the "
+                                 "filter's covariances and no point was tested on its sigma; "
+                                 "pose_covariance.csv is left out, so mimic_eval computes no NEES");
     const refine::SolveOutcome& outcome = report.result.solve;
     if (!outcome.usable) {
       LOG(ERROR) << "the solve ended " << outcome.termination << " with an unusable result; "

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <utility>
 
 #include "core/number_format.h"
@@ -48,10 +50,52 @@ std::vector<double> RefinedDisplacements(const RefineResult& result) {
   return d;
 }
 
-int CountFeatures(const RefineResult& result, bool known, bool refined) {
-  int n = 0;
-  for (const FeatureChange& f : result.features) n += (f.known == known && f.refined == refined) ? 1 : 0;
-  return n;
+int CountKnown(const RefineResult& result) {
+  return static_cast<int>(std::count_if(result.features.begin(), result.features.end(),
+                                        [](const FeatureChange& f) { return f.known; }));
+}
+
+int CountRefined(const RefineResult& result) {
+  return static_cast<int>(std::count_if(result.features.begin(), result.features.end(),
+                                        [](const FeatureChange& f) { return f.refined; }));
+}
+
+int CountRemoved(const RefineResult& result, std::optional<RemovalReason> reason = std::nullopt) {
+  return static_cast<int>(std::count_if(result.features.begin(), result.features.end(), [&](const FeatureChange& f) {
+    return f.removed && (!reason || *f.removed == *reason);
+  }));
+}
+
+constexpr RemovalReason kReasons[] = {RemovalReason::kUnobserved, RemovalReason::kParallax,
+                                      RemovalReason::kResiduals, RemovalReason::kSigma};
+
+// The figures the cleaning tested (map_cleaning.h), NaN where the problem gave none.
+struct FeatureFigures {
+  double parallax_deg = kNaN;
+  double rms_residual_sigma = kNaN;
+  double max_residual_sigma = kNaN;
+  double sigma_m = kNaN;  // the largest standard deviation of its marginal covariance
+};
+
+FeatureFigures FiguresOf(const FeatureChange& f) {
+  FeatureFigures figures;
+  if (!f.diagnostics) return figures;
+  const backend::smoother::PointDiagnostics& d = *f.diagnostics;
+  figures.parallax_deg = d.parallax_rad * kDegreesPerRadian;
+  if (d.observations > 0) {
+    figures.rms_residual_sigma = d.rms_residual_sigma;
+    figures.max_residual_sigma = d.max_residual_sigma;
+  }
+  if (d.covariance_W_m2) figures.sigma_m = LargestSigma(*d.covariance_W_m2);
+  return figures;
+}
+
+// JSON has no NaN: a figure the problem did not give is null.
+Json NumberOrNull(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+const char* StatusOf(const FeatureChange& f) {
+  if (f.known) return "known";
+  return f.removed ? "removed" : "refined";
 }
 
 Json Chi2Json(const backend::smoother::ResidualStatistics& s) {
@@ -77,6 +121,26 @@ Json SideJson(const eval::EvalReport& side) {
   return json;
 }
 
+// Each removed feature: why, when, and the figures it was tested on.
+Json RemovedFeaturesJson(const RefineReport& report) {
+  const std::map<std::int64_t, double> before = MapErrors(report.before);
+  Json list = Json::array();
+  for (const FeatureChange& f : report.result.features) {
+    if (!f.removed) continue;
+    const FeatureFigures figures = FiguresOf(f);
+    list.push_back({{"feature_id", f.id},
+                    {"reason", RemovalReasonName(*f.removed)},
+                    {"removed_after_solve", f.removed_after_solve},
+                    {"observations", f.observations},
+                    {"parallax_deg", NumberOrNull(figures.parallax_deg)},
+                    {"rms_residual_sigma", NumberOrNull(figures.rms_residual_sigma)},
+                    {"max_residual_sigma", NumberOrNull(figures.max_residual_sigma)},
+                    {"sigma_m", NumberOrNull(figures.sigma_m)},
+                    {"error_before_m", NumberOrNull(ErrorOf(before, f.id))}});
+  }
+  return list;
+}
+
 }  // namespace
 
 void WriteDisplacementCsv(const RefineReport& report, const std::string& path) {
@@ -86,14 +150,22 @@ void WriteDisplacementCsv(const RefineReport& report, const std::string& path) {
   std::ofstream& out = writer.stream();
   out << "#feature_id,known,refined,observations,x_before_W [m],y_before_W [m],z_before_W [m],"
          "x_after_W [m],y_after_W [m],z_after_W [m],displacement [m],error_before [m],"
-         "error_after [m]\n";
+         "error_after [m],status,reason,parallax [deg],rms_residual [sigma],max_residual [sigma],"
+         "sigma [m]\n";
   for (const FeatureChange& f : report.result.features) {
     out << f.id << ',' << (f.known ? 1 : 0) << ',' << (f.refined ? 1 : 0) << ',' << f.observations;
     for (const Eigen::Vector3d* p : {&f.p_before_W_m, &f.p_after_W_m}) {
       for (int i = 0; i < 3; ++i) out << ',' << core::FormatExact((*p)[i]);
     }
     out << ',' << core::FormatExact(f.displacement_m()) << ',' << core::FormatExact(ErrorOf(before, f.id))
-        << ',' << core::FormatExact(ErrorOf(after, f.id)) << '\n';
+        << ',' << core::FormatExact(ErrorOf(after, f.id)) << ',' << StatusOf(f) << ','
+        << (f.removed ? RemovalReasonName(*f.removed) : "");
+    const FeatureFigures figures = FiguresOf(f);
+    for (double value : {figures.parallax_deg, figures.rms_residual_sigma, figures.max_residual_sigma,
+                         figures.sigma_m}) {
+      out << ',' << core::FormatExact(value);
+    }
+    out << '\n';
   }
   writer.Commit();
 }
@@ -104,6 +176,8 @@ void WriteReportJson(const RefineReport& report, const std::string& path) {
   const Eigen::Vector3d& d = r.solve.alignment_correction_rad;
   // f = s f̂, the calibration's f̂ (smoother.sigma_focal_scale)
   Json focal_scale = {{"estimate", r.solve.focal_scale}};
+  Json removed_by_reason = Json::object();
+  for (const RemovalReason reason : kReasons) removed_by_reason[RemovalReasonName(reason)] = CountRemoved(r, reason);
   if (r.solve.focal_scale_sigma) focal_scale["sigma"] = *r.solve.focal_scale_sigma;
   Json json = {
       {"inputs",
@@ -124,7 +198,8 @@ void WriteReportJson(const RefineReport& report, const std::string& path) {
         {"correction_rad", {d.x(), d.y(), d.z()}}}},
       {"focal_scale", focal_scale},
       {"solver",
-       {{"iterations", r.solve.iterations},
+       {{"solves", r.solve.solves},
+        {"iterations", r.solve.iterations},
         {"initial_cost", r.solve.initial_cost},
         {"final_cost", r.solve.final_cost},
         {"termination", r.solve.termination},
@@ -135,10 +210,17 @@ void WriteReportJson(const RefineReport& report, const std::string& path) {
       {"refine_time_s", report.refine_time_s},
       {"features",
        {{"count", r.features.size()},
-        {"refined", CountFeatures(r, false, true)},
-        {"not_refined", CountFeatures(r, false, false)},
-        {"known", CountFeatures(r, true, false)},
+        {"refined", CountRefined(r)},
+        {"removed", CountRemoved(r)},
+        {"removed_by_reason", removed_by_reason},
+        {"known", CountKnown(r)},
         {"displacement_m", eval::StatisticsJson(eval::Summarize(RefinedDisplacements(r)))}}},
+      {"cleaning",
+       {{"min_triangulation_angle_deg", report.cleaning.min_triangulation_angle_deg},
+        {"max_reprojection_rms_sigma", report.cleaning.max_reprojection_rms_sigma},
+        {"max_point_sigma_m", report.cleaning.max_point_sigma_m},
+        {"point_covariance", r.solve.point_covariance}}},
+      {"removed_features", RemovedFeaturesJson(report)},
       {"before", SideJson(report.before)},
       {"after", SideJson(report.after)},
       {"notes", report.notes}};
@@ -209,11 +291,31 @@ void WriteReportMarkdown(const RefineReport& report, const std::string& path) {
 
   const eval::ErrorStatistics moved = eval::Summarize(RefinedDisplacements(r));
   out << "\n## Features\n\n"
-      << r.features.size() << " in map.csv: " << CountFeatures(r, false, true) << " refined, "
-      << CountFeatures(r, false, false) << " not in the problem (kept the filter's value), "
-      << CountFeatures(r, true, false) << " known (fixed). Displacement of the refined ones: "
+      << r.features.size() << " in map.csv: " << CountRefined(r) << " refined, " << CountRemoved(r)
+      << " removed, " << CountKnown(r) << " known (fixed). Displacement of the refined ones: "
       << "rmse " << Significant(moved.rmse) << " m, median " << Significant(moved.median)
-      << " m, max " << Significant(moved.max) << " m. Per feature: `" << kDisplacementCsvFile << "`.\n";
+      << " m, max " << Significant(moved.max) << " m. Per feature: `" << kDisplacementCsvFile << "`.\n\n"
+      << "Removed (not in the refined map.csv) when the rays span less than "
+      << Significant(report.cleaning.min_triangulation_angle_deg) << " deg (parallax), the residuals' RMS exceeds "
+      << Significant(report.cleaning.max_reprojection_rms_sigma) << " sigma (residuals), the largest marginal sigma exceeds "
+      << Significant(report.cleaning.max_point_sigma_m) << " m (sigma), or fewer than smoother.min_observations "
+      << "keyframes matched it (unobserved); after " << r.solve.solves << " solve(s). A feature "
+      << "removed for its residuals left the problem after the solve given (the next one went "
+      << "without it); the others stayed in it (0), free, so their bearings still constrain the poses"
+      << (r.solve.point_covariance ? "" : "; the points' covariance could not be computed, so no sigma test")
+      << ".\n\n"
+      << "| feature | reason | out after solve | observations | parallax [deg] | rms residual [sigma] | max residual [sigma] | sigma [m] | error before [m] |\n"
+      << "|---|---|---|---|---|---|---|---|---|\n";
+  const std::map<std::int64_t, double> errors_before = MapErrors(report.before);
+  for (const FeatureChange& f : r.features) {
+    if (!f.removed) continue;
+    const FeatureFigures figures = FiguresOf(f);
+    out << "| " << f.id << " | " << RemovalReasonName(*f.removed) << " | " << f.removed_after_solve << " | "
+        << f.observations << " | " << Significant(figures.parallax_deg) << " | "
+        << Significant(figures.rms_residual_sigma) << " | " << Significant(figures.max_residual_sigma)
+        << " | " << Significant(figures.sigma_m) << " | " << Significant(ErrorOf(errors_before, f.id))
+        << " |\n";
+  }
   if (!report.notes.empty()) {
     out << "\n## Notes\n\n";
     for (const std::string& note : report.notes) out << "- " << note << "\n";

@@ -22,6 +22,7 @@ inline constexpr char kDisplacementCsvFile[] = "feature_displacement.csv";
 struct RefineReport {
   RefineFlags flags;
   RefineResult result;
+  backend::smoother::RefineOptions cleaning;  // the thresholds the cleaning used (the config's)
   eval::EvalReport before;  // mimic_eval on the input run
   eval::EvalReport after;   // mimic_eval on the refined run
   double refine_time_s = 0.0;  // wall time of loading, replaying and solving

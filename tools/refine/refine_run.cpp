@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <set>
 
 #include "backend/smoother/smoother_feed.h"
 #include "core/ahrs.h"
@@ -130,14 +129,19 @@ core::Dataset ReadInputDataset(const RefineFlags& flags, const AppConfig& config
   return dataset;
 }
 
-SolveOutcome OutcomeOf(const ceres::Solver::Summary& summary) {
+SolveOutcome OutcomeOf(const std::vector<ceres::Solver::Summary>& solves) {
   SolveOutcome o;
-  o.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
-  o.initial_cost = summary.initial_cost;
-  o.final_cost = summary.final_cost;
-  o.solve_time_s = summary.total_time_in_seconds;
-  o.termination = ceres::TerminationTypeToString(summary.termination_type);
-  o.usable = summary.IsSolutionUsable();
+  o.solves = static_cast<int>(solves.size());
+  o.usable = !solves.empty();
+  for (const ceres::Solver::Summary& summary : solves) {
+    o.iterations += summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
+    o.solve_time_s += summary.total_time_in_seconds;
+    o.usable = o.usable && summary.IsSolutionUsable();
+  }
+  if (solves.empty()) return o;
+  o.initial_cost = solves.front().initial_cost;
+  o.final_cost = solves.back().final_cost;
+  o.termination = ceres::TerminationTypeToString(solves.back().termination_type);
   return o;
 }
 
@@ -238,22 +242,17 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
   result.keyframes = graph.num_keyframes();
   result.every_frame = result.keyframes == result.frames;
   result.residual_blocks = graph.num_residual_blocks();
-  const std::vector<int> held =
-      graph.HoldPointsBelowParallax(config.refine.min_triangulation_angle_deg * core::kRadiansPerDegree);
-  const std::set<int> held_ids(held.begin(), held.end());
   LOG(INFO) << "refine: " << result.keyframes << " keyframes of " << result.frames << " frames, "
             << result.matched_observations << " matched observations, " << result.residual_blocks
             << " residual blocks";
 
-  result.solve.before = graph.Statistics();
-  const ceres::Solver::Summary summary = graph.Solve(config.refine.solver, progress);
-  const smoother::ResidualStatistics after = graph.Statistics();
-  const Eigen::Vector3d alignment_correction_rad = graph.alignment_rad();
-  const smoother::ResidualStatistics before = result.solve.before;
-  result.solve = OutcomeOf(summary);
+  const smoother::ResidualStatistics before = graph.Statistics();
+  const CleaningOutcome cleaning = SolveAndClean(&graph, config.refine, progress);
+  result.solve = OutcomeOf(cleaning.solves);
   result.solve.before = before;
-  result.solve.after = after;
-  result.solve.alignment_correction_rad = alignment_correction_rad;
+  result.solve.after = graph.Statistics();
+  result.solve.point_covariance = cleaning.covariance_computed;
+  result.solve.alignment_correction_rad = graph.alignment_rad();
   result.solve.focal_scale = graph.focal_scale();
   if (const std::optional<double> variance = graph.FocalScaleVariance()) {
     result.solve.focal_scale_sigma = std::sqrt(*variance);  // FocalScaleVariance: positive
@@ -282,19 +281,37 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
                                     {"iterations", result.solve.iterations},
                                     {"initial_cost", result.solve.initial_cost},
                                     {"final_cost", result.solve.final_cost}};
+  // The refined map: the known features, and the points that passed every test, with the
+  // batch's estimate and marginal covariance.
   const std::map<int, Eigen::Vector3d> refined_points = graph.Points();
-  for (MapFeature& f : result.refined.map) {
+  std::vector<MapFeature> refined_map;
+  for (MapFeature f : run.map) {
     FeatureChange change;
     change.id = f.id;
     change.known = f.known;
     change.p_before_W_m = f.p_W_m;
-    const auto p = refined_points.find(static_cast<int>(f.id));
-    change.refined = p != refined_points.end() && !f.known && held_ids.count(static_cast<int>(f.id)) == 0;
-    if (change.refined) f.p_W_m = p->second;
+    const int id = static_cast<int>(f.id);
+    const auto kept = cleaning.kept.find(id);
+    const auto removed = cleaning.removed.find(id);
+    if (kept != cleaning.kept.end()) {
+      change.refined = true;
+      change.diagnostics = kept->second;
+      f.p_W_m = refined_points.at(id);
+      if (kept->second.covariance_W_m2) f.P_p_W_m2 = *kept->second.covariance_W_m2;
+    } else if (removed != cleaning.removed.end()) {
+      change.removed = removed->second.reason;
+      change.removed_after_solve = removed->second.removed_after_solve;
+      change.diagnostics = removed->second.diagnostics;
+    } else if (!f.known) {
+      change.removed = RemovalReason::kUnobserved;  // never in the problem
+    }
+    change.observations = change.diagnostics ? change.diagnostics->observations
+                                             : graph.ObservationCount(id);
     change.p_after_W_m = f.p_W_m;
-    change.observations = graph.ObservationCount(static_cast<int>(f.id));
+    if (!change.removed) refined_map.push_back(f);
     result.features.push_back(change);
   }
+  result.refined.map = std::move(refined_map);
   return result;
 }
 

@@ -16,6 +16,7 @@
 #include "tools/common/app_config.h"
 #include "tools/common/run_folder.h"
 #include "tools/refine/command_line.h"
+#include "tools/refine/map_cleaning.h"
 
 namespace mimic::tools::refine {
 
@@ -23,20 +24,30 @@ namespace mimic::tools::refine {
 struct FeatureChange {
   std::int64_t id = 0;
   bool known = false;    // held fixed (it defines W)
-  bool refined = false;  // in the problem: matched in at least smoother.min_observations keyframes
-  int observations = 0;  // reprojection residuals of it in the problem
+  bool refined = false;  // in the refined map with the batch's estimate (not known, not removed)
+  int observations = 0;  // reprojection residuals of it in the problem (when it left, if removed)
+  // Why it is not in the refined map (map_cleaning.h); nullopt for the known and refined ones.
+  std::optional<RemovalReason> removed;
+  // Taken out of the problem after this solve (residuals); 0: it stayed in the problem.
+  int removed_after_solve = 0;
+  // What the problem said of it after the last solve that held it (without a covariance, for
+  // one taken out for its residuals; nothing for an unobserved one).
+  std::optional<backend::smoother::PointDiagnostics> diagnostics;
   Eigen::Vector3d p_before_W_m = Eigen::Vector3d::Zero();  // the filter's final estimate
   Eigen::Vector3d p_after_W_m = Eigen::Vector3d::Zero();   // refined (= before when not refined)
   double displacement_m() const { return (p_after_W_m - p_before_W_m).norm(); }
 };
 
 struct SolveOutcome {
-  int iterations = 0;           // Ceres iterations (the 0th, the evaluation at the start, excluded)
-  double initial_cost = 0.0;    // Ceres' cost ½ Σ ρ(‖r‖²) at the start and the end
-  double final_cost = 0.0;
-  double solve_time_s = 0.0;    // Ceres' total time
-  std::string termination;      // CONVERGENCE, NO_CONVERGENCE (iteration or time bound), ...
-  bool usable = false;          // Ceres' IsSolutionUsable()
+  int solves = 0;               // one, and one more after each round that removed points
+  int iterations = 0;           // Ceres iterations of all solves (each one's 0th, the
+                                // evaluation at its start, excluded)
+  double initial_cost = 0.0;    // Ceres' cost ½ Σ ρ(‖r‖²) at the first solve's start and the
+  double final_cost = 0.0;      // last one's end (over the points left then)
+  double solve_time_s = 0.0;    // Ceres' total time, all solves
+  std::string termination;      // the last solve's: CONVERGENCE, NO_CONVERGENCE, ...
+  bool usable = false;          // Ceres' IsSolutionUsable(), of every solve
+  bool point_covariance = false;  // the points' marginal covariances could be computed
   backend::smoother::ResidualStatistics before;  // χ² per residual kind at the start ...
   backend::smoother::ResidualStatistics after;   // ... and at the end
   Eigen::Vector3d alignment_correction_rad = Eigen::Vector3d::Zero();  // δθ of R^WO
@@ -56,7 +67,8 @@ struct RefineResult {
   std::string orientation_source;    // orient0, ahrs or none
   int alignment_readings = 0;        // orientation readings averaged into R̂^WO
   Eigen::Quaterniond q_WO = Eigen::Quaterniond::Identity();  // R̂^WO fed to the smoother
-  std::vector<FeatureChange> features;  // in map.csv order
+  std::vector<FeatureChange> features;  // in map.csv order (the refined map holds the known
+                                        // and refined ones)
   SolveOutcome solve;
 };
 
