@@ -323,7 +323,7 @@ smoother:
 
 # mimic_refine (docs/refine.md): the smoother's residuals (and the `smoother:` section's
 # huber_sigma, min_observations and start-prior floors) over every keyframe of a recorded run,
-# solved once with the sparse Schur solver.
+# solved with the sparse Schur solver (again after taking out inconsistent features).
 refine:
   keyframes:                        # 0, 0, 0: every camera frame is a keyframe (the refined
     min_parallax_px: 0.0            # trajectory then has one pose per frame, as the run has);
@@ -337,5 +337,16 @@ refine:
                                     # estimate [m], a weak regularizer (the filter's final
                                     # covariance would count every observation twice and pin
                                     # the map); 0 takes that covariance after all
-  min_triangulation_angle_deg: 2.0  # points whose rays span less keep the filter's estimate
-                                    # (their depth is not observed) [deg]
+  # Cleaning the map (docs/refine.md, "Cleaning the map"): after the solve a feature leaves the
+  # refined map.csv when ...
+  min_triangulation_angle_deg: 2.0  # ... its observing keyframes' rays span less than this: its
+                                    # depth is not observed [deg] ...
+  max_reprojection_rms_sigma: 3.0   # ... the RMS of its reprojection residuals exceeds this
+                                    # many filter.measurement_noise.sigma_pixel_px: its track does
+                                    # not follow one point (it is taken out of the problem, which
+                                    # is solved again without it) [sigma] ...
+  max_point_sigma_m: 0.05           # ... or its marginal position sigma (the largest axis of its
+                                    # covariance after the solve) exceeds this: the run does not
+                                    # fix it; 0.05 m makes an error of 0.2 m a 4-sigma event [m].
+                                    # Those of the last two kinds stay in the problem, free, so
+                                    # their bearings still constrain the poses

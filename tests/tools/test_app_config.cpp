@@ -323,5 +323,20 @@ TEST(PaperConfig, FocalScaleSigmaOutOfRangeIsRejectedByName) {
   EXPECT_THAT(ErrorLoading(path), HasSubstr("smoother.sigma_focal_scale"));
 }
 
+// mimic_refine's cleaning thresholds are positive: a zero sigma or residual bound (which
+// would empty the map) is refused, naming the key.
+TEST(PaperConfig, RefineCleaningBoundsMustBePositive) {
+  test::ScopedTempDir dir("app_config_refine");
+  for (const std::string key : {"max_point_sigma_m: 0.05", "max_reprojection_rms_sigma: 3.0"}) {
+    std::string text = ReadAll(kPaperConfig);
+    ASSERT_NE(text.find(key), std::string::npos) << key;
+    const std::string name = key.substr(0, key.find(':'));
+    text.replace(text.find(key), key.size(), name + ": 0.0");
+    const std::string path = dir.Join(name + ".yaml");
+    std::ofstream(path) << text;
+    EXPECT_THAT(ErrorLoading(path), HasSubstr("refine." + name));
+  }
+}
+
 }  // namespace
 }  // namespace mimic::tools

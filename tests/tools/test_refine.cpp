@@ -1,17 +1,21 @@
 // mimic_refine (tools/refine, docs/refine.md): bad flags and a missing or incomplete run folder
 // are refused with exit 2 and a message naming the flag or file, leaving no output; the
 // finite-difference velocities; and on a short simulated
-// paper_markers run the refined map is closer to the scene's true points than the filter's,
-// and the refined trajectory no farther from the ground truth (both measured against ground
-// truth by mimic_eval's evaluation, not against an earlier output of mimic_refine).
+// paper_markers run the refined map holds no feature over 0.2 m off, its features are closer
+// to the scene's true points than the filter's estimates of the same features, and the
+// refined trajectory is no farther from the ground truth (all measured against ground truth by
+// mimic_eval's evaluation, not against an earlier output of mimic_refine).
 
 #include <glog/logging.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -125,15 +129,20 @@ TEST(FiniteDifferenceVelocities, CentralInsideAndOneSidedAtTheEnds) {
   EXPECT_NEAR(v[2].x(), 3.0, kVelocityTolerance_mps);
 }
 
-// paper_markers cut short (bootstrap, then looking left and right: features are detected,
-// promoted and seen from several places), rendered with one ray per pixel to keep it quick.
-constexpr double kShortRun_s = 12.0;
+// paper_markers cut short (bootstrap, looking left and right, then stepping around the box:
+// features are detected, promoted and seen from several places; those seen only while the
+// user turned on the spot have no parallax), rendered with one ray per pixel to keep it quick.
+constexpr double kShortRun_s = 20.0;
+// The acceptance of issue #17: no feature of a refined map this far off.
+constexpr double kMaxRefinedMapError_m = 0.2;
 
 // The filter's and the refined run's figures against ground truth, measured by mimic_eval's
 // evaluation of the two folders on disk.
 struct ShortRunFigures {
-  double filter_map_m = 0.0;
-  double refined_map_m = 0.0;
+  double filter_map_m = 0.0;   // over the refined map's features, the filter's estimates ...
+  double refined_map_m = 0.0;  // ... and the refined ones
+  double refined_map_max_m = 0.0;
+  int refined_map_features = 0;
   double filter_ate_m = 0.0;
   double refined_ate_m = 0.0;
   double focal_scale = 0.0;  // refined f over the calibration's; the simulation's truth is 1
@@ -156,6 +165,7 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   report.flags.config_file = kConfig;
   report.flags.scenario_file = kScenario;
   const AppConfig config = LoadAppConfig(kConfig);
+  report.cleaning = config.refine;
   report.before = EvaluateRunFolder(report.flags, run_dir, true);
   report.result = RefineRun(report.flags, config, nullptr);
   EXPECT_TRUE(report.result.solve.usable) << report.result.solve.termination;
@@ -171,7 +181,19 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   const RunFolder input = ReadRunFolder(run_dir);
   const RunFolder refined = ReadRunFolder(report.flags.out_dir);
   EXPECT_EQ(refined.trajectory.size(), input.trajectory.size());
-  EXPECT_EQ(refined.map.size(), input.map.size());
+  // The refined map holds the known features and the refined ones, nothing removed.
+  std::map<std::int64_t, const FeatureChange*> changes;
+  for (const FeatureChange& f : report.result.features) changes[f.id] = &f;
+  EXPECT_EQ(report.result.features.size(), input.map.size());
+  int removed = 0;
+  for (const FeatureChange& f : report.result.features) removed += f.removed ? 1 : 0;
+  EXPECT_EQ(refined.map.size() + removed, input.map.size());
+  for (const MapFeature& f : refined.map) {
+    EXPECT_TRUE(changes.count(f.id)) << f.id;
+    if (!changes.count(f.id)) continue;
+    EXPECT_TRUE(changes[f.id]->known || changes[f.id]->refined) << f.id;
+    EXPECT_FALSE(changes[f.id]->removed.has_value()) << f.id;
+  }
   EXPECT_EQ(refined.tracks.size(), input.tracks.size());
   EXPECT_EQ(refined.timing.frames.size(), input.timing.frames.size());
   for (const char* file : {kReportJsonFile, kReportMarkdownFile, kDisplacementCsvFile}) {
@@ -189,7 +211,8 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   if (!(filter.map_accuracy && smoothed.map_accuracy && filter.trajectory && smoothed.trajectory)) {
     return figures;
   }
-  EXPECT_EQ(smoothed.map_accuracy->error_m.count, filter.map_accuracy->error_m.count);
+  EXPECT_LE(smoothed.map_accuracy->error_m.count, filter.map_accuracy->error_m.count);
+  EXPECT_GT(smoothed.map_accuracy->error_m.count, 0);
   // report.json, read back by a JSON reader, holds the figures mimic_eval computes on each side.
   std::ifstream json_file((fs::path(report.flags.out_dir) / kReportJsonFile).string());
   const Json json = Json::parse(json_file);
@@ -199,8 +222,20 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   EXPECT_EQ(json["after"]["map_error_m"]["rmse"].get<double>(), smoothed.map_accuracy->error_m.rmse);
   EXPECT_EQ(json["after"]["ate_translation_m"]["rmse"].get<double>(), smoothed.trajectory->ape.translation.rmse);
   EXPECT_EQ(json["inputs"]["scenario"], kScenario);
-  figures.filter_map_m = filter.map_accuracy->error_m.rmse;
+  EXPECT_EQ(json["removed_features"].size(), static_cast<size_t>(removed));
+  EXPECT_EQ(json["features"]["removed"].get<int>(), removed);
+  // The same features on both sides: those the refined map kept.
+  std::map<std::int64_t, double> filter_errors;
+  for (const eval::MapPointError& p : filter.map_accuracy->points) filter_errors[p.feature_id] = p.error_m;
+  double filter_sum_m2 = 0.0;
+  for (const eval::MapPointError& p : smoothed.map_accuracy->points) {
+    EXPECT_TRUE(filter_errors.count(p.feature_id)) << p.feature_id;
+    filter_sum_m2 += filter_errors.count(p.feature_id) ? std::pow(filter_errors[p.feature_id], 2) : 0.0;
+  }
+  figures.refined_map_features = smoothed.map_accuracy->error_m.count;
+  figures.filter_map_m = std::sqrt(filter_sum_m2 / std::max(1, figures.refined_map_features));
   figures.refined_map_m = smoothed.map_accuracy->error_m.rmse;
+  figures.refined_map_max_m = smoothed.map_accuracy->error_m.max;
   figures.filter_ate_m = filter.trajectory->ape.translation.rmse;
   figures.refined_ate_m = smoothed.trajectory->ape.translation.rmse;
   LOG(INFO) << "short paper_markers: map rmse " << figures.filter_map_m << " -> "
@@ -209,13 +244,15 @@ ShortRunFigures RefineShortPaperMarkersRun() {
   return figures;
 }
 
-// The refined trajectory's error is no larger than the filter's, and its map's error is below
-// the filter's (issue #7 asks for at most half on the whole paper_markers run, which this 12 s
+// The refined trajectory's error is no larger than the filter's, the refined map's error is
+// below the filter's on the same features, and no refined feature is 0.2 m off (issue #7 asks for at most half on the whole paper_markers run, which this 12 s
 // run cannot show: docs/refine.md, "Measured figures").
 TEST(RefineRun, ShortPaperMarkersRunRefinesTrajectoryAndMap) {
   const ShortRunFigures figures = RefineShortPaperMarkersRun();
   EXPECT_LE(figures.refined_ate_m, figures.filter_ate_m);
+  EXPECT_GT(figures.refined_map_features, 0);
   EXPECT_LT(figures.refined_map_m, figures.filter_map_m);
+  EXPECT_LT(figures.refined_map_max_m, kMaxRefinedMapError_m);
   // The simulated camera is the calibration's: the refined focal scale stays within 3 σ of the
   // calibration's prior around the truth 1, and the measurements narrowed that prior.
   constexpr double kMaxSigmas = 3.0;
