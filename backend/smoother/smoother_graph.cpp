@@ -426,7 +426,12 @@ std::vector<PointDiagnostics> SmootherGraph::DiagnosePoints(bool with_covariance
   o.apply_loss_function = true;         // as the solver weighs the residuals
   ceres::Covariance covariance(o);
   if (!covariance.Compute(blocks, &problem_)) {
-    LOG(WARNING) << "smoother: no covariance of the points (rank-deficient problem)";
+    LOG(WARNING) << "smoother: no marginal covariance of the points (rank-deficient problem); "
+                    "each point's covariance given the poses instead";
+    for (PointDiagnostics& d : out) {
+      d.covariance_W_m2 = ConditionalPointCovariance(*points_.at(d.id));
+      d.covariance_conditional = true;
+    }
     return out;
   }
   for (size_t i = 0; i < out.size(); ++i) {
@@ -437,6 +442,37 @@ std::vector<PointDiagnostics> SmootherGraph::DiagnosePoints(bool with_covariance
     }
   }
   return out;
+}
+
+std::optional<Eigen::Matrix3d> SmootherGraph::ConditionalPointCovariance(const PointNode& point) const {
+  // The information of the point's own residuals (reprojections, with the robust loss as the
+  // solver weighs them, and its prior) with everything else held: H = Σ Jᵀ J over them.
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  std::vector<ceres::ResidualBlockId> ids;
+  problem_.GetResidualBlocksForParameterBlock(point.p, &ids);
+  for (const ceres::ResidualBlockId r : ids) {
+    std::vector<double*> blocks;
+    problem_.GetParameterBlocksForResidualBlock(r, &blocks);
+    const int m = problem_.GetCostFunctionForResidualBlock(r)->num_residuals();
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J;
+    std::vector<double*> jacobians(blocks.size(), nullptr);
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      J.emplace_back(m, problem_.ParameterBlockSize(blocks[b]));
+      if (blocks[b] == point.p) jacobians[b] = J.back().data();
+    }
+    std::vector<double> residuals(m);
+    double cost = 0.0;
+    if (!problem_.EvaluateResidualBlock(r, /*apply_loss_function=*/true, &cost, residuals.data(),
+                                        jacobians.data())) {
+      continue;
+    }
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      if (blocks[b] == point.p) H += J[b].transpose() * J[b];
+    }
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(H);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return std::nullopt;
+  return Eigen::Matrix3d(ldlt.solve(Eigen::Matrix3d::Identity()));
 }
 
 void SmootherGraph::RemovePoint(int point_id) {

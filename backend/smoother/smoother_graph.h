@@ -66,8 +66,12 @@ struct PointDiagnostics {
   double max_residual_sigma = 0.0;
   double parallax_rad = 0.0;  // the widest angle between two observing keyframes' rays
   // Its marginal covariance in W given everything in the problem (poses, the other points,
-  // the priors), linearized at the current values; nullopt when Ceres cannot compute it.
+  // the priors), linearized at the current values. Where the problem is rank-deficient (no
+  // marginal exists), its covariance given the current poses instead (covariance_conditional:
+  // smaller than the marginal, so a bound it exceeds the marginal exceeds too); nullopt when
+  // even that is singular, or not asked for.
   std::optional<Eigen::Matrix3d> covariance_W_m2;
+  bool covariance_conditional = false;
 };
 
 // How many residual blocks of each measurement kind the problem holds.
@@ -115,8 +119,8 @@ class SmootherGraph {
   // not observed, and a solve moves it along the ray by the noise alone.
   double PointParallax(int point_id) const;
   // Every non-known point in the problem, in id order: its residuals, parallax and, with
-  // `with_covariance`, marginal covariance (one ceres::Covariance computation for all;
-  // covariance_W_m2 stays empty for all when the problem is rank-deficient).
+  // `with_covariance`, marginal covariance (one ceres::Covariance computation for all; the
+  // conditional ones when the problem is rank-deficient).
   std::vector<PointDiagnostics> DiagnosePoints(bool with_covariance);
   // Takes a non-known point out of the problem for good, with its residuals and prior (and
   // any observation added later): it no longer constrains the poses, and Points() no longer
@@ -145,6 +149,7 @@ class SmootherGraph {
                    const std::vector<double*>& blocks);
   void SetPrior(std::unique_ptr<LinearPriorCost> prior);
   std::vector<ceres::ResidualBlockId> ReprojectionsOf(const PointNode& point) const;
+  std::optional<Eigen::Matrix3d> ConditionalPointCovariance(const PointNode& point) const;
 
   SmootherOptions options_;
   const core::CameraModel& camera_;

@@ -134,7 +134,7 @@ class MapCleaningTest : public ::testing::Test {
 TEST_F(MapCleaningTest, EachBadPointIsRemovedForItsReason) {
   ASSERT_FALSE(outcome_.solves.empty());
   EXPECT_TRUE(outcome_.solves.back().IsSolutionUsable());
-  EXPECT_TRUE(outcome_.covariance_computed);
+  EXPECT_TRUE(outcome_.marginal_covariance);
   const std::map<int, RemovalReason> expected = {{kFarId, RemovalReason::kParallax},
                                                  {kLooseId, RemovalReason::kSigma},
                                                  {kCorruptedId, RemovalReason::kResiduals}};
@@ -184,6 +184,38 @@ TEST_F(MapCleaningTest, OnlyTheCorruptedPointLeavesTheProblem) {
   EXPECT_EQ(points.count(kFarId), 1u);
   EXPECT_EQ(points.count(kLooseId), 1u);
   EXPECT_EQ(graph_->ObservationCount(kCorruptedId), 0);
+}
+
+// With a keyframe that sees one point only (two residuals for its six pose parameters) the
+// problem is rank-deficient and has no marginal covariance: the sigma test then uses each
+// point's covariance given the poses, and the verdicts stay the same.
+TEST(MapCleaning, RankDeficientProblemTestsEachPointGivenThePoses) {
+  const std::unique_ptr<core::CameraModel> camera = test::EurocCamera();
+  const std::vector<TruePoint> scene = Scene();
+  smoother::SmootherGraph graph(VisionOnly(), *camera);
+  std::vector<smoother::KeyframeInput> keyframes = Keyframes(scene, *camera);
+  smoother::KeyframeInput lone = keyframes.back();
+  lone.frame += 1;
+  lone.t_ns += 100'000'000;
+  constexpr int kFirstUnknownId = 4;  // after the four known ones
+  ASSERT_FALSE(scene[kFirstUnknownId].known);
+  lone.observations = {lone.observations[kFirstUnknownId]};
+  ASSERT_EQ(lone.observations[0].feature_id, kFirstUnknownId);
+  keyframes.push_back(lone);
+  for (const smoother::KeyframeInput& in : keyframes) graph.AddKeyframe(in);
+  smoother::RefineOptions options;
+  options.solver.max_solve_time_s = 1.0e3;
+  const CleaningOutcome outcome = SolveAndClean(&graph, options, nullptr);
+  EXPECT_FALSE(outcome.marginal_covariance);
+  ASSERT_EQ(outcome.removed.size(), 3u);
+  EXPECT_EQ(outcome.removed.at(kFarId).reason, RemovalReason::kParallax);
+  EXPECT_EQ(outcome.removed.at(kLooseId).reason, RemovalReason::kSigma);
+  EXPECT_EQ(outcome.removed.at(kCorruptedId).reason, RemovalReason::kResiduals);
+  EXPECT_EQ(outcome.kept.size(), static_cast<size_t>(kGoodPoints));
+  for (const auto& [id, d] : outcome.kept) {
+    EXPECT_TRUE(d.covariance_conditional) << id;
+    ASSERT_TRUE(d.covariance_W_m2.has_value()) << id;
+  }
 }
 
 // A removed point takes its residuals (reprojections and prior) with it and never re-enters,

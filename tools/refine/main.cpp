@@ -15,6 +15,7 @@
 #include <chrono>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "core/error.h"
 #include "tools/common/app_config.h"
@@ -92,13 +93,12 @@ int main(int argc, char** argv) {
                              std::to_string(report.result.keyframes) + " of the run's " +
                              std::to_string(report.result.frames) + " frames (refine.keyframes)");
     }
-    report.notes.push_back(report.result.solve.point_covariance
-                               ? "map.csv's covariances of the refined features are the batch's "
-                                 "marginal ones; pose_covariance.csv is left out, so mimic_eval "
-                                 "computes no NEES"
-                               : "the points' covariance could not be computed: map.csv keeps the "
-                                 "filter's covariances and no point was tested on its sigma; "
-                                 "pose_covariance.csv is left out, so mimic_eval computes no NEES");
+    report.notes.push_back(
+        std::string(report.result.solve.marginal_point_covariance
+                        ? "map.csv's covariances of the refined features are the batch's marginal ones"
+                        : "the problem is rank-deficient: map.csv's covariances of the refined "
+                          "features are each one's given the poses, smaller than the marginal ones") +
+        "; pose_covariance.csv is left out, so mimic_eval computes no NEES");
     const refine::SolveOutcome& outcome = report.result.solve;
     if (!outcome.usable) {
       LOG(ERROR) << "the solve ended " << outcome.termination << " with an unusable result; "

@@ -33,7 +33,7 @@ std::optional<RemovalReason> FailedTest(const smoother::PointDiagnostics& d,
   if (d.parallax_rad < options.min_triangulation_angle_deg * core::kRadiansPerDegree) {
     return RemovalReason::kParallax;
   }
-  if (d.covariance_W_m2 && LargestSigma(*d.covariance_W_m2) > options.max_point_sigma_m) {
+  if (!d.covariance_W_m2 || LargestSigma(*d.covariance_W_m2) > options.max_point_sigma_m) {
     return RemovalReason::kSigma;
   }
   return std::nullopt;
@@ -60,9 +60,9 @@ CleaningOutcome SolveAndClean(smoother::SmootherGraph* graph, const smoother::Re
     if (removed == 0) break;
   }
   const std::vector<smoother::PointDiagnostics> diagnostics = graph->DiagnosePoints(true);
-  outcome.covariance_computed =
-      diagnostics.empty() || std::any_of(diagnostics.begin(), diagnostics.end(),
-                                         [](const auto& d) { return d.covariance_W_m2.has_value(); });
+  outcome.marginal_covariance =
+      std::none_of(diagnostics.begin(), diagnostics.end(),
+                   [](const smoother::PointDiagnostics& d) { return d.covariance_conditional; });
   for (const smoother::PointDiagnostics& d : diagnostics) {
     if (const std::optional<RemovalReason> reason = FailedTest(d, options)) {
       outcome.removed[d.id] = {*reason, 0, d};

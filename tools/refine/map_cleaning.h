@@ -37,7 +37,7 @@ const char* RemovalReasonName(RemovalReason reason);
 double LargestSigma(const Eigen::Matrix3d& covariance_m2);
 
 // Why `d` fails the tests of `options`, or nullopt when it passes. A point without a
-// covariance passes the sigma test (none could be computed for any point: the report says so).
+// covariance (even given the poses, its information is singular) fails the sigma test.
 std::optional<RemovalReason> FailedTest(const backend::smoother::PointDiagnostics& d,
                                         const backend::smoother::RefineOptions& options);
 
@@ -55,7 +55,9 @@ struct CleaningOutcome {
   std::map<int, RemovedPoint> removed;         // by point id
   // The points of the refined map, as the last solve leaves them (they pass every test).
   std::map<int, backend::smoother::PointDiagnostics> kept;
-  bool covariance_computed = true;  // false: the last solve's points have no covariance
+  // False: the problem was rank-deficient, so the sigma test had each point's covariance given
+  // the poses, which leaves out what loose poses add.
+  bool marginal_covariance = true;
 };
 
 // Solves `graph` and cleans it as above. `progress` (may be null) sees every Ceres iteration

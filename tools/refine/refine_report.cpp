@@ -219,7 +219,7 @@ void WriteReportJson(const RefineReport& report, const std::string& path) {
        {{"min_triangulation_angle_deg", report.cleaning.min_triangulation_angle_deg},
         {"max_reprojection_rms_sigma", report.cleaning.max_reprojection_rms_sigma},
         {"max_point_sigma_m", report.cleaning.max_point_sigma_m},
-        {"point_covariance", r.solve.point_covariance}}},
+        {"point_covariance", r.solve.marginal_point_covariance ? "marginal" : "given the poses"}}},
       {"removed_features", RemovedFeaturesJson(report)},
       {"before", SideJson(report.before)},
       {"after", SideJson(report.after)},
@@ -302,7 +302,10 @@ void WriteReportMarkdown(const RefineReport& report, const std::string& path) {
       << "keyframes matched it (unobserved); after " << r.solve.solves << " solve(s). A feature "
       << "removed for its residuals left the problem after the solve given (the next one went "
       << "without it); the others stayed in it (0), free, so their bearings still constrain the poses"
-      << (r.solve.point_covariance ? "" : "; the points' covariance could not be computed, so no sigma test")
+      << (r.solve.marginal_point_covariance
+              ? ""
+              : "; the problem is rank-deficient: the sigma test had each point's covariance "
+                "given the poses, which leaves out what loose poses add")
       << ".\n\n"
       << "| feature | reason | out after solve | observations | parallax [deg] | rms residual [sigma] | max residual [sigma] | sigma [m] | error before [m] |\n"
       << "|---|---|---|---|---|---|---|---|---|\n";

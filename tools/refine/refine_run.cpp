@@ -251,7 +251,7 @@ RefineResult RefineRun(const RefineFlags& flags, const AppConfig& config,
   result.solve = OutcomeOf(cleaning.solves);
   result.solve.before = before;
   result.solve.after = graph.Statistics();
-  result.solve.point_covariance = cleaning.covariance_computed;
+  result.solve.marginal_point_covariance = cleaning.marginal_covariance;
   result.solve.alignment_correction_rad = graph.alignment_rad();
   result.solve.focal_scale = graph.focal_scale();
   if (const std::optional<double> variance = graph.FocalScaleVariance()) {

@@ -47,7 +47,9 @@ struct SolveOutcome {
   double solve_time_s = 0.0;    // Ceres' total time, all solves
   std::string termination;      // the last solve's: CONVERGENCE, NO_CONVERGENCE, ...
   bool usable = false;          // Ceres' IsSolutionUsable(), of every solve
-  bool point_covariance = false;  // the points' marginal covariances could be computed
+  // The points' covariances (map.csv's P, the sigma test) are marginal ones; false: the
+  // problem was rank-deficient, and they are each point's given the poses.
+  bool marginal_point_covariance = false;
   backend::smoother::ResidualStatistics before;  // χ² per residual kind at the start ...
   backend::smoother::ResidualStatistics after;   // ... and at the end
   Eigen::Vector3d alignment_correction_rad = Eigen::Vector3d::Zero();  // δθ of R^WO
