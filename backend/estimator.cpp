@@ -100,9 +100,7 @@ Estimator::Estimator(const FilterOptions& filter, const frontend::FrontendOption
       camera_(camera),
       q_IS_(q_IS.normalized()),
       probation_(filter.bootstrap),
-      detector_(frontend.detection),
-      stationarity_(filter.zero_velocity, filter.measurement.sigma_accel_mps2,
-                    filter.measurement.sigma_gyro_radps) {
+      detector_(frontend.detection) {
   // With the accelerometer measuring a, the model's jerk noise need not smooth it.
   if (filter_.sensors.use_accelerometer) {
     filter_.process.sigma_jerk_mps3 = filter_.process.sigma_jerk_with_accelerometer_mps3;
@@ -191,7 +189,6 @@ void Estimator::AddOrientation(const core::OrientationSample& sample) {
 }
 
 void Estimator::AddInertial(const core::InertialSample& sample) {
-  stationarity_.Add(sample);
   // The world-frame acceleration needs R^WO R^OS: nothing to do before both are known.
   if (!latest_orientation_) return;
   q_OS_now_.AddRate(sample.t_ns, sample.w_S_radps);
@@ -209,9 +206,6 @@ void Estimator::AddInertial(const core::InertialSample& sample) {
   if (use_gyro) {
     AppendGyroMeasurement(*state_, InterfaceRateFromGyro(q_IS_, sample.w_S_radps),
                           filter_.measurement.sigma_gyro_radps, &stack);
-  }
-  if (filter_.zero_velocity.enabled && stationarity_.AtRest()) {
-    AppendZeroVelocityMeasurement(*state_, filter_.zero_velocity.sigma_velocity_mps, &stack);
   }
   ApplyUpdate(stack, "inertial", &innovations_.inertial);
 }

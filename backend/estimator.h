@@ -47,7 +47,6 @@
 #include "backend/measurement_stack.h"
 #include "backend/one_point_ransac.h"
 #include "backend/orientation_tracker.h"
-#include "backend/zero_velocity.h"
 #include "core/camera.h"
 #include "core/rotation_mean.h"
 #include "core/samples.h"
@@ -225,7 +224,6 @@ class Estimator {
   int frame_index_ = 0;
   int rejected_updates_ = 0;
   InnovationTally innovations_;  // since the last frame's result
-  StationarityDetector stationarity_;  // filter.zero_velocity
 };
 
 }  // namespace mimic::backend

@@ -163,15 +163,6 @@ OutlierOptions LoadOutliers(const core::ConfigNode& node) {
   return o;
 }
 
-ZeroVelocityOptions LoadZeroVelocity(const core::ConfigNode& node) {
-  ZeroVelocityOptions o;
-  o.enabled = node.GetBool("enabled", o.enabled);
-  o.window_s = node.GetDouble("window_s", o.window_s, Range::Positive());
-  o.max_statistic = node.GetDouble("max_statistic", o.max_statistic, Range::Positive());
-  o.sigma_velocity_mps = node.GetDouble("sigma_velocity_mps", o.sigma_velocity_mps, Range::Positive());
-  return o;
-}
-
 SensorSwitches LoadSwitches(const core::ConfigNode& node) {
   SensorSwitches o;
   o.use_vision = node.GetBool("use_vision", o.use_vision);
@@ -210,7 +201,6 @@ FilterOptions LoadFilterOptions(const core::ConfigNode& node) {
   if (node.Has("measurement_noise")) o.measurement = LoadMeasurement(node.Section("measurement_noise"));
   if (node.Has("map")) o.map = LoadMap(node.Section("map"));
   if (node.Has("outliers")) o.outliers = LoadOutliers(node.Section("outliers"));
-  if (node.Has("zero_velocity")) o.zero_velocity = LoadZeroVelocity(node.Section("zero_velocity"));
   if (node.Has("sensors")) o.sensors = LoadSwitches(node.Section("sensors"));
   o.gravity_mps2 = node.GetDouble("gravity_mps2", o.gravity_mps2, Range::Positive());
   o.q_IS = LoadUnitQuaternion(node, "q_IS_wxyz");

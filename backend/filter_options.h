@@ -5,8 +5,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
-
-#include "backend/zero_velocity.h"
 #include <vector>
 
 #include "backend/known_feature_bootstrap.h"
@@ -120,7 +118,6 @@ struct FilterOptions {
   MeasurementNoiseOptions measurement;
   MapManagementOptions map;
   OutlierOptions outliers;
-  ZeroVelocityOptions zero_velocity;
   SensorSwitches sensors;
   double gravity_mps2 = 9.81;  // g^W = (0, -gravity, 0)
   // Mounting of the orientation sensor/accelerometer frame S in the interface frame I.

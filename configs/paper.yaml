@@ -116,15 +116,6 @@ filter:
                                       # RANSAC), then rescue the rest by chi2_gate after the update
     ransac_inlier_threshold_px: 2.0   # a match supports a hypothesis within this [px] (2 sigma_px)
     ransac_min_matches: 3             # fewer matches: only the gate
-  zero_velocity:
-    # Not in the paper: the velocity measured as 0 while the inertial unit is at rest
-    # (backend/zero_velocity.h; docs/filter.md "Zero velocity").
-    enabled: false
-    window_s: 0.5                     # the detector's window of inertial samples [s]
-    max_statistic: 6.0                # at rest while mean(|f - mean f|^2/sigma_accel^2 +
-                                      # |w|^2/sigma_gyro^2) is below this (<= 6 at rest when the
-                                      # noise models hold; walking's gait gives far more)
-    sigma_velocity_mps: 0.01          # the zero velocity's std at rest [m/s]
   sensors:
     use_vision: true                # camera measurements
     use_orientation: true           # orientation sensor (InertiaCube3 in the paper)
