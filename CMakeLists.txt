@@ -25,6 +25,7 @@ find_package(Ceres 2.0 REQUIRED)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
 find_package(nlohmann_json 3.9 REQUIRED)
+find_package(yaml-cpp 0.7 REQUIRED)  # core/yaml_tree.h: a YAML parser that bounds its depth
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -16,6 +17,14 @@ namespace {
 // Unit quaternions in configs are written (w, x, y, z); anything this far from unit length
 // is a typo rather than rounding.
 constexpr double kUnitQuaternionTolerance = 1e-6;
+
+// A standard deviation is squared into a covariance, multiplied with Jacobians and inverted in
+// the gain. Beyond this, in the key's SI unit (1000 km, 10^6 rad/s, ...), no value means
+// anything physical, and it keeps squares and products far from double's range: 1e200 passed
+// a bare lower bound and overflowed the initial covariance into a CHECK (issue 23).
+constexpr double kMaxSigma = 1e6;
+Range Sigma() { return Range::Between(0.0, kMaxSigma); }
+Range PositiveSigma() { return Range::Between(std::numeric_limits<double>::min(), kMaxSigma); }
 
 // A patch_file may start from the data folder, named like the tests' (tests/test_data.h).
 constexpr char kDataDirVariable[] = "${MIMIC_DATA_DIR}";
@@ -64,7 +73,7 @@ KnownFeatureBootstrapOptions LoadBootstrap(const core::ConfigNode& node) {
   o.min_features = node.GetInt("min_features", o.min_features, Range::AtLeast(4));
   o.max_reprojection_error_px =
       node.GetDouble("max_reprojection_error_px", o.max_reprojection_error_px, Range::Positive());
-  o.sigma_pixel_px = node.GetDouble("sigma_pixel_px", o.sigma_pixel_px, Range::Positive());
+  o.sigma_pixel_px = node.GetDouble("sigma_pixel_px", o.sigma_pixel_px, PositiveSigma());
   o.wait_for_pnp = node.GetBool("wait_for_pnp", o.wait_for_pnp);
   o.max_wait_frames = node.GetInt("max_wait_frames", o.max_wait_frames, Range::AtLeast(1));
   o.corner_search_radius_px =
@@ -100,34 +109,34 @@ KnownFeatureBootstrapOptions LoadBootstrap(const core::ConfigNode& node) {
 
 ProcessNoiseOptions LoadProcess(const core::ConfigNode& node) {
   ProcessNoiseOptions o;
-  o.sigma_jerk_mps3 = node.GetDouble("sigma_jerk_mps3", o.sigma_jerk_mps3, Range::Positive());
+  o.sigma_jerk_mps3 = node.GetDouble("sigma_jerk_mps3", o.sigma_jerk_mps3, PositiveSigma());
   o.sigma_angular_accel_radps2 =
-      node.GetDouble("sigma_angular_accel_radps2", o.sigma_angular_accel_radps2, Range::Positive());
+      node.GetDouble("sigma_angular_accel_radps2", o.sigma_angular_accel_radps2, PositiveSigma());
   o.sigma_bias_rate_mps3 =
-      node.GetDouble("sigma_bias_rate_mps3", o.sigma_bias_rate_mps3, Range::AtLeast(0.0));
+      node.GetDouble("sigma_bias_rate_mps3", o.sigma_bias_rate_mps3, Sigma());
   o.sigma_point_drift_m_per_sqrt_s = node.GetDouble(
-      "sigma_point_drift_m_per_sqrt_s", o.sigma_point_drift_m_per_sqrt_s, Range::AtLeast(0.0));
+      "sigma_point_drift_m_per_sqrt_s", o.sigma_point_drift_m_per_sqrt_s, Sigma());
   o.sigma_jerk_with_accelerometer_mps3 =
       node.GetDouble("sigma_jerk_with_accelerometer_mps3", o.sigma_jerk_with_accelerometer_mps3,
-                     Range::Positive());
+                     PositiveSigma());
   o.nominal_period_s = node.GetDouble("nominal_period_s", o.nominal_period_s, Range::Positive());
   return o;
 }
 
 MeasurementNoiseOptions LoadMeasurement(const core::ConfigNode& node) {
   MeasurementNoiseOptions o;
-  o.sigma_orientation = node.GetDouble("sigma_orientation", o.sigma_orientation, Range::Positive());
+  o.sigma_orientation = node.GetDouble("sigma_orientation", o.sigma_orientation, PositiveSigma());
   o.sigma_orientation_heading_rad = node.GetDouble(
-      "sigma_orientation_heading_rad", o.sigma_orientation_heading_rad, Range::AtLeast(0.0));
+      "sigma_orientation_heading_rad", o.sigma_orientation_heading_rad, Sigma());
   o.sigma_orientation_tilt_rad = node.GetDouble("sigma_orientation_tilt_rad",
-                                                o.sigma_orientation_tilt_rad, Range::AtLeast(0.0));
+                                                o.sigma_orientation_tilt_rad, Sigma());
   if ((o.sigma_orientation_heading_rad > 0.0) != (o.sigma_orientation_tilt_rad > 0.0)) {
     node.Fail("sigma_orientation_tilt_rad",
               "set both sigma_orientation_heading_rad and sigma_orientation_tilt_rad, or neither");
   }
-  o.sigma_accel_mps2 = node.GetDouble("sigma_accel_mps2", o.sigma_accel_mps2, Range::Positive());
-  o.sigma_pixel_px = node.GetDouble("sigma_pixel_px", o.sigma_pixel_px, Range::Positive());
-  o.sigma_gyro_radps = node.GetDouble("sigma_gyro_radps", o.sigma_gyro_radps, Range::Positive());
+  o.sigma_accel_mps2 = node.GetDouble("sigma_accel_mps2", o.sigma_accel_mps2, PositiveSigma());
+  o.sigma_pixel_px = node.GetDouble("sigma_pixel_px", o.sigma_pixel_px, PositiveSigma());
+  o.sigma_gyro_radps = node.GetDouble("sigma_gyro_radps", o.sigma_gyro_radps, PositiveSigma());
   return o;
 }
 
@@ -137,7 +146,7 @@ MapManagementOptions LoadMap(const core::ConfigNode& node) {
       node.GetInt("min_attempts_before_deletion", o.min_attempts_before_deletion, Range::AtLeast(1));
   o.min_success_ratio = node.GetDouble("min_success_ratio", o.min_success_ratio, Range::Between(0.0, 1.0));
   o.known_feature_sigma_m =
-      node.GetDouble("known_feature_sigma_m", o.known_feature_sigma_m, Range::AtLeast(0.0));
+      node.GetDouble("known_feature_sigma_m", o.known_feature_sigma_m, Sigma());
   o.max_point_features = node.GetInt("max_point_features", o.max_point_features, Range::AtLeast(0));
   return o;
 }
@@ -183,25 +192,25 @@ FilterOptions LoadFilterOptions(const core::ConfigNode& node) {
   o.gravity_mps2 = node.GetDouble("gravity_mps2", o.gravity_mps2, Range::Positive());
   o.q_IS = LoadUnitQuaternion(node, "q_IS_wxyz");
   o.initial_sigma_velocity_mps =
-      node.GetDouble("initial_sigma_velocity_mps", o.initial_sigma_velocity_mps, Range::AtLeast(0.0));
+      node.GetDouble("initial_sigma_velocity_mps", o.initial_sigma_velocity_mps, Sigma());
   o.initial_sigma_angular_velocity_radps = node.GetDouble(
-      "initial_sigma_angular_velocity_radps", o.initial_sigma_angular_velocity_radps, Range::AtLeast(0.0));
+      "initial_sigma_angular_velocity_radps", o.initial_sigma_angular_velocity_radps, Sigma());
   o.initial_sigma_accel_mps2 =
-      node.GetDouble("initial_sigma_accel_mps2", o.initial_sigma_accel_mps2, Range::AtLeast(0.0));
+      node.GetDouble("initial_sigma_accel_mps2", o.initial_sigma_accel_mps2, Sigma());
   o.initial_sigma_bias_mps2 =
-      node.GetDouble("initial_sigma_bias_mps2", o.initial_sigma_bias_mps2, Range::AtLeast(0.0));
+      node.GetDouble("initial_sigma_bias_mps2", o.initial_sigma_bias_mps2, Sigma());
   o.initial_p_WI_m = node.GetVector("initial_p_WI_m", o.initial_p_WI_m);
   if (!o.initial_p_WI_m.allFinite()) {
     node.Fail("initial_p_WI_m", "must be 3 finite numbers (x, y, z) in m");
   }
   o.initial_q_WI = LoadUnitQuaternion(node, "initial_q_WI_wxyz");
   o.initial_sigma_position_m =
-      node.GetDouble("initial_sigma_position_m", o.initial_sigma_position_m, Range::AtLeast(0.0));
+      node.GetDouble("initial_sigma_position_m", o.initial_sigma_position_m, Sigma());
   o.initial_sigma_orientation_rad = node.GetDouble("initial_sigma_orientation_rad",
-                                                   o.initial_sigma_orientation_rad, Range::AtLeast(0.0));
+                                                   o.initial_sigma_orientation_rad, Sigma());
   o.alignment_window_s = node.GetDouble("alignment_window_s", o.alignment_window_s, Range::AtLeast(0.0));
   o.initial_sigma_alignment_rad = node.GetDouble("initial_sigma_alignment_rad",
-                                                 o.initial_sigma_alignment_rad, Range::AtLeast(0.0));
+                                                 o.initial_sigma_alignment_rad, Sigma());
   if (node.Has("bootstrap")) o.bootstrap = LoadBootstrap(node.Section("bootstrap"));
   if (node.Has("known_features")) o.known_features = LoadKnownFeatures(node, "known_features");
   // A verified start needs what it verifies with: the PnP on patch files, or enough known

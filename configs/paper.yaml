@@ -60,6 +60,8 @@ frontend:
     gate_sigma: 3.0                 # a match farther than this (Mahalanobis) from every
                                     # particle is inconsistent with the ray and not applied
 
+# Every standard deviation of filter: (sigma_*, initial_sigma_*, known_feature_sigma_m) is at most
+# 1e6 in its unit: it is squared into the covariance, and beyond that nothing is physical.
 filter:
   process_noise:
     sigma_jerk_mps3: 6.0            # Q_j = 6.0^2 I (translational jerk), with the accelerometer off
@@ -214,6 +216,15 @@ robot:
     shutdown_timeout_s: 0.3         # on shutdown, wait at most this long for the stop's ack
     estimator_timeout_s: 0.5        # the estimator silent this long: the link stops the robot itself
     max_write_buffer_bytes: 65536   # bytes queued for a robot that does not read; then reconnect
+
+# The physically plausible inertial readings (core/sensor_ranges.h), per axis. A reading beyond
+# them is corrupt, not a measurement: a dataset's imu0/data.csv with one is refused (the error
+# names the line), a live stream drops and counts it as malformed.
+sensor_ranges:
+  max_angular_rate_radps: 35.0      # |w_S| per axis [rad/s]: 2000 deg/s, the largest full scale
+                                    # of common MEMS gyroscopes
+  max_specific_force_mps2: 160.0    # |f_S| per axis [m/s^2]: 16 g, the largest common MEMS
+                                    # accelerometer full scale
 
 # The orientation sensor's stand-in where a dataset has no orient0/: a Mahony AHRS on imu0
 # (core/ahrs.h). Tuned on EuRoC V1_02 (tilt within 2 deg of ground truth over 40 s).

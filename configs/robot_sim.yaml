@@ -15,6 +15,9 @@ robot_sim:
                                     # the protocol requires 10 Hz or more: at most 0.1)
   heartbeat_timeout_s: 0.5          # stop when no valid message has come for this long
   max_send_buffer_bytes: 65536      # bytes queued for a client that does not read; then drop it
+  max_read_bytes_per_tick: 65536    # bytes read from the client per loop (the rest waits in the
+                                    # socket), so a flooding client cannot hold off the state
+                                    # messages and the watchdog
   base:                             # two-wheel differential drive: it cannot move sideways
     max_speed_mps: 0.3              # the paper's maximum base speed; faster move_to are refused
     max_accel_mps2: 0.5             # speeding up

@@ -10,12 +10,17 @@ namespace {
 const char* const kRadialTangential = "radial-tangential";
 const char* const kDavisonRadial = "davison-radial";
 const char* const kNoDistortion = "none";
+// The largest image side a calibration may state [px]: beyond the largest camera sensors
+// (~14000 px), so a larger one is a typo, and an image of it still fits in memory. Without a
+// bound, 200000x200000 ended in std::bad_alloc and 2e9 overflowed the int (issue 23).
+constexpr double kMaxImageSidePx = 16384;
 }  // namespace
 
 CameraCalibration LoadCameraCalibration(const ConfigNode& node) {
   CameraCalibration calib;
   node.RequireString("camera_model", {"pinhole"});
-  const Eigen::VectorXd resolution = node.RequireVector("resolution", 2, Range::Positive());
+  const Eigen::VectorXd resolution =
+      node.RequireVector("resolution", 2, Range::Between(1.0, kMaxImageSidePx));
   if (resolution[0] != std::floor(resolution[0]) || resolution[1] != std::floor(resolution[1])) {
     node.Fail("resolution", "expected whole numbers of pixels");
   }

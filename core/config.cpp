@@ -2,55 +2,70 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
-#include <opencv2/core.hpp>
-
 #include "core/error.h"
+#include "core/yaml_tree.h"
 
 namespace mimic::core {
 
 // One file of the chain: the opened file first, then its base, the base's base, ...
 struct ConfigLayer {
   std::string file;
-  cv::FileStorage storage;
+  YamlNode root;
 };
 
 struct ConfigState {
-  std::vector<ConfigLayer> layers;  // layers[0] is the opened file
+  std::deque<ConfigLayer> layers;  // layers[0] is the opened file; a deque keeps nodes in place
   std::set<std::string> used;  // dotted key paths that a getter has read
   std::map<std::string, ConfigKeyUse> keys;  // what the getters were given and found
 };
 
 namespace {
 
-std::string TypeName(const cv::FileNode& node) {
-  if (node.isNone()) return "nothing";
-  if (node.isInt()) return "an integer";
-  if (node.isReal()) return "a number";
-  if (node.isString()) return "a string";
-  if (node.isSeq()) return "a list";
-  if (node.isMap()) return "a map";
-  return "an unknown type";
+// YAML's plain scalars typed as mimic reads them: digits with an optional sign are an integer
+// ("20"), a decimal number with a point or an exponent is a real ("20.0", "1e-3"), anything
+// else (and anything quoted) is a string. No hex, octal, ".inf" or ".nan": a config value is
+// written as a person writes a number.
+bool IsInteger(const YamlNode& node) {
+  if (!node.IsScalar() || node.quoted) return false;
+  const std::string& t = node.scalar;
+  const std::size_t start = (!t.empty() && (t[0] == '-' || t[0] == '+')) ? 1 : 0;
+  if (start == t.size()) return false;
+  return std::all_of(t.begin() + start, t.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+bool IsReal(const YamlNode& node) {
+  if (!node.IsScalar() || node.quoted || IsInteger(node)) return false;
+  const std::string& t = node.scalar;
+  if (t.empty() || t.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
+  if (t.find_first_of("0123456789") == std::string::npos) return false;
+  char* end = nullptr;
+  std::strtod(t.c_str(), &end);
+  return end == t.c_str() + t.size();
+}
+
+bool IsString(const YamlNode& node) { return node.IsScalar() && !IsInteger(node) && !IsReal(node); }
+
+std::string TypeName(const YamlNode* node) {
+  if (node == nullptr || node->kind == YamlNode::Kind::kNull) return "nothing";
+  if (IsInteger(*node)) return "an integer";
+  if (IsReal(*node)) return "a number";
+  if (node->IsScalar()) return "a string";
+  if (node->IsSequence()) return "a list";
+  return "a map";
 }
 
 std::string FormatNumber(double x) {
   std::ostringstream out;
-  out << x;
+  out << std::setprecision(15) << x;  // integers up to 2^31 in full
   return out.str();
-}
-
-// cv::FileStorage keeps a trailing comment as part of an unquoted string scalar
-// ("true    # c" for `a: true    # c`); YAML says a comment starts at " #", so cut it there.
-std::string ScalarText(const cv::FileNode& node) {
-  std::string text = static_cast<std::string>(node);
-  const auto comment = text.find(" #");
-  if (comment != std::string::npos) text.erase(comment);
-  const auto end = text.find_last_not_of(" \t");
-  return end == std::string::npos ? std::string() : text.substr(0, end + 1);
 }
 
 std::string JoinAllowed(const std::vector<std::string>& allowed) {
@@ -61,44 +76,41 @@ std::string JoinAllowed(const std::vector<std::string>& allowed) {
 
 // True for a dotted path (no list indices) that `root` holds as something other than a map: a
 // value that replaces whatever a base has there.
-bool HoldsValueAt(const cv::FileNode& root, const std::string& path) {
-  cv::FileNode node = root;
+bool HoldsValueAt(const YamlNode& root, const std::string& path) {
+  const YamlNode* node = &root;
   std::size_t start = 0;
   while (true) {
     const std::size_t dot = path.find('.', start);
-    if (!node.isMap()) return false;
-    node = node[path.substr(start, dot == std::string::npos ? std::string::npos : dot - start)];
-    if (node.isNone()) return false;
-    if (dot == std::string::npos) return !node.isMap();
+    node = node->Find(path.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (node == nullptr) return false;
+    if (dot == std::string::npos) return !node->IsMap();
     start = dot + 1;
   }
 }
 
 // Walks the tree and returns the first leaf key path not in `used` ("" when all are used);
 // subtrees `shadowed` (replaced by a file higher in the chain) count as used.
-std::string FirstUnused(const cv::FileNode& node, const std::string& path,
+std::string FirstUnused(const YamlNode& node, const std::string& path,
                         const std::set<std::string>& used,
                         const std::function<bool(const std::string&)>& shadowed) {
   if (!path.empty() && used.count(path)) return "";
   if (!path.empty() && path.find('[') == std::string::npos && shadowed(path)) return "";
-  if (node.isMap()) {
-    for (auto it = node.begin(); it != node.end(); ++it) {
-      const cv::FileNode child = *it;
-      const std::string child_path = path.empty() ? child.name() : path + "." + child.name();
-      const std::string unused = FirstUnused(child, child_path, used, shadowed);
+  if (node.IsMap()) {
+    for (std::size_t i = 0; i < node.keys.size(); ++i) {
+      const std::string child_path = path.empty() ? node.keys[i] : path + "." + node.keys[i];
+      const std::string unused = FirstUnused(node.items[i], child_path, used, shadowed);
       if (!unused.empty()) return unused;
     }
     return "";
   }
-  if (node.isSeq() && !path.empty()) {
+  if (node.IsSequence() && !path.empty()) {
     // A sequence of maps is read element by element; a list of numbers is read whole. An
     // empty list nobody read is as unknown as any other key.
-    if (node.size() == 0) return path;
-    int index = 0;
-    for (auto it = node.begin(); it != node.end(); ++it, ++index) {
-      if (!(*it).isMap()) return path;
+    if (node.items.empty()) return path;
+    for (std::size_t i = 0; i < node.items.size(); ++i) {
+      if (!node.items[i].IsMap()) return path;
       const std::string unused =
-          FirstUnused(*it, path + "[" + std::to_string(index) + "]", used, shadowed);
+          FirstUnused(node.items[i], path + "[" + std::to_string(i) + "]", used, shadowed);
       if (!unused.empty()) return unused;
     }
     return "";
@@ -108,25 +120,25 @@ std::string FirstUnused(const cv::FileNode& node, const std::string& path,
 
 }  // namespace
 
-ConfigNode::ConfigNode(std::shared_ptr<ConfigState> state, std::vector<cv::FileNode> nodes,
+ConfigNode::ConfigNode(std::shared_ptr<ConfigState> state, std::vector<const YamlNode*> nodes,
                        std::string path)
     : state_(std::move(state)), nodes_(std::move(nodes)), path_(std::move(path)) {}
 
 const std::string& ConfigNode::file() const { return state_->layers.front().file; }
 
-std::vector<cv::FileNode> ConfigNode::OnlyIn(int layer, const cv::FileNode& node) const {
-  std::vector<cv::FileNode> nodes(nodes_.size());
+std::vector<const YamlNode*> ConfigNode::OnlyIn(int layer, const YamlNode* node) const {
+  std::vector<const YamlNode*> nodes(nodes_.size(), nullptr);
   nodes[layer] = node;
   return nodes;
 }
 
 int ConfigNode::LayerOf(const std::string& key) const {
   for (size_t i = 0; i < nodes_.size(); ++i) {
-    if (nodes_[i].isMap() && !nodes_[i][key].isNone()) return static_cast<int>(i);
+    if (nodes_[i] != nullptr && nodes_[i]->Find(key) != nullptr) return static_cast<int>(i);
   }
   // Absent everywhere: the first file that holds this section at all.
   for (size_t i = 0; i < nodes_.size(); ++i) {
-    if (nodes_[i].isMap()) return static_cast<int>(i);
+    if (nodes_[i] != nullptr && nodes_[i]->IsMap()) return static_cast<int>(i);
   }
   return 0;
 }
@@ -142,8 +154,8 @@ void ConfigNode::Fail(const std::string& key, const std::string& message) const 
 }
 
 bool ConfigNode::Has(const std::string& key) const {
-  for (const cv::FileNode& node : nodes_) {
-    if (node.isMap() && !node[key].isNone()) return true;
+  for (const YamlNode* node : nodes_) {
+    if (node != nullptr && node->Find(key) != nullptr) return true;
   }
   state_->keys.try_emplace(KeyPath(key));  // asked about, absent
   return false;
@@ -165,91 +177,90 @@ T ConfigNode::Found(const std::string& key, const T& value) const {
   return value;
 }
 
-cv::FileNode ConfigNode::Child(const std::string& key, bool mark_used) const {
+const YamlNode* ConfigNode::Child(const std::string& key, bool mark_used) const {
   bool any_map = false;
-  for (const cv::FileNode& node : nodes_) {
-    if (!node.isMap()) continue;
+  for (const YamlNode* node : nodes_) {
+    if (node == nullptr || !node->IsMap()) continue;
     any_map = true;
-    cv::FileNode child = node[key];
-    if (child.isNone()) continue;
+    const YamlNode* child = node->Find(key);
+    if (child == nullptr) continue;
     if (mark_used) state_->used.insert(KeyPath(key));
     return child;
   }
   if (!any_map) ThrowFileError(file(), "'" + path_ + "' is not a map");
-  return cv::FileNode();
+  return nullptr;
 }
 
-cv::FileNode ConfigNode::RequireChild(const std::string& key) const {
-  cv::FileNode child = Child(key);
-  if (child.isNone()) Fail(key, "missing (required)");
-  return child;
+const YamlNode& ConfigNode::RequireChild(const std::string& key) const {
+  const YamlNode* child = Child(key);
+  if (child == nullptr) Fail(key, "missing (required)");
+  return *child;
 }
 
 void ConfigNode::PassOver(const std::string& key) const { Child(key, /*mark_used=*/true); }
 
 ConfigNode ConfigNode::Section(const std::string& key) const {
-  const cv::FileNode child = Child(key, /*mark_used=*/false);
-  if (child.isNone()) Fail(key, "missing section (required)");
-  if (!child.isMap()) Fail(key, "expected a map, got " + TypeName(child));
+  const YamlNode* child = Child(key, /*mark_used=*/false);
+  if (child == nullptr) Fail(key, "missing section (required)");
+  if (!child->IsMap()) Fail(key, "expected a map, got " + TypeName(child));
   // The section of every file that has it, in the chain's order (a file's later value for the
   // same key wins over its base's because Child looks in order).
-  std::vector<cv::FileNode> children;
-  for (const cv::FileNode& node : nodes_) {
-    cv::FileNode c = node.isMap() ? node[key] : cv::FileNode();
-    if (!c.isNone() && !c.isMap()) Fail(key, "expected a map, got " + TypeName(c));
+  std::vector<const YamlNode*> children;
+  for (const YamlNode* node : nodes_) {
+    const YamlNode* c = node != nullptr ? node->Find(key) : nullptr;
+    if (c != nullptr && !c->IsMap()) Fail(key, "expected a map, got " + TypeName(c));
     children.push_back(c);
   }
   return ConfigNode(state_, std::move(children), KeyPath(key));
 }
 
 std::vector<ConfigNode> ConfigNode::Sequence(const std::string& key) const {
-  const cv::FileNode child = Child(key, /*mark_used=*/false);
-  if (child.isNone()) Fail(key, "missing list (required)");
-  if (!child.isSeq()) Fail(key, "expected a list of maps, got " + TypeName(child));
+  const YamlNode* child = Child(key, /*mark_used=*/false);
+  if (child == nullptr) Fail(key, "missing list (required)");
+  if (!child->IsSequence()) Fail(key, "expected a list of maps, got " + TypeName(child));
   std::vector<ConfigNode> out;
-  int index = 0;
-  for (auto it = child.begin(); it != child.end(); ++it, ++index) {
+  for (std::size_t index = 0; index < child->items.size(); ++index) {
+    const YamlNode& element = child->items[index];
     const std::string element_key = key + "[" + std::to_string(index) + "]";
-    if (!(*it).isMap()) Fail(element_key, "expected a map, got " + TypeName(*it));
-    out.push_back(ConfigNode(state_, OnlyIn(LayerOf(key), *it), KeyPath(element_key)));
+    if (!element.IsMap()) Fail(element_key, "expected a map, got " + TypeName(&element));
+    out.push_back(ConfigNode(state_, OnlyIn(LayerOf(key), &element), KeyPath(element_key)));
   }
   if (out.empty()) state_->used.insert(KeyPath(key));
   return out;
 }
 
-double ConfigNode::ReadNumber(const std::string& key, const cv::FileNode& node,
-                              Range range) const {
-  if (!node.isInt() && !node.isReal()) Fail(key, "expected a number, got " + TypeName(node));
-  const double value = node.isInt() ? static_cast<double>(static_cast<int>(node))
-                                    : static_cast<double>(node);
-  if (!std::isfinite(value)) Fail(key, "expected a finite number");
+double ConfigNode::ReadNumber(const std::string& key, const YamlNode& node, Range range) const {
+  if (!IsInteger(node) && !IsReal(node)) Fail(key, "expected a number, got " + TypeName(&node));
+  // Parsed whole (strtod reads integers exactly up to 2^53): an integer too large for an int is
+  // its real value here, so the range check below sees it, instead of a wrapped int.
+  const double value = std::strtod(node.scalar.c_str(), nullptr);
+  if (!std::isfinite(value)) Fail(key, "expected a finite number, got " + node.scalar);
   if (value < range.min || value > range.max) {
-    Fail(key, "value " + FormatNumber(value) + " is out of range [" + FormatNumber(range.min) +
-                  ", " + FormatNumber(range.max) + "]");
+    Fail(key, "value " + node.scalar + " is out of range [" + FormatNumber(range.min) + ", " +
+                  FormatNumber(range.max) + "]");
   }
   return value;
 }
 
-Eigen::VectorXd ConfigNode::ReadVector(const std::string& key, const cv::FileNode& node,
-                                       int size, Range range) const {
-  if (!node.isSeq()) Fail(key, "expected a list of " + std::to_string(size) + " numbers, got " +
-                                   TypeName(node));
-  if (static_cast<int>(node.size()) != size) {
+Eigen::VectorXd ConfigNode::ReadVector(const std::string& key, const YamlNode& node, int size,
+                                       Range range) const {
+  if (!node.IsSequence()) {
+    Fail(key, "expected a list of " + std::to_string(size) + " numbers, got " + TypeName(&node));
+  }
+  if (node.items.size() != static_cast<std::size_t>(size)) {
     Fail(key, "expected " + std::to_string(size) + " numbers, got " +
-                  std::to_string(node.size()));
+                  std::to_string(node.items.size()));
   }
   Eigen::VectorXd out(size);
-  int i = 0;
-  for (auto it = node.begin(); it != node.end(); ++it, ++i) {
-    out[i] = ReadNumber(key + "[" + std::to_string(i) + "]", *it, range);
+  for (int i = 0; i < size; ++i) {
+    out[i] = ReadNumber(key + "[" + std::to_string(i) + "]", node.items[i], range);
   }
   return out;
 }
 
 double ConfigNode::GetDouble(const std::string& key, double default_value, Range range) const {
   Default(key, default_value);
-  const cv::FileNode child = Child(key);
-  if (child.isNone()) return default_value;
+  if (Child(key) == nullptr) return default_value;
   return RequireDouble(key, range);
 }
 
@@ -259,29 +270,29 @@ double ConfigNode::RequireDouble(const std::string& key, Range range) const {
 
 int ConfigNode::GetInt(const std::string& key, int default_value, Range range) const {
   Default(key, default_value);
-  const cv::FileNode child = Child(key);
-  if (child.isNone()) return default_value;
+  if (Child(key) == nullptr) return default_value;
   return RequireInt(key, range);
 }
 
 int ConfigNode::RequireInt(const std::string& key, Range range) const {
-  const cv::FileNode child = RequireChild(key);
-  if (!child.isInt()) Fail(key, "expected an integer, got " + TypeName(child));
-  return Found(key, static_cast<int>(ReadNumber(key, child, range)));
+  const YamlNode& child = RequireChild(key);
+  if (!IsInteger(child)) Fail(key, "expected an integer, got " + TypeName(&child));
+  // The range is checked on the number as written, in the type it ends up in: an int.
+  const Range in_int{std::max(range.min, static_cast<double>(std::numeric_limits<int>::min())),
+                     std::min(range.max, static_cast<double>(std::numeric_limits<int>::max()))};
+  return Found(key, static_cast<int>(ReadNumber(key, child, in_int)));
 }
 
 bool ConfigNode::GetBool(const std::string& key, bool default_value) const {
   Default(key, default_value);
-  const cv::FileNode child = Child(key);
-  if (child.isNone()) return default_value;
-  // cv::FileStorage reads YAML's true/false as strings; accept those and 0/1.
-  if (child.isString()) {
-    const std::string text = ScalarText(child);
-    if (text == "true") return Found(key, true);
-    if (text == "false") return Found(key, false);
-  } else if (child.isInt()) {
-    const int value = static_cast<int>(child);
-    if (value == 0 || value == 1) return Found(key, value == 1);
+  const YamlNode* child = Child(key);
+  if (child == nullptr) return default_value;
+  // YAML's true/false, and 0/1.
+  if (IsString(*child)) {
+    if (child->scalar == "true") return Found(key, true);
+    if (child->scalar == "false") return Found(key, false);
+  } else if (IsInteger(*child)) {
+    if (child->scalar == "0" || child->scalar == "1") return Found(key, child->scalar == "1");
   }
   Fail(key, "expected true or false, got " + TypeName(child));
 }
@@ -289,15 +300,15 @@ bool ConfigNode::GetBool(const std::string& key, bool default_value) const {
 std::string ConfigNode::GetString(const std::string& key, const std::string& default_value,
                                   const std::vector<std::string>& allowed) const {
   Default(key, default_value);
-  if (Child(key, /*mark_used=*/false).isNone()) return default_value;
+  if (Child(key, /*mark_used=*/false) == nullptr) return default_value;
   return RequireString(key, allowed);
 }
 
 std::string ConfigNode::RequireString(const std::string& key,
                                       const std::vector<std::string>& allowed) const {
-  const cv::FileNode child = RequireChild(key);
-  if (!child.isString()) Fail(key, "expected a string, got " + TypeName(child));
-  const std::string value = ScalarText(child);
+  const YamlNode& child = RequireChild(key);
+  if (!IsString(child)) Fail(key, "expected a string, got " + TypeName(&child));
+  const std::string& value = child.scalar;
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
     Fail(key, "value '" + value + "' is not one of " + JoinAllowed(allowed));
   }
@@ -313,8 +324,7 @@ std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data()
 Eigen::VectorXd ConfigNode::GetVector(const std::string& key,
                                       const Eigen::VectorXd& default_value, Range range) const {
   Default(key, ToStd(default_value));
-  const cv::FileNode child = Child(key);
-  if (child.isNone()) return default_value;
+  if (Child(key) == nullptr) return default_value;
   return RequireVector(key, static_cast<int>(default_value.size()), range);
 }
 
@@ -325,20 +335,20 @@ Eigen::VectorXd ConfigNode::RequireVector(const std::string& key, int size, Rang
 }
 
 Eigen::MatrixXd ConfigNode::RequireMatrix(const std::string& key, int rows, int cols) const {
-  const cv::FileNode child = RequireChild(key);
-  cv::FileNode data = child;
-  if (child.isMap()) {
+  const YamlNode& child = RequireChild(key);
+  const YamlNode* data = &child;
+  if (child.IsMap()) {
     // EuRoC's {cols, rows, data} form.
-    const ConfigNode matrix(state_, OnlyIn(LayerOf(key), child), KeyPath(key));
+    const ConfigNode matrix(state_, OnlyIn(LayerOf(key), &child), KeyPath(key));
     const int file_rows = matrix.RequireInt("rows");
     const int file_cols = matrix.RequireInt("cols");
     if (file_rows != rows || file_cols != cols) {
       Fail(key, "expected a " + std::to_string(rows) + "x" + std::to_string(cols) +
                     " matrix, got " + std::to_string(file_rows) + "x" + std::to_string(file_cols));
     }
-    data = matrix.RequireChild("data");
+    data = &matrix.RequireChild("data");
   }
-  const Eigen::VectorXd flat = ReadVector(key, data, rows * cols, Range{});
+  const Eigen::VectorXd flat = ReadVector(key, *data, rows * cols, Range{});
   Found(key, ToStd(flat));
   Eigen::MatrixXd out(rows, cols);
   for (int r = 0; r < rows; ++r) {
@@ -356,15 +366,8 @@ void OpenLayer(const std::string& path, const std::string& from, ConfigLayer* la
   if (!std::ifstream(path).good()) {
     ThrowFileError(path, from.empty() ? "cannot open file" : "cannot open file (the base of " + from + ")");
   }
-  try {
-    if (!layer->storage.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML)) {
-      ThrowFileError(path, "cannot parse as YAML");
-    }
-  } catch (const cv::Exception& e) {
-    // OpenCV's message carries the parser's line number.
-    ThrowFileError(path, "cannot parse as YAML: " + e.msg);
-  }
-  if (!layer->storage.root().isMap()) ThrowFileError(path, "expected a YAML map at the top level");
+  layer->root = ReadYamlFile(path);
+  if (!layer->root.IsMap()) ThrowFileError(path, "expected a YAML map at the top level");
 }
 
 }  // namespace
@@ -381,12 +384,12 @@ ConfigFile ConfigFile::Open(const std::string& path) {
     }
     state->layers.emplace_back();
     OpenLayer(next, from, &state->layers.back());
-    const cv::FileNode base = state->layers.back().storage.root()["base"];
+    const YamlNode* base = state->layers.back().root.Find("base");
     from = next;
     next.clear();
-    if (base.isNone()) break;
-    if (!base.isString()) ThrowFileError(from, "key 'base': expected a file name, got " + TypeName(base));
-    const std::string name = ScalarText(base);
+    if (base == nullptr) break;
+    if (!IsString(*base)) ThrowFileError(from, "key 'base': expected a file name, got " + TypeName(base));
+    const std::string& name = base->scalar;
     if (name.empty()) ThrowFileError(from, "key 'base': expected a file name, got an empty string");
     const std::filesystem::path base_path(name);
     next = base_path.is_absolute() ? name : (std::filesystem::path(from).parent_path() / base_path).string();
@@ -396,8 +399,8 @@ ConfigFile ConfigFile::Open(const std::string& path) {
 }
 
 ConfigNode ConfigFile::Root() const {
-  std::vector<cv::FileNode> roots;
-  for (const ConfigLayer& layer : state_->layers) roots.push_back(layer.storage.root());
+  std::vector<const YamlNode*> roots;
+  for (const ConfigLayer& layer : state_->layers) roots.push_back(&layer.root);
   return ConfigNode(state_, std::move(roots), "");
 }
 
@@ -406,15 +409,15 @@ const std::string& ConfigFile::file() const { return state_->layers.front().file
 const std::map<std::string, ConfigKeyUse>& ConfigFile::Keys() const { return state_->keys; }
 
 void ConfigFile::CheckAllKeysUsed() const {
-  const std::vector<ConfigLayer>& layers = state_->layers;
+  const std::deque<ConfigLayer>& layers = state_->layers;
   for (std::size_t i = 0; i < layers.size(); ++i) {
     const auto shadowed = [&](const std::string& path) {
       for (std::size_t upper = 0; upper < i; ++upper) {
-        if (HoldsValueAt(layers[upper].storage.root(), path)) return true;
+        if (HoldsValueAt(layers[upper].root, path)) return true;
       }
       return false;
     };
-    const std::string unused = FirstUnused(layers[i].storage.root(), "", state_->used, shadowed);
+    const std::string unused = FirstUnused(layers[i].root, "", state_->used, shadowed);
     if (!unused.empty()) ThrowFileError(layers[i].file, "unknown key '" + unused + "'");
   }
 }

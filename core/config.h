@@ -1,5 +1,5 @@
 #pragma once
-// Typed, validated configuration read from YAML through cv::FileStorage.
+// Typed, validated configuration read from YAML (parsed by core/yaml_tree.h).
 //
 // Modules never open files: a tool opens the file once (ConfigFile), hands each module its
 // section (ConfigNode), and each module fills its own options struct from it. Every getter
@@ -17,7 +17,6 @@
 #include <limits>
 #include <map>
 #include <memory>
-#include <opencv2/core/persistence.hpp>
 #include <optional>
 #include <set>
 #include <string>
@@ -37,6 +36,7 @@ struct Range {
 };
 
 struct ConfigState;
+struct YamlNode;
 
 // A value as a getter returned it, typed by the getter (GetVector and the matrices: the numbers
 // in order).
@@ -94,27 +94,29 @@ class ConfigNode {
   friend class ConfigFile;
   // One node per file of the chain, by index (the opened file first, then its bases); a file
   // that does not have this section holds an empty node.
-  ConfigNode(std::shared_ptr<ConfigState> state, std::vector<cv::FileNode> nodes, std::string path);
-  // The child node from the first file that has it; marks it read when `mark_used`.
-  cv::FileNode Child(const std::string& key, bool mark_used = true) const;
+  ConfigNode(std::shared_ptr<ConfigState> state, std::vector<const YamlNode*> nodes,
+             std::string path);
+  // The child node from the first file that has it (nullptr: none has it); marks it read when
+  // `mark_used`.
+  const YamlNode* Child(const std::string& key, bool mark_used = true) const;
   // The index of the first file that has `key`; when none has it, of the first file that holds
   // this section (0, the opened file, at the top level).
   int LayerOf(const std::string& key) const;
   // A node list (one slot per file of the chain) holding `node` in slot `layer` only.
-  std::vector<cv::FileNode> OnlyIn(int layer, const cv::FileNode& node) const;
-  cv::FileNode RequireChild(const std::string& key) const;
+  std::vector<const YamlNode*> OnlyIn(int layer, const YamlNode* node) const;
+  const YamlNode& RequireChild(const std::string& key) const;
   std::string KeyPath(const std::string& key) const;
   // Record what a getter was given as the default, and what it found in the file (returned).
   template <typename T>
   T Default(const std::string& key, const T& default_value) const;
   template <typename T>
   T Found(const std::string& key, const T& value) const;
-  double ReadNumber(const std::string& key, const cv::FileNode& node, Range range) const;
-  Eigen::VectorXd ReadVector(const std::string& key, const cv::FileNode& node, int size,
+  double ReadNumber(const std::string& key, const YamlNode& node, Range range) const;
+  Eigen::VectorXd ReadVector(const std::string& key, const YamlNode& node, int size,
                              Range range) const;
 
   std::shared_ptr<ConfigState> state_;
-  std::vector<cv::FileNode> nodes_;
+  std::vector<const YamlNode*> nodes_;  // nullptr: this file lacks the section
   std::string path_;
 };
 

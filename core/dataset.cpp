@@ -39,9 +39,14 @@ void CheckMarkerEvents(const DatasetLayout& layout, const Dataset& dataset) {
   }
 }
 
+// A sensor file that parsed to no rows: the sensor would silently be missing from the run.
+void RequireRows(bool empty, const std::string& path, const std::string& what) {
+  if (empty) ThrowFileError(path, "no " + what + " (the file has no data rows)");
+}
+
 }  // namespace
 
-Dataset LoadDataset(const std::string& dir) {
+Dataset LoadDataset(const std::string& dir, const DatasetReadOptions& options) {
   RequireDirectory(dir, "dataset folder not found");
   const DatasetLayout layout(dir);
   RequireDirectory(layout.BodyDir(), "not an ASL/EuRoC dataset: folder mav0 is missing");
@@ -53,12 +58,16 @@ Dataset LoadDataset(const std::string& dir) {
   dataset.camera = LoadCameraCalibration(ConfigFile::Open(layout.CameraYaml()).Root());
   RequireFile(layout.CameraCsv());
   dataset.frames = ReadCameraIndex(layout.CameraCsv(), layout.CameraImageDir());
+  RequireRows(dataset.frames.empty(), layout.CameraCsv(), "camera frames");
 
   RequireFile(layout.InertialYaml());
   dataset.inertial_calibration =
       LoadInertialCalibration(ConfigFile::Open(layout.InertialYaml()).Root());
   RequireFile(layout.InertialCsv());
-  dataset.inertial = ReadInertialCsv(layout.InertialCsv());
+  dataset.inertial = ReadInertialCsv(layout.InertialCsv(), options.ranges);
+  if (!options.inertial_may_be_empty) {
+    RequireRows(dataset.inertial.empty(), layout.InertialCsv(), "inertial samples");
+  }
 
   if (IsFile(layout.OrientationCsv())) {
     if (!IsFile(layout.OrientationYaml())) {
@@ -68,6 +77,9 @@ Dataset LoadDataset(const std::string& dir) {
     dataset.orientation_calibration =
         LoadOrientationCalibration(ConfigFile::Open(layout.OrientationYaml()).Root());
     dataset.orientation = ReadOrientationCsv(layout.OrientationCsv());
+    if (!options.inertial_may_be_empty) {
+      RequireRows(dataset.orientation.empty(), layout.OrientationCsv(), "orientation samples");
+    }
   }
 
   if (IsFile(layout.GroundTruthCsv()))

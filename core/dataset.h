@@ -12,6 +12,7 @@
 #include "core/markers.h"
 #include "core/samples.h"
 #include "core/sensor_calibration.h"
+#include "core/sensor_ranges.h"
 #include "core/trajectory.h"
 
 namespace mimic::core {
@@ -41,11 +42,22 @@ struct Dataset {
   cv::Size image_size() const { return cv::Size(camera.width_px, camera.height_px); }
 };
 
+// What a reader of the dataset accepts.
+struct DatasetReadOptions {
+  SensorRanges ranges;  // of the inertial readings (the config's sensor_ranges:)
+  // A run that uses no inertial sensor (mimic_teleop --no-inertial) accepts an imu0 and orient0
+  // without samples; otherwise a sensor file without samples is an error, not a silent run
+  // without that sensor.
+  bool inertial_may_be_empty = false;
+};
+
 // Loads every table of the dataset in `dir` (images stay on disk). Throws core::Error naming
 // the file (and line or key): a missing folder or required file (cam0 and imu0 with their
-// sensor.yaml), a bad row or value, timestamps that do not increase strictly, an image name
-// that does not match its timestamp or an image that is missing, an orient0/data.csv without
-// its sensor.yaml, a marker event whose id markers.yaml does not list.
-Dataset LoadDataset(const std::string& dir);
+// sensor.yaml), a bad row or value, an inertial reading outside options.ranges, timestamps that
+// do not increase strictly, an image name that does not match its timestamp or an image that
+// is missing, a cam0/data.csv without frames, an imu0 or orient0/data.csv without samples
+// (unless options.inertial_may_be_empty), an orient0/data.csv without its sensor.yaml, a marker
+// event whose id markers.yaml does not list.
+Dataset LoadDataset(const std::string& dir, const DatasetReadOptions& options = {});
 
 }  // namespace mimic::core

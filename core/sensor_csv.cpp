@@ -118,7 +118,7 @@ void WriteCameraIndex(const std::string& csv_path, const std::vector<CameraFrame
   writer.Commit();
 }
 
-std::vector<InertialSample> ReadInertialCsv(const std::string& path) {
+std::vector<InertialSample> ReadInertialCsv(const std::string& path, const SensorRanges& ranges) {
   TableReader reader(path, ',');
   std::vector<InertialSample> samples;
   while (reader.Next()) {
@@ -128,6 +128,8 @@ std::vector<InertialSample> ReadInertialCsv(const std::string& path) {
         ReadIncreasingTimestamp(reader, samples.empty(), samples.empty() ? 0 : samples.back().t_ns);
     sample.w_S_radps = ReadVector3(reader, kFirstGyroColumn);
     sample.f_S_mps2 = ReadVector3(reader, kFirstAccelColumn);
+    const std::string problem = InertialSampleProblem(sample, ranges);
+    if (!problem.empty()) reader.Fail(problem + " (sensor_ranges in the config)");
     samples.push_back(sample);
   }
   return samples;

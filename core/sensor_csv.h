@@ -14,6 +14,7 @@
 
 #include "core/camera_frame_ref.h"
 #include "core/samples.h"
+#include "core/sensor_ranges.h"
 #include "core/trajectory.h"
 
 namespace mimic::core {
@@ -26,7 +27,8 @@ std::vector<CameraFrameRef> ReadCameraIndex(const std::string& csv_path,
 // Writes the rows "t_ns,<file name of ref.path>".
 void WriteCameraIndex(const std::string& csv_path, const std::vector<CameraFrameRef>& frames);
 
-std::vector<InertialSample> ReadInertialCsv(const std::string& path);
+// Every reading must be within `ranges` (core/sensor_ranges.h); an error names the line.
+std::vector<InertialSample> ReadInertialCsv(const std::string& path, const SensorRanges& ranges);
 void WriteInertialCsv(const std::string& path, const std::vector<InertialSample>& samples);
 
 // Quaternions must have unit norm to within the sensor's printing precision; they are

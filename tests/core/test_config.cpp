@@ -75,7 +75,7 @@ TEST(Config, KeysRecordTheDefaultsAndTheFilesValues) {
 }
 
 TEST(Config, TrailingCommentsAreNotPartOfStrings) {
-  // cv::FileStorage would read `flag: true  # c` as the string "true  # c".
+  // cv::FileStorage, the parser before yaml-cpp, read `flag: true  # c` as "true  # c".
   test::ScopedTempDir dir("config_comments");
   const std::string path =
       WriteYaml(dir, "c.yaml", "flag: true    # on\nname: abc  # the name\nhash: a#b\n");
@@ -136,6 +136,71 @@ TEST(Config, MissingAndMalformedFilesAreNamed) {
   const std::string message = ErrorOf([&] { ConfigFile::Open(broken); });
   EXPECT_THAT(message, HasSubstr(broken));
   EXPECT_THAT(message, HasSubstr("cannot parse"));
+}
+
+// Issue 23, hostile YAML: every problem is a core::Error naming the file (and the line), never
+// another exception type, an abort or a hang.
+TEST(HostileYaml, AnEmptyFlowKeyIsAnErrorNamingTheFile) {
+  // cv::FileStorage threw std::length_error here, which the tools did not catch (abort).
+  test::ScopedTempDir dir("yaml_empty_key");
+  const std::string path = WriteYaml(dir, "k.yaml", "a: { : 1 }\n");
+  const std::string message = ErrorOf([&] { ConfigFile::Open(path); });
+  EXPECT_THAT(message, HasSubstr(path + ":2: cannot parse as YAML"));
+}
+
+TEST(HostileYaml, MalformedAndDeeplyNestedFlowCollectionsAreErrors) {
+  test::ScopedTempDir dir("yaml_nested");
+  const std::vector<std::string> bodies = {
+      "a: [{b: [{c: [\n", "a: {[{a: [}]}\n", "a: [ {}, {[]}, [{}] ]\n", "{a: [b, {c: [d}]}]\n",
+      "a: " + std::string(100000, '['), "a: " + std::string(50000, '{') + "\n"};
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    const std::string path = WriteYaml(dir, "n" + std::to_string(i) + ".yaml", bodies[i]);
+    EXPECT_THAT(ErrorOf([&] { ConfigFile::Open(path); }), HasSubstr(path)) << bodies[i].substr(0, 40);
+  }
+}
+
+TEST(HostileYaml, DuplicateKeysAreAnErrorNamingTheLine) {
+  test::ScopedTempDir dir("yaml_duplicate");
+  const std::string path = WriteYaml(dir, "d.yaml", "filter:\n  sigma: 1.0\n  sigma: 2.0\n");
+  const std::string message = ErrorOf([&] { ConfigFile::Open(path); });
+  EXPECT_THAT(message, HasSubstr(path + ":4:"));
+  EXPECT_THAT(message, HasSubstr("key 'sigma' appears twice"));
+  // The same key in different maps is no duplicate.
+  const std::string fine = WriteYaml(dir, "f.yaml", "a:\n  x: 1\nb:\n  x: 2\n");
+  EXPECT_EQ(ConfigFile::Open(fine).Root().Section("b").GetInt("x", 0), 2);
+}
+
+TEST(HostileYaml, AnchorsAndAliasesAreRefused) {
+  // A few lines of aliases expand into an exponential tree ("billion laughs").
+  test::ScopedTempDir dir("yaml_alias");
+  const std::string path =
+      WriteYaml(dir, "a.yaml", "a: &x [1, 2]\nb: [*x, *x]\nc: [*b, *b]\n");
+  EXPECT_THAT(ErrorOf([&] { ConfigFile::Open(path); }), HasSubstr("not supported"));
+}
+
+// Integers are range-checked as written, not after a wrap into an int (4294967297 read as 1).
+TEST(HostileYaml, IntegersBeyondAnIntAreOutOfRange) {
+  test::ScopedTempDir dir("yaml_int");
+  const std::string path = WriteYaml(
+      dir, "i.yaml", "a: 4294967297\nb: -4294967297\nc: 2147483647\nd: 99999999999999999999999\n");
+  const ConfigNode root = ConfigFile::Open(path).Root();
+  std::string message = ErrorOf([&] { root.GetInt("a", 0, Range::Between(0, 10)); });
+  EXPECT_THAT(message, HasSubstr("key 'a': value 4294967297 is out of range [0, 10]"));
+  message = ErrorOf([&] { root.GetInt("b", 0); });
+  EXPECT_THAT(message, HasSubstr("key 'b': value -4294967297 is out of range"));
+  EXPECT_EQ(root.GetInt("c", 0), 2147483647);
+  EXPECT_THAT(ErrorOf([&] { root.GetInt("d", 0); }), HasSubstr("key 'd'"));
+  EXPECT_THAT(ErrorOf([&] { root.GetDouble("d", 0.0, Range::Between(0, 1)); }),
+              HasSubstr("out of range"));
+}
+
+TEST(HostileYaml, NumbersThatOverflowADoubleAreNotFinite) {
+  test::ScopedTempDir dir("yaml_huge");
+  const std::string path = WriteYaml(dir, "h.yaml", "a: 1e400\nb: \"2.5\"\n");
+  const ConfigNode root = ConfigFile::Open(path).Root();
+  EXPECT_THAT(ErrorOf([&] { root.GetDouble("a", 0.0); }), HasSubstr("expected a finite number"));
+  // A quoted number is a string.
+  EXPECT_THAT(ErrorOf([&] { root.GetDouble("b", 0.0); }), HasSubstr("got a string"));
 }
 
 TEST(Config, RequiredKeysAndSections) {
@@ -284,6 +349,22 @@ TEST(CameraCalibration, RejectsUnknownDistortionModel) {
       ErrorOf([&] { LoadCameraCalibration(ConfigFile::Open(path).Root()); });
   EXPECT_THAT(message, HasSubstr(path));
   EXPECT_THAT(message, HasSubstr("'distortion_model'"));
+}
+
+// Issue 23: a resolution no camera has ended in std::bad_alloc (200000 px a side) or an int
+// overflow (2e9); it is refused naming the file and the key.
+TEST(CameraCalibration, RejectsAbsurdResolutions) {
+  test::ScopedTempDir dir("calib_huge");
+  for (const std::string side : {"200000", "2e9", "0"}) {
+    const std::string path = WriteYaml(
+        dir, "cam" + side + ".yaml",
+        "camera_model: pinhole\nresolution: [" + side + ", " + side +
+            "]\nintrinsics: [195, 195, 162, 125]\ndistortion_model: none\n");
+    const std::string message =
+        ErrorOf([&] { LoadCameraCalibration(ConfigFile::Open(path).Root()); });
+    EXPECT_THAT(message, HasSubstr(path + ": key 'resolution[0]': value " + side +
+                                   " is out of range")) << side;
+  }
 }
 
 }  // namespace

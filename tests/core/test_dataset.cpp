@@ -497,7 +497,11 @@ TEST(DatasetWriterTest, EmptyOptionalStreamsReadBack) {
     writer.AddCameraFrame(0, synthetic.images[0]);
     writer.Finish();
   }
-  const Dataset back = LoadDataset(dir.path());
+  // No inertial samples: read back by a reader told the inertial sensor is absent (otherwise
+  // an empty imu0 is an error, DatasetErrorTest.SensorFilesWithoutSamples).
+  DatasetReadOptions no_inertial;
+  no_inertial.inertial_may_be_empty = true;
+  const Dataset back = LoadDataset(dir.path(), no_inertial);
   EXPECT_EQ(back.frames.size(), 1u);
   EXPECT_TRUE(back.inertial.empty());
   EXPECT_FALSE(back.has_orientation());
@@ -722,6 +726,52 @@ TEST_F(DatasetErrorTest, ImageOfTheWrongSize) {
   const cv::Size wrong(dataset.image_size().width + 1, dataset.image_size().height);
   EXPECT_THAT(ErrorOf([&] { LoadCameraFrame(dataset.frames[0], wrong); }),
               HasSubstr(dataset.frames[0].path));
+}
+
+// Issue 23: a finite but absurd reading is refused where it enters, naming the line (1e300
+// used to end in a CHECK in the estimator, 1e10 in a run 1e9 m off with 0 unhealthy frames).
+TEST_F(DatasetErrorTest, InertialReadingBeyondThePlausibleRange) {
+  ReplaceLine(layout_.InertialCsv(), 3, "1005000000,0.1,0.2,0.3,1e300,9.8,0");
+  std::string message = LoadError();
+  EXPECT_THAT(message, HasSubstr(layout_.InertialCsv() + ":3:"));
+  EXPECT_THAT(message, HasSubstr("specific force x 1e+300 m/s^2 is beyond the plausible"));
+  ReplaceLine(layout_.InertialCsv(), 3, "1005000000,0.1,-1e10,0.3,0,9.8,0");
+  message = LoadError();
+  EXPECT_THAT(message, HasSubstr(layout_.InertialCsv() + ":3:"));
+  EXPECT_THAT(message, HasSubstr("angular rate y -1e+10 rad/s"));
+  // The bound is the configured one: just inside it the row reads, just beyond it does not.
+  DatasetReadOptions options;
+  options.ranges.max_angular_rate_radps = 1000.0;
+  ReplaceLine(layout_.InertialCsv(), 3, "1005000000,0.1,-1000,0.3,0,9.8,0");
+  EXPECT_NO_THROW(LoadDataset(layout_.root(), options));
+  ReplaceLine(layout_.InertialCsv(), 3, "1005000000,0.1,-1000.5,0.3,0,9.8,0");
+  EXPECT_THAT(ErrorOf([&] { LoadDataset(layout_.root(), options); }),
+              HasSubstr(layout_.InertialCsv() + ":3:"));
+}
+
+// Issue 23: a sensor file without data rows is an error, not a run without that sensor; a run
+// that uses no inertial sensor may say so.
+TEST_F(DatasetErrorTest, SensorFilesWithoutSamples) {
+  const std::vector<std::string> inertial = ReadLines(layout_.InertialCsv());
+  WriteLines(layout_.InertialCsv(), {inertial[0]});  // the header only
+  EXPECT_THAT(LoadError(), HasSubstr(layout_.InertialCsv() + ": no inertial samples"));
+  DatasetReadOptions no_inertial;
+  no_inertial.inertial_may_be_empty = true;
+  EXPECT_TRUE(LoadDataset(layout_.root(), no_inertial).inertial.empty());
+  WriteText(layout_.InertialCsv(), "");  // 0 bytes
+  EXPECT_THAT(LoadError(), HasSubstr(layout_.InertialCsv() + ": no inertial samples"));
+  WriteLines(layout_.InertialCsv(), inertial);
+
+  const std::vector<std::string> orientation = ReadLines(layout_.OrientationCsv());
+  WriteLines(layout_.OrientationCsv(), {orientation[0]});
+  EXPECT_THAT(LoadError(), HasSubstr(layout_.OrientationCsv() + ": no orientation samples"));
+  EXPECT_NO_THROW(LoadDataset(layout_.root(), no_inertial));
+  WriteLines(layout_.OrientationCsv(), orientation);
+
+  WriteText(layout_.CameraCsv(), "");
+  EXPECT_THAT(LoadError(), HasSubstr(layout_.CameraCsv() + ": no camera frames"));
+  EXPECT_THAT(ErrorOf([&] { LoadDataset(layout_.root(), no_inertial); }),
+              HasSubstr(layout_.CameraCsv()));
 }
 
 TEST_F(DatasetErrorTest, SensorYamlValueOfTheWrongType) {

@@ -12,7 +12,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <thread>
 
 #include "core/text_table.h"
 #include "robot/clock.h"
@@ -103,6 +106,7 @@ class RawClient {
     return "";
   }
   bool eof() const { return eof_; }
+  int fd() const { return fd_; }
   void Close() {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
@@ -312,6 +316,89 @@ TEST_F(RobotServerTest, ASecondConnectionReplacesTheFirst) {
   second->Send(R"({"type":"stop","seq":1})");
   EXPECT_EQ(second->NextAnswer(), R"({"type":"ack","seq":1})");
   EXPECT_EQ(server_->Stats().connections, 2);
+}
+
+// Sends garbage lines on `fd` from its own thread, as fast as the socket takes them, until
+// stopped, the connection fails, or kMaxFloodBytes are sent (so it ends by itself).
+class Flooder {
+ public:
+  explicit Flooder(int fd) : thread_([this, fd] { Run(fd); }) {}
+  ~Flooder() {
+    stop_.store(true);
+    thread_.join();
+  }
+  std::int64_t sent_bytes() const { return sent_.load(); }
+
+ private:
+  static constexpr std::int64_t kMaxFloodBytes = std::int64_t{1} << 30;
+  void Run(int fd) {
+    std::string chunk;
+    while (chunk.size() < 65536) chunk += "garbage that is not json\n";
+    while (!stop_.load() && sent_.load() < kMaxFloodBytes) {
+      const ssize_t n = ::send(fd, chunk.data(), chunk.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n > 0) {
+        sent_.fetch_add(n);
+        continue;
+      }
+      if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return;
+      pollfd p{fd, POLLOUT, 0};
+      ::poll(&p, 1, 10);
+    }
+  }
+  std::atomic<bool> stop_{false};
+  std::atomic<std::int64_t> sent_{0};
+  std::thread thread_;
+};
+
+// Issue 23: a client flooding garbage kept the server in its read loop (6.4 s without a state
+// message or the watchdog). Now each loop reads a bounded amount: while the flood goes on,
+// there is a state at every state period of the robot's clock, and the watchdog stops the
+// robot one period after heartbeat_timeout_s without a valid message.
+TEST_F(RobotServerTest, AFloodingClientGetsItsStatesAndTheWatchdogStillStopsTheRobot) {
+  auto client = Hello();
+  DriveAtFullSpeed(client.get());
+  const std::int64_t nacks_before = server_->Stats().nacks;
+  Flooder flood(client->fd());
+  // The server has seen the flood (it answers garbage with nacks) before the clock moves.
+  ASSERT_TRUE(test::WaitFor([&] { return server_->Stats().nacks > nacks_before + 1000; }));
+  // Reads up to the state at `t_ns`, skipping the nacks.
+  const auto state_at = [&](core::Timestamp_ns t_ns) {
+    while (true) {
+      const std::string line = client->NextLine(test::kMaxWait_s);
+      if (line.empty()) return false;
+      // Cheap first: this reader must keep up with the server's nacks.
+      if (line.find("\"type\":\"state\"") == std::string::npos) continue;
+      robot::RobotMessage m;
+      std::string error;
+      if (!robot::DecodeRobotMessage(line, &m, &error)) continue;
+      if (m.state.t_ns >= t_ns) return m.state.t_ns == t_ns;
+    }
+  };
+  const int timeout_periods = PeriodsIn(options_.heartbeat_timeout_s);
+  for (int i = 0; i < timeout_periods; ++i) {
+    clock_->Advance(options_.state_period_s);
+    ASSERT_TRUE(state_at(clock_->Now_ns())) << "no state at period " << i + 1 << " of the flood";
+  }
+  EXPECT_TRUE(server_->ModelState().has_target) << "stopped before the timeout";
+  clock_->Advance(options_.state_period_s);
+  ASSERT_TRUE(state_at(clock_->Now_ns()));
+  EXPECT_FALSE(server_->ModelState().has_target) << "garbage kept the watchdog from stopping it";
+  EXPECT_EQ(server_->Stats().heartbeat_stops, 1);
+  EXPECT_GT(flood.sent_bytes(), 0);
+}
+
+// A flooding client that never reads: the answers queued for it stay within
+// max_send_buffer_bytes (plus the one answer that crossed it), then it is dropped and the robot
+// stopped (memory grew to 0.5-1.1 GB before).
+TEST_F(RobotServerTest, AFloodingClientThatNeverReadsIsDroppedWithBoundedMemory) {
+  auto client = Hello();
+  DriveAtFullSpeed(client.get());
+  Flooder flood(client->fd());
+  ASSERT_TRUE(test::WaitFor([&] { return server_->Stats().disconnect_stops == 1; }));
+  EXPECT_FALSE(server_->ModelState().has_target);
+  EXPECT_LE(server_->Stats().max_pending_bytes,
+            options_.max_send_buffer_bytes + static_cast<std::int64_t>(robot::kMaxLineBytes));
+  EXPECT_GT(server_->Stats().nacks, 0);
 }
 
 class RobotServerStateLogTest : public RobotServerTest {

@@ -323,5 +323,23 @@ TEST(PaperConfig, FocalScaleSigmaOutOfRangeIsRejectedByName) {
   EXPECT_THAT(ErrorLoading(path), HasSubstr("smoother.sigma_focal_scale"));
 }
 
+// Issue 23: a standard deviation beyond any physical meaning passed a bare lower bound and then
+// overflowed the initial covariance into a CHECK abort; it is refused by name.
+TEST(PaperConfig, AnAbsurdSigmaIsRejectedByName) {
+  test::ScopedTempDir dir("app_config_sigma");
+  for (const std::string& key : {std::string("initial_sigma_position_m: 0.0"),
+                                 std::string("sigma_jerk_mps3: 6.0")}) {
+    std::string text = ReadAll(kPaperConfig);
+    ASSERT_NE(text.find(key), std::string::npos) << key;
+    const std::string name = key.substr(0, key.find(':'));
+    text.replace(text.find(key), key.size(), name + ": 1.0e+200");
+    const std::string path = dir.Join(name + ".yaml");
+    std::ofstream(path) << text;
+    const std::string message = ErrorLoading(path);
+    EXPECT_THAT(message, HasSubstr(path));
+    EXPECT_THAT(message, HasSubstr(name + "': value 1.0e+200 is out of range"));
+  }
+}
+
 }  // namespace
 }  // namespace mimic::tools

@@ -4,6 +4,7 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <glog/logging.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -12,6 +13,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <functional>
+#include <mutex>
 #include <fstream>
 #include <opencv2/videoio.hpp>
 #include <thread>
@@ -195,6 +197,106 @@ TEST(UdpInertialSource, RoundTripOnLoopbackDropsMalformedLines) {
   EXPECT_EQ(stats[0].received, 6);
   EXPECT_EQ(stats[0].delivered, 6);
   EXPECT_TRUE(stats[0].ended);
+}
+
+// Collects the text of the WARNING log lines while it lives.
+class WarningCapture : public google::LogSink {
+ public:
+  WarningCapture() { google::AddLogSink(this); }
+  ~WarningCapture() override { google::RemoveLogSink(this); }
+  void send(google::LogSeverity severity, const char*, const char*, int, const google::LogMessageTime&,
+            const char* message, size_t length) override {
+    if (severity != google::GLOG_WARNING) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    text_.append(message, length).append("\n");
+  }
+  std::string text() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return text_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::string text_;
+};
+
+// Issue 23: a well-formed line with an absurd reading is dropped and counted like a malformed
+// one (it used to reach the estimator), and a line's bytes reach the log escaped (binary and
+// terminal escape sequences used to be logged raw).
+TEST(UdpInertialSource, AbsurdReadingsAreDroppedAndLinesAreLoggedEscaped) {
+  InertialLineOptions o;
+  o.source = "udp://127.0.0.1:0";
+  o.timestamps = LiveTimestamps::kSender;
+  auto producer = std::make_unique<InertialLineProducer>(o);
+  const int port = producer->bound_port();
+  ASSERT_GT(port, 0);
+  std::vector<std::unique_ptr<LiveProducer>> producers;
+  producers.push_back(std::move(producer));
+  LiveSensorSource source(std::move(producers));
+  WarningCapture warnings;
+
+  core::InertialSample good;
+  good.t_ns = 1000000000LL;
+  good.f_S_mps2 = Eigen::Vector3d(0.0, 9.81, 0.0);
+  SendUdp(port, FormatInertialLine(good));
+  SendUdp(port, "imu,1005000000,0,0,0,1e300,9.8,0\n");   // line 2: finite but absurd
+  SendUdp(port, "imu,1006000000,0,1e10,0,0,9.8,0\n");    // line 3: 1e10 rad/s
+  SendUdp(port, std::string("\x1b[2J\x07imu\x01\xff,bad\n"));  // line 4: escapes and binary
+  good.t_ns += 10000000LL;
+  SendUdp(port, FormatInertialLine(good));
+  SendUdp(port, kEndLine);
+
+  const std::vector<core::SensorSample> got = Drain(&source);
+  EXPECT_EQ(got.size(), 2u);
+  const std::vector<LiveSourceStats> stats = source.Stats();
+  ASSERT_EQ(stats.size(), 1u);
+  EXPECT_EQ(stats[0].malformed, 3);
+  EXPECT_EQ(stats[0].delivered, 2);
+  const std::string log = warnings.text();
+  EXPECT_NE(log.find("line 2: specific force x 1e+300 m/s^2 is beyond the plausible"), std::string::npos) << log;
+  EXPECT_NE(log.find("line 3: angular rate y 1e+10 rad/s"), std::string::npos) << log;
+  EXPECT_NE(log.find("'\\x1b[2J\\x07imu\\x01\\xff,bad'"), std::string::npos) << log;
+  for (const char c : log) {
+    const auto byte = static_cast<unsigned char>(c);
+    EXPECT_TRUE(c == '\n' || (byte >= 0x20 && byte < 0x7f)) << "raw byte " << int(byte) << " in the log";
+  }
+}
+
+// Issue 23: with sender stamps, one well-formed line stamped far in the future made every later
+// genuine sample "late" (3452 of 3453 dropped, exit 0). It is dropped and counted instead, and
+// a stream that does starve is reported as such.
+TEST(UdpInertialSource, AStampFarFromTheStreamsClockIsDroppedNotTheStream) {
+  InertialLineOptions o;
+  o.source = "udp://127.0.0.1:0";
+  o.timestamps = LiveTimestamps::kSender;
+  auto producer = std::make_unique<InertialLineProducer>(o);
+  const int port = producer->bound_port();
+  ASSERT_GT(port, 0);
+  std::vector<std::unique_ptr<LiveProducer>> producers;
+  producers.push_back(std::move(producer));
+  LiveSensorSource source(std::move(producers));
+  core::InertialSample s;
+  s.f_S_mps2 = Eigen::Vector3d(0.0, 9.81, 0.0);
+  s.t_ns = 1000000000LL;
+  SendUdp(port, FormatInertialLine(s));
+  SendUdp(port, "imu,9000000000000000000,0,0,0,0,9.8,0\n");
+  SendUdp(port, "imu,-9000000000000000000,0,0,0,0,9.8,0\n");
+  for (int i = 1; i <= 3; ++i) {
+    s.t_ns = 1000000000LL + i * 5000000LL;
+    SendUdp(port, FormatInertialLine(s));
+  }
+  SendUdp(port, kEndLine);
+  const std::vector<core::SensorSample> got = Drain(&source);
+  ASSERT_EQ(got.size(), 4u);
+  EXPECT_EQ(core::TimestampOf(got.back()), 1015000000LL);
+  const LiveSourceStats stats = source.Stats()[0];
+  EXPECT_EQ(stats.off_clock, 2);
+  EXPECT_EQ(stats.late, 0);
+  EXPECT_EQ(stats.delivered, 4);
+  EXPECT_FALSE(Starved(stats));
+  LiveSourceStats starved = stats;
+  starved.off_clock = stats.delivered + 1;
+  EXPECT_TRUE(Starved(starved));
 }
 
 TEST(UdpInertialSource, ArrivalStampsAreMonotonicAndBetweenSendAndReceive) {

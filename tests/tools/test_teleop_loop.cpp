@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <thread>
 
@@ -18,6 +19,7 @@
 #include "robot/command_check.h"
 #include "robot/command_log.h"
 #include "robot/recording_robot_link.h"
+#include "tests/error_of.h"
 #include "tests/robot/wait_helpers.h"
 #include "tests/test_data.h"
 #include "tests/tools/teleop_test_datasets.h"
@@ -278,6 +280,25 @@ TEST(TeleopOptionsCheck, NamesTheRobotAndRealtimeProblemsAndTheMissingInput) {
                 o->use_vision = false;
               }),
               HasSubstr("--no-inertial and --no-vision"));
+}
+
+// Issue 23: an --out that cannot be written is found before the first frame (it used to be
+// found after the whole run, a --realtime --robot session included), and the check leaves
+// nothing behind.
+TEST(RunOutput, AnUnwritableOutIsFoundBeforeTheRun) {
+  test::ScopedTempDir dir("run_output_writable");
+  // /proc refuses new folders even to root, whatever a permission check says.
+  const std::string in_proc = "/proc/mimic_no_such_folder/run";
+  EXPECT_THAT(test::ErrorOf([&] { CheckOutputFolder(in_proc); }), HasSubstr(in_proc + ": cannot write"));
+  const std::string file = dir.Join("a_file");
+  std::ofstream(file) << "x";
+  const std::string under_file = file + "/run";
+  EXPECT_THAT(test::ErrorOf([&] { CheckOutputFolder(under_file); }), HasSubstr("is not a folder"));
+  const std::string fine = dir.Join("new/nested/run");
+  EXPECT_NO_THROW(CheckOutputFolder(fine));
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(dir.path())) left.push_back(entry.path().filename());
+  EXPECT_EQ(left, std::vector<std::string>{"a_file"});
 }
 
 }  // namespace

@@ -21,6 +21,9 @@ AppConfig LoadAppConfig(const core::ConfigFile& file, const ToolSections& tool) 
   if (root.Has("frontend")) config.frontend = frontend::LoadFrontendOptions(root.Section("frontend"));
   if (root.Has("filter")) config.filter = backend::LoadFilterOptions(root.Section("filter"));
   if (root.Has("robot")) config.robot = robot::LoadPolicyOptions(root.Section("robot"));
+  if (root.Has("sensor_ranges")) {
+    config.sensor_ranges = core::LoadSensorRanges(root.Section("sensor_ranges"));
+  }
   if (root.Has("ahrs")) config.ahrs = core::LoadAhrsOptions(root.Section("ahrs"));
   // After `filter:`, whose noises the smoother's residuals take over.
   config.smoother =

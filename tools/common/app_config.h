@@ -15,6 +15,7 @@
 #include "core/ahrs.h"
 #include "core/camera_calibration.h"
 #include "core/config.h"
+#include "core/sensor_ranges.h"
 #include "frontend/frontend_options.h"
 #include "robot/policy_options.h"
 
@@ -27,6 +28,8 @@ struct AppConfig {
   frontend::FrontendOptions frontend;
   backend::FilterOptions filter;
   robot::PolicyOptions robot;
+  // The plausible inertial readings (`sensor_ranges:`): a dataset's and a live stream's.
+  core::SensorRanges sensor_ranges;
   // The orientation sensor's stand-in, used where a dataset has no orient0/.
   core::AhrsOptions ahrs;
   // The sliding-window smoother (`smoother:`); its residual noises and sensor switches come

@@ -11,7 +11,14 @@ namespace mimic::tools {
 namespace fs = std::filesystem;
 
 core::Dataset LoadInputDataset(const std::string& dir, const AppConfig& config) {
-  if (fs::is_directory(core::DatasetLayout(dir).BodyDir())) return core::LoadDataset(dir);
+  if (fs::is_directory(core::DatasetLayout(dir).BodyDir())) {
+    core::DatasetReadOptions read;
+    read.ranges = config.sensor_ranges;
+    const backend::SensorSwitches& sensors = config.filter.sensors;
+    read.inertial_may_be_empty =
+        !(sensors.use_orientation || sensors.use_accelerometer || sensors.use_gyroscope);
+    return core::LoadDataset(dir, read);
+  }
   if (!fs::is_directory(dir)) core::ThrowFileError(dir, "no such dataset folder");
   if (!config.camera) {
     core::ThrowFileError(dir, "has no mav0/; an image folder needs the camera: section in " +

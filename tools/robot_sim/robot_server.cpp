@@ -172,10 +172,15 @@ void RobotServer::DropClient(const std::string& why, bool stop_robot) {
   ++stats_.disconnect_stops;
 }
 
+// At most max_read_bytes_per_tick per loop: a client that sends faster than the server parses
+// must not keep it here, away from its simulation steps, state messages and watchdog (a garbage
+// flood used to hold it 6.4 s, issue 23). What is left stays in the socket for the next loop.
 void RobotServer::Read(Timestamp_ns now_ns) {
   char buffer[kReadChunkBytes];
-  while (client_) {
-    const ssize_t n = ::recv(client_->fd.get(), buffer, sizeof(buffer), MSG_DONTWAIT);
+  std::size_t budget = static_cast<std::size_t>(options_.max_read_bytes_per_tick);
+  while (client_ && budget > 0) {
+    const ssize_t n =
+        ::recv(client_->fd.get(), buffer, std::min(sizeof(buffer), budget), MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EINTR) continue;
       if (errno != EAGAIN && errno != EWOULDBLOCK) {
@@ -187,6 +192,7 @@ void RobotServer::Read(Timestamp_ns now_ns) {
       DropClient("closed the connection", /*stop_robot=*/true);
       return;
     }
+    budget -= static_cast<std::size_t>(n);
     client_->lines.Append(std::string_view(buffer, static_cast<std::size_t>(n)));
     std::string line;
     while (client_) {
@@ -199,9 +205,10 @@ void RobotServer::Read(Timestamp_ns now_ns) {
       if (result == robot::LineSplitter::Result::kTooLong) {
         Nack(robot::kUnknownSeq, std::string(robot::kReasonLineTooLong) + ": more than " +
                                      std::to_string(robot::kMaxLineBytes) + " bytes");
-        continue;
+      } else {
+        HandleLine(line, now_ns);
       }
-      HandleLine(line, now_ns);
+      if (client_ && !BoundSendBuffer()) return;
     }
   }
 }
@@ -261,7 +268,12 @@ void RobotServer::Execute(const robot::RobotCommand& c) {
   }
 }
 
-void RobotServer::Answer(const std::string& line) { client_->out.Append(line); }
+void RobotServer::Answer(const std::string& line) {
+  client_->out.Append(line);
+  const auto pending = static_cast<std::int64_t>(client_->out.pending());
+  std::lock_guard<std::mutex> lock(mutex_);
+  stats_.max_pending_bytes = std::max(stats_.max_pending_bytes, pending);
+}
 
 void RobotServer::Nack(std::int64_t seq, const std::string& reason) {
   Answer(robot::EncodeNack(seq, reason));
@@ -286,6 +298,11 @@ void RobotServer::Flush() {
   if (client_->close_after_flush && client_->out.pending() == 0) {
     DropClient("spoke an unsupported protocol", /*stop_robot=*/true);
   }
+}
+
+bool RobotServer::BoundSendBuffer() {
+  if (client_->out.pending() > static_cast<std::size_t>(options_.max_send_buffer_bytes)) Flush();
+  return client_.has_value();
 }
 
 void RobotServer::CheckWatchdog(Timestamp_ns now_ns) {

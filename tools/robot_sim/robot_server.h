@@ -40,6 +40,9 @@ struct ServerStats {
   std::int64_t heartbeat_stops = 0;   // stops because the client fell silent
   std::int64_t disconnect_stops = 0;  // stops because the client went away or was replaced
   std::int64_t states_sent = 0;
+  // The most bytes ever queued for the client (answers and states not yet taken by its
+  // socket): at most max_send_buffer_bytes plus one message, whatever the client sends.
+  std::int64_t max_pending_bytes = 0;
 };
 
 class RobotServer {
@@ -84,6 +87,9 @@ class RobotServer {
   void Answer(const std::string& line);
   void Nack(std::int64_t seq, const std::string& reason);
   void Flush();
+  // After an answer: beyond max_send_buffer_bytes queued, flushes (dropping a client that does
+  // not read). False when the client is gone.
+  bool BoundSendBuffer();
   void DropClient(const std::string& why, bool stop_robot);
   void CheckWatchdog(core::Timestamp_ns now_ns);
   void PublishState(core::Timestamp_ns now_ns);

@@ -16,6 +16,7 @@ struct RobotSimOptions {
   double state_period_s = 0.05;       // a state message and a state CSV row this often (20 Hz)
   double heartbeat_timeout_s = 0.5;   // the robot stops when its client is silent this long
   int max_send_buffer_bytes = 65536;  // to a client that does not read; beyond it, disconnect
+  int max_read_bytes_per_tick = 65536;  // read from the client per loop, the rest waits
   std::string robot_name = "mimic_robot_sim";  // in the hello
 };
 

@@ -18,7 +18,8 @@ const char* Usage() {
          "                [--camera_latency_s S] [--imu_latency_s S])\n"
          "             [--robot tcp://HOST:PORT] [--view | --headless --view_out DIR]\n"
          "             [--no-inertial] [--no-vision] [--smoother] [--progress_every N]\n"
-         "  exit status: 0 done; 1 some frame's filter failed its health check; 2 bad input;\n"
+         "  exit status: 0 done; 1 some frame's filter failed its health check, or a live\n"
+         "  stream starved (dropped more samples as late or off its clock than it delivered); 2 bad input;\n"
          "  130 / 143 stopped by SIGINT / SIGTERM (robot stopped, run folder written)";
 }
 

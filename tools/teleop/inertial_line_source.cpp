@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/printable.h"
 #include "robot/clock.h"
 
 namespace mimic::tools {
@@ -23,6 +24,7 @@ namespace {
 
 constexpr std::size_t kDatagramBytes = 65536;
 constexpr std::size_t kLoggedLineChars = 80;
+constexpr std::size_t kLoggedErrorChars = 200;
 constexpr std::int64_t kLogMalformedEvery = 100;
 
 bool BaudConstant(int baud, speed_t* speed) {
@@ -58,6 +60,9 @@ void Validate(const InertialLineOptions& o) {
   if (o.max_line_bytes < 1) throw core::Error("imu.max_line_bytes: must be >= 1");
   if (!(std::isfinite(o.end_after_idle_s) && o.end_after_idle_s >= 0.0)) {
     throw core::Error("imu.end_after_idle_s: must be >= 0");
+  }
+  if (!(o.ranges.max_angular_rate_radps > 0.0 && o.ranges.max_specific_force_mps2 > 0.0)) {
+    throw core::Error("sensor_ranges: the bounds must be > 0");
   }
   if (o.log_first_malformed < 0) throw core::Error("imu.log_first_malformed: must be >= 0");
   if (!(std::isfinite(o.poll_period_s) && o.poll_period_s > 0.0)) throw core::Error("imu.poll_period_s: must be > 0");
@@ -148,15 +153,19 @@ bool InertialLineProducer::HandleLine(std::string_view line, core::Timestamp_ns 
   std::string error;
   if (static_cast<int>(line.size()) > options_.max_line_bytes) {
     error = "longer than " + std::to_string(options_.max_line_bytes) + " bytes";
-  } else {
-    ParseInertialLine(line, options_.quaternion_norm_tolerance, &parsed, &error);
+  } else if (ParseInertialLine(line, options_.quaternion_norm_tolerance, &parsed, &error) &&
+             parsed.kind == ParsedInertialLine::Kind::kInertial) {
+    // A well-formed line with an implausible reading is as useless as a malformed one.
+    error = core::InertialSampleProblem(parsed.inertial, options_.ranges);
   }
   if (!error.empty()) {
     ++malformed_;
     sink->CountMalformed();
     if (malformed_ <= options_.log_first_malformed || malformed_ % kLogMalformedEvery == 0) {
-      LOG(WARNING) << name() << ": line " << line_number_ << ": " << error << " (dropped; " << malformed_
-                   << " malformed so far): '" << line.substr(0, kLoggedLineChars) << "'";
+      // The sender's bytes escaped: a line may carry binary or terminal escape sequences.
+      LOG(WARNING) << name() << ": line " << line_number_ << ": " << core::Printable(error, kLoggedErrorChars)
+                   << " (dropped; " << malformed_ << " malformed so far): '"
+                   << core::Printable(line, kLoggedLineChars) << "'";
     }
     return true;
   }

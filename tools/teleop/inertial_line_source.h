@@ -5,8 +5,9 @@
 //   end                                          the sender is done: the stream ends
 // One sample per line ('\n', a trailing '\r' is ignored); empty lines and lines starting with
 // '#' are skipped. t_ns is the sender's time [ns], an integer. A line that does not parse,
-// has a non-finite value or a quaternion whose norm is off by more than the tolerance is
-// counted, logged with its line number and dropped, never passed on.
+// has a non-finite value, an inertial reading beyond the plausible ranges, or a quaternion
+// whose norm is off by more than the tolerance is counted, logged (escaped) with its line
+// number and dropped, never passed on.
 //
 // Transports: UDP (udp://HOST:PORT: bind HOST:PORT and receive; one or more whole lines per
 // datagram) and a serial device (a tty path, opened read-only in raw mode via termios).
@@ -17,6 +18,7 @@
 #include <string_view>
 
 #include "core/samples.h"
+#include "core/sensor_ranges.h"
 #include "tools/common/inertial_line.h"
 #include "tools/teleop/live_source.h"
 
@@ -28,6 +30,7 @@ struct InertialLineOptions {
   LiveTimestamps timestamps = LiveTimestamps::kArrival;
   double latency_s = 0.0;  // sensor to arrival [s] (kArrival)
   double quaternion_norm_tolerance = 0.01;
+  core::SensorRanges ranges;  // an inertial reading beyond them is dropped and counted
   int serial_baud = 115200;  // serial only: one of the standard termios rates
   int udp_receive_buffer_bytes = 1 << 20;  // SO_RCVBUF asked for
   int max_line_bytes = 1024;  // longer lines are malformed

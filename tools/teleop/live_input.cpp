@@ -70,8 +70,9 @@ std::unique_ptr<LiveProducer> OpenCamera(const TeleopOptions& flags, const core:
   }
 }
 
-std::unique_ptr<InertialLineProducer> OpenInertial(const TeleopOptions& flags) {
+std::unique_ptr<InertialLineProducer> OpenInertial(const TeleopOptions& flags, const AppConfig& config) {
   InertialLineOptions options;
+  options.ranges = config.sensor_ranges;
   options.source = flags.imu;
   options.latency_s = flags.imu_latency_s;
   options.timestamps = flags.live_timestamps;
@@ -94,7 +95,7 @@ void SensorInput::OpenLive(const TeleopConfig& config, const std::atomic<bool>* 
   std::vector<std::unique_ptr<LiveProducer>> producers;
   producers.push_back(OpenCamera(flags, camera_));
   if (!flags.imu.empty()) {
-    std::unique_ptr<InertialLineProducer> imu = OpenInertial(flags);
+    std::unique_ptr<InertialLineProducer> imu = OpenInertial(flags, config.app);
     udp_port_ = imu->bound_port();
     producers.push_back(std::move(imu));
   }

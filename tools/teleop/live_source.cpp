@@ -51,7 +51,12 @@ void Validate(const LiveMergeOptions& o) {
     FailOption("startup_wait_s", "must be >= 0");
   }
   if (!(std::isfinite(o.poll_period_s) && o.poll_period_s > 0.0)) FailOption("poll_period_s", "must be > 0");
+  if (!(std::isfinite(o.max_sender_clock_offset_s) && o.max_sender_clock_offset_s > 0.0)) {
+    FailOption("max_sender_clock_offset_s", "must be > 0");
+  }
 }
+
+bool Starved(const LiveSourceStats& stats) { return stats.late + stats.off_clock > stats.delivered; }
 
 // ---------------------------------------------------------------------------------------------
 // SampleSink
@@ -95,8 +100,26 @@ bool SampleSink::Push(core::SensorSample sample) {
     if (owner_->stopping_.load()) return false;
     LiveSensorSource::Item item;
     item.t_ns = core::TimestampOf(sample);
-    item.rank = TieRank(sample);
     item.queued_ns = robot::SteadyNow_ns();
+    if (lane.producer->timestamps() == LiveTimestamps::kSender && !lane.producer->block_when_full()) {
+      if (lane.has_clock) {
+        // In doubles: a hostile stamp may be anywhere in the int64 range.
+        const double expected_ns = static_cast<double>(lane.clock_t_ns) +
+                                   static_cast<double>(item.queued_ns - lane.clock_steady_ns);
+        if (std::abs(static_cast<double>(item.t_ns) - expected_ns) >
+            owner_->options_.max_sender_clock_offset_s * 1e9) {
+          ++lane.stats.off_clock;
+          LOG_EVERY_N(WARNING, 100) << lane.producer->name() << ": sample stamped " << item.t_ns
+                                    << " ns is more than " << owner_->options_.max_sender_clock_offset_s
+                                    << " s off the stream's clock; dropped";
+          return true;
+        }
+      }
+      lane.has_clock = true;
+      lane.clock_t_ns = item.t_ns;
+      lane.clock_steady_ns = item.queued_ns;
+    }
+    item.rank = TieRank(sample);
     item.sample = std::move(sample);
     if (item.rank < 2 && !owner_->inertial_seen_) {
       owner_->inertial_seen_ = true;

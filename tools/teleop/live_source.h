@@ -96,6 +96,11 @@ struct LiveMergeOptions {
   // (for a video file stamped at arrival, so both streams start together).
   bool start_camera_with_inertial = false;
   double poll_period_s = 0.001;  // how often Next re-checks a held sample [s]
+  // A real-time sender's stamps (kSender, a producer that does not read a file) follow the
+  // stream's clock: the last accepted stamp plus the steady time since. A stamp further from it
+  // than this is dropped and counted (off_clock): one stamp of 9e18 used to make every later
+  // genuine sample late [s].
+  double max_sender_clock_offset_s = 1.0;
 };
 // Throws core::Error naming the option ("live.NAME: ...").
 void Validate(const LiveMergeOptions& options);
@@ -106,10 +111,15 @@ struct LiveSourceStats {
   std::int64_t delivered = 0;  // handed to the consumer
   std::int64_t dropped_full = 0;  // dropped because the queue was full
   std::int64_t late = 0;       // dropped: older than a sample already delivered
+  std::int64_t off_clock = 0;  // dropped: a sender stamp far from the stream's clock
   std::int64_t malformed = 0;  // inputs rejected by the producer (bad lines)
   std::int64_t errors = 0;     // errors pushed
   bool ended = false;
 };
+
+// A stream starved: more of its samples were dropped as late or off its clock than delivered
+// (a live run with one is not healthy, whatever its frames say).
+bool Starved(const LiveSourceStats& stats);
 
 class LiveSensorSource : public core::SensorSource {
  public:
@@ -149,6 +159,9 @@ class LiveSensorSource : public core::SensorSource {
     bool has_last = false;
     core::Timestamp_ns last_pushed_ns = 0;  // the newest sample timestamp pushed
     core::Timestamp_ns last_push_steady_ns = 0;  // steady clock at the last push
+    bool has_clock = false;  // a sender stamp accepted (the stream's clock, kSender)
+    core::Timestamp_ns clock_t_ns = 0;       // that stamp
+    core::Timestamp_ns clock_steady_ns = 0;  // steady clock when it came
     LiveSourceStats stats;
     std::thread thread;
   };

@@ -165,5 +165,5 @@ int main(int argc, char** argv) {
               << "): robot stopped, run folder written";
     return kExitSignalBase + g_signal.load();
   }
-  return outcome.unhealthy_frames > 0 ? kExitFailure : kExitOk;
+  return outcome.unhealthy_frames > 0 || outcome.starved_streams > 0 ? kExitFailure : kExitOk;
 }

@@ -77,8 +77,9 @@ RunFolder TeleopPipeline::Run(const FrameObserver& observer, TeleopOutcome* outc
   RunFolder run;
   run.timing.stage_names = StageNames();
   run.pose_covariance.emplace();
-  const TeleopOutcome result = RunTeleopLoop(loop, input_->source(), estimator_.get(), commander_.get(),
-                                             link_.get(), stop_, frame_observer, &run, smoother_.get());
+  TeleopOutcome result = RunTeleopLoop(loop, input_->source(), estimator_.get(), commander_.get(),
+                                       link_.get(), stop_, frame_observer, &run, smoother_.get());
+  for (const LiveSourceStats& stats : input_->LiveStats()) result.starved_streams += Starved(stats) ? 1 : 0;
   if (outcome) *outcome = result;
   return Finish(result, std::move(run));
 }

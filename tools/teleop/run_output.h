@@ -11,7 +11,9 @@ namespace mimic::tools::teleop {
 // never sees a half-written run. An existing `dir` is replaced only when it is a run folder
 // (holds trajectory.tum) or empty; anything else is a core::Error.
 void WriteRunFolderAtomically(const std::string& dir, const RunFolder& run);
-// The same check on `dir` alone, before a run, so that a bad --out fails at once.
+// The same check on `dir` alone, before a run, so that a bad --out fails at once; also that a
+// folder can be created where the run goes (an unwritable --out used to be found only after
+// the whole run, a --realtime --robot session included).
 void CheckOutputFolder(const std::string& dir);
 
 }  // namespace mimic::tools::teleop

@@ -130,9 +130,13 @@ void AddLiveNumbers(const std::vector<LiveSourceStats>& live, Numbers* n) {
     n->emplace_back(prefix + "_delivered", static_cast<double>(s.delivered));
     n->emplace_back(prefix + "_dropped_full", static_cast<double>(s.dropped_full));
     n->emplace_back(prefix + "_late", static_cast<double>(s.late));
+    n->emplace_back(prefix + "_off_clock", static_cast<double>(s.off_clock));
     n->emplace_back(prefix + "_malformed", static_cast<double>(s.malformed));
     LOG(INFO) << s.name << ": received " << s.received << ", delivered " << s.delivered << ", dropped "
-              << s.dropped_full << " (queue full), " << s.late << " late, " << s.malformed << " malformed";
+              << s.dropped_full << " (queue full), " << s.late << " late, " << s.off_clock << " off the stream's clock, "
+              << s.malformed << " malformed";
+    LOG_IF(ERROR, Starved(s)) << s.name << ": starved (more samples dropped as late or off its clock than "
+                              << "delivered); the run is not healthy";
   }
 }
 

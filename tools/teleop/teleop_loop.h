@@ -61,6 +61,7 @@ struct TeleopOutcome {
   int frames = 0;
   int unhealthy_frames = 0;  // the filter's health check failed
   int lost_frames = 0;       // tracking lost (no match for too long)
+  int starved_streams = 0;   // live streams that starved (tools/teleop/live_source.h Starved)
   // The verified start (docs/filter.md, "A verified start"): frames without a state, waiting
   // for the known features; bootstraps withdrawn in their probation; the first frame tracked
   // (a bootstrap) and the first with the bootstrap verified (none: never); the last reason
