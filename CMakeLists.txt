@@ -18,6 +18,24 @@ if(MIMIC_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# Sanitizers (docs/testing.md): MIMIC_SANITIZE=ON builds everything with AddressSanitizer and
+# UndefinedBehaviorSanitizer (BUILD_TYPE=asan bash scripts/test.sh); MIMIC_FUZZ=ON, with clang,
+# adds libFuzzer's coverage and builds only the fuzz targets of tests/fuzz/.
+option(MIMIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MIMIC_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; implies MIMIC_SANITIZE)" OFF)
+if(MIMIC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MIMIC_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(MIMIC_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link -O1)
+endif()
+if(MIMIC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Every dependency comes from a Debian package (scripts/setup.sh); nothing is downloaded here.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio highgui)

@@ -3,6 +3,7 @@
 # Idempotent: a second run installs nothing and only rebuilds what changed.
 #   bash scripts/setup.sh            # Release build
 #   BUILD_TYPE=Debug bash scripts/setup.sh
+#   BUILD_TYPE=asan bash scripts/setup.sh   # AddressSanitizer + UBSan, into build-asan/
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -26,5 +27,11 @@ fi
 
 BUILD_TYPE="${BUILD_TYPE:-Release}"
 JOBS="${JOBS:-2}"
-cmake -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE"
-cmake --build build -j"$JOBS"
+if [ "$BUILD_TYPE" = asan ]; then
+  # Optimized with debug info, every target with -fsanitize=address,undefined (CMakeLists.txt).
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMIMIC_SANITIZE=ON
+  cmake --build build-asan -j"$JOBS"
+else
+  cmake -S . -B build -DCMAKE_BUILD_TYPE="$BUILD_TYPE"
+  cmake --build build -j"$JOBS"
+fi

@@ -4,6 +4,12 @@
 # skipped ("Not Run ... Skipped" in its summary) rather than passed.
 include(GoogleTest)
 
+# A fuzz build (MIMIC_FUZZ=ON) has the fuzz targets only (tests/fuzz/CMakeLists.txt).
+if(MIMIC_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 add_library(mimic_test_support STATIC test_data.cpp test_calibrations.cpp)
 target_link_libraries(mimic_test_support PUBLIC GTest::gtest mimic::core)
 target_compile_definitions(mimic_test_support PRIVATE
