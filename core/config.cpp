@@ -8,6 +8,7 @@
 #include <functional>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -31,8 +32,8 @@ namespace {
 
 // YAML's plain scalars typed as mimic reads them: digits with an optional sign are an integer
 // ("20"), a decimal number with a point or an exponent is a real ("20.0", "1e-3"), anything
-// else (and anything quoted) is a string. No hex, octal, ".inf" or ".nan": a config value is
-// written as a person writes a number.
+// else (and anything quoted) is a string; YAML's .inf and .nan are reals (never finite). No
+// hex or octal: a config value is written as a person writes a number.
 bool IsInteger(const YamlNode& node) {
   if (!node.IsScalar() || node.quoted) return false;
   const std::string& t = node.scalar;
@@ -41,9 +42,19 @@ bool IsInteger(const YamlNode& node) {
   return std::all_of(t.begin() + start, t.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
+// YAML's infinities and not-a-number (.inf, -.Inf, .NAN, ...): numbers, refused later as not
+// finite by name.
+bool IsSpecialReal(const std::string& text) {
+  const std::size_t start = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
+  const std::string rest = text.substr(start);
+  if (rest == ".inf" || rest == ".Inf" || rest == ".INF") return true;
+  return start == 0 && (rest == ".nan" || rest == ".NaN" || rest == ".NAN");
+}
+
 bool IsReal(const YamlNode& node) {
   if (!node.IsScalar() || node.quoted || IsInteger(node)) return false;
   const std::string& t = node.scalar;
+  if (IsSpecialReal(t)) return true;
   if (t.empty() || t.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
   if (t.find_first_of("0123456789") == std::string::npos) return false;
   char* end = nullptr;
@@ -233,11 +244,12 @@ double ConfigNode::ReadNumber(const std::string& key, const YamlNode& node, Rang
   if (!IsInteger(node) && !IsReal(node)) Fail(key, "expected a number, got " + TypeName(&node));
   // Parsed whole (strtod reads integers exactly up to 2^53): an integer too large for an int is
   // its real value here, so the range check below sees it, instead of a wrapped int.
-  const double value = std::strtod(node.scalar.c_str(), nullptr);
+  const double value = IsSpecialReal(node.scalar) ? std::numeric_limits<double>::infinity()
+                                                  : std::strtod(node.scalar.c_str(), nullptr);
   if (!std::isfinite(value)) Fail(key, "expected a finite number, got " + node.scalar);
   if (value < range.min || value > range.max) {
-    Fail(key, "value " + node.scalar + " is out of range [" + FormatNumber(range.min) + ", " +
-                  FormatNumber(range.max) + "]");
+    Fail(key, "value " + FormatNumber(value) + " is out of range [" + FormatNumber(range.min) +
+                  ", " + FormatNumber(range.max) + "]");
   }
   return value;
 }

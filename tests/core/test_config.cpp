@@ -355,7 +355,7 @@ TEST(CameraCalibration, RejectsUnknownDistortionModel) {
 // overflow (2e9); it is refused naming the file and the key.
 TEST(CameraCalibration, RejectsAbsurdResolutions) {
   test::ScopedTempDir dir("calib_huge");
-  for (const std::string side : {"200000", "2e9", "0"}) {
+  for (const std::string side : {"200000", "2000000000", "0"}) {
     const std::string path = WriteYaml(
         dir, "cam" + side + ".yaml",
         "camera_model: pinhole\nresolution: [" + side + ", " + side +

@@ -203,7 +203,9 @@ TEST(SensorStreamTest, BadImageIsReportedAndConsumed) {
     writer.Finish();
   }
   std::ofstream(bad.path, std::ios::trunc) << "garbage, not a PNG";
-  SensorStream stream = SensorStream::FromDataset(LoadDataset(dir.path()));
+  DatasetReadOptions camera_only;  // no inertial samples were written
+  camera_only.inertial_may_be_empty = true;
+  SensorStream stream = SensorStream::FromDataset(LoadDataset(dir.path(), camera_only));
   SensorSample sample;
   std::string message;
   try {

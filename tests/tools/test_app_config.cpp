@@ -337,7 +337,7 @@ TEST(PaperConfig, AnAbsurdSigmaIsRejectedByName) {
     std::ofstream(path) << text;
     const std::string message = ErrorLoading(path);
     EXPECT_THAT(message, HasSubstr(path));
-    EXPECT_THAT(message, HasSubstr(name + "': value 1.0e+200 is out of range"));
+    EXPECT_THAT(message, HasSubstr(name + "': value 1e+200 is out of range"));
   }
 }
 

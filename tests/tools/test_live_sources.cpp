@@ -142,16 +142,23 @@ std::vector<core::SensorSample> Drain(LiveSensorSource* source) {
   }
 }
 
-TEST(UdpInertialSource, RoundTripOnLoopbackDropsMalformedLines) {
+// A sender-stamped UDP inertial source on a free loopback port (*port).
+std::unique_ptr<LiveSensorSource> SenderStampedUdpSource(int* port) {
   InertialLineOptions o;
   o.source = "udp://127.0.0.1:0";
   o.timestamps = LiveTimestamps::kSender;
   auto producer = std::make_unique<InertialLineProducer>(o);
-  const int port = producer->bound_port();
-  ASSERT_GT(port, 0);
+  *port = producer->bound_port();
   std::vector<std::unique_ptr<LiveProducer>> producers;
   producers.push_back(std::move(producer));
-  LiveSensorSource source(std::move(producers));
+  return std::make_unique<LiveSensorSource>(std::move(producers));
+}
+
+TEST(UdpInertialSource, RoundTripOnLoopbackDropsMalformedLines) {
+  int port = 0;
+  const std::unique_ptr<LiveSensorSource> live = SenderStampedUdpSource(&port);
+  ASSERT_GT(port, 0);
+  LiveSensorSource& source = *live;
 
   std::vector<core::InertialSample> sent;
   for (int i = 0; i < 5; ++i) {
@@ -224,15 +231,10 @@ class WarningCapture : public google::LogSink {
 // one (it used to reach the estimator), and a line's bytes reach the log escaped (binary and
 // terminal escape sequences used to be logged raw).
 TEST(UdpInertialSource, AbsurdReadingsAreDroppedAndLinesAreLoggedEscaped) {
-  InertialLineOptions o;
-  o.source = "udp://127.0.0.1:0";
-  o.timestamps = LiveTimestamps::kSender;
-  auto producer = std::make_unique<InertialLineProducer>(o);
-  const int port = producer->bound_port();
+  int port = 0;
+  const std::unique_ptr<LiveSensorSource> live = SenderStampedUdpSource(&port);
   ASSERT_GT(port, 0);
-  std::vector<std::unique_ptr<LiveProducer>> producers;
-  producers.push_back(std::move(producer));
-  LiveSensorSource source(std::move(producers));
+  LiveSensorSource& source = *live;
   WarningCapture warnings;
 
   core::InertialSample good;
@@ -266,15 +268,10 @@ TEST(UdpInertialSource, AbsurdReadingsAreDroppedAndLinesAreLoggedEscaped) {
 // genuine sample "late" (3452 of 3453 dropped, exit 0). It is dropped and counted instead, and
 // a stream that does starve is reported as such.
 TEST(UdpInertialSource, AStampFarFromTheStreamsClockIsDroppedNotTheStream) {
-  InertialLineOptions o;
-  o.source = "udp://127.0.0.1:0";
-  o.timestamps = LiveTimestamps::kSender;
-  auto producer = std::make_unique<InertialLineProducer>(o);
-  const int port = producer->bound_port();
+  int port = 0;
+  const std::unique_ptr<LiveSensorSource> live = SenderStampedUdpSource(&port);
   ASSERT_GT(port, 0);
-  std::vector<std::unique_ptr<LiveProducer>> producers;
-  producers.push_back(std::move(producer));
-  LiveSensorSource source(std::move(producers));
+  LiveSensorSource& source = *live;
   core::InertialSample s;
   s.f_S_mps2 = Eigen::Vector3d(0.0, 9.81, 0.0);
   s.t_ns = 1000000000LL;
