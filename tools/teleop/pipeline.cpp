@@ -123,8 +123,9 @@ RunFolder TeleopPipeline::Run(const FrameObserver& observer, TeleopOutcome* outc
     return true;
   };
   core::SensorSource* source = recording_source_ ? recording_source_.get() : input_->source();
-  const TeleopOutcome result = RunTeleopLoop(loop, source, estimator_.get(), commander_.get(), link_.get(),
+  TeleopOutcome result = RunTeleopLoop(loop, source, estimator_.get(), commander_.get(), link_.get(),
                                              stop_, frame_observer, &run, smoother_.get(), planner);
+  for (const LiveSourceStats& stats : input_->LiveStats()) result.starved_streams += Starved(stats) ? 1 : 0;
   if (outcome) *outcome = result;
   return Finish(result, std::move(run));
 }
