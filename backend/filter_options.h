@@ -94,9 +94,10 @@ struct MapManagementOptions {
 
 // The image matches' outlier tests (backend/one_point_ransac.h).
 struct OutlierOptions {
-  // A match with νᵀ S⁻¹ ν above this is rejected: χ²(2) at 99 %. Matches found inside the 3σ
-  // search ellipse are within 9, so for them it only acts in the rescue after the joint test.
-  double chi2_gate = 9.21;
+  // A match with νᵀ S⁻¹ ν above this is rejected. 16 (4σ): a match of the 3σ search lies in
+  // its ellipse up to the sub-pixel step (≤ 0.71 px, with S ≥ R = 1 px²), so the first pass
+  // keeps every match the search made and the gate acts in the rescue, against the updated S.
+  double chi2_gate = 16.0;
   // Not in the paper: the frame's matches tested together (1-point RANSAC) before the update.
   bool one_point_ransac = false;
   // A match supports a hypothesis when its re-predicted innovation is below this [px].

@@ -2,9 +2,9 @@
 // The frame's image matches checked one by one and together before they enter the update
 // (issue 17; Civera, Grasa, Davison and Montiel, "1-Point RANSAC for EKF Filtering", JFR 2010).
 //
-// 1. Individual gate: a match whose innovation ν = z − h has νᵀ S⁻¹ ν above the χ²(2) bound
-//    (OutlierOptions::chi2_gate) is rejected. The 3σ search already bounds it at 9, so this
-//    matters for the rescue below and for any wider search.
+// 1. Individual gate: a match whose innovation ν = z − h has νᵀ S⁻¹ ν above the bound
+//    (OutlierOptions::chi2_gate) is rejected. The search's ellipse already bounds a match, so
+//    this matters for the rescue below and for any wider search.
 // 2. Joint test: every match i is a hypothesis (the frame holds at most
 //    selection.max_measured_per_frame of them, so trying all costs less than the update and
 //    needs no random draws). Its state is the EKF update with that match alone,

@@ -112,8 +112,9 @@ filter:
   outliers:
     # The frame's image matches tested before the update (docs/filter.md "Outliers";
     # backend/one_point_ransac.h). Not in the paper, which takes every match in the 3-sigma ellipse.
-    chi2_gate: 9.21                   # reject a match with innovation nu^T S^-1 nu above this
-                                      # (chi-square, 2 dof, 99 %; the 3-sigma search gives <= 9)
+    chi2_gate: 16.0                   # reject a match with innovation nu^T S^-1 nu above this
+                                      # (4 sigma: the 3-sigma search plus its sub-pixel step stays
+                                      # inside, so it acts in the rescue against the updated S)
     one_point_ransac: false           # test the matches together (Civera et al. 2010, 1-point
                                       # RANSAC), then rescue the rest by chi2_gate after the update
     ransac_inlier_threshold_px: 2.0   # a match supports a hypothesis within this [px] (2 sigma_px)

@@ -244,7 +244,10 @@ TEST(SessionRecorder, AFullQueueLeavesSamplesOutAndCountsThemWithoutWaiting) {
   EXPECT_GT(stats.dropped_full, 0);
   EXPECT_EQ(stats.frames + stats.dropped_full, kFrames);
   EXPECT_EQ(stats.max_queued, 1);
-  const core::Dataset recorded = core::LoadDataset(dir.Join("rec"));
+  // Only frames were recorded: the dataset is one for a run without the inertial sensors.
+  core::DatasetReadOptions read;
+  read.inertial_may_be_empty = true;
+  const core::Dataset recorded = core::LoadDataset(dir.Join("rec"), read);
   EXPECT_EQ(static_cast<std::int64_t>(recorded.frames.size()), stats.frames);
 }
 
