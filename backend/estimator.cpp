@@ -132,17 +132,17 @@ bool Estimator::PredictTo(core::Timestamp_ns t_ns) {
   return true;
 }
 
-void Estimator::ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally,
+bool Estimator::ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally,
                             int unconstrained_rows) {
-  if (stack.empty()) return;
+  if (stack.empty()) return true;
   const UpdateResult result = Update(stack, state_.get());
   if (result.status == EkfStatus::kOk) {
     tally->Add(result.nis, static_cast<int>(result.innovation.size()) - unconstrained_rows);
-  } else {
-    ++rejected_updates_;
-    LOG(WARNING) << what << " update at " << t_state_ns_ << " ns rejected: "
-                 << EkfStatusName(result.status);
+    return true;
   }
+  ++rejected_updates_;
+  LOG(WARNING) << what << " update at " << t_state_ns_ << " ns rejected: " << EkfStatusName(result.status);
+  return false;
 }
 
 void Estimator::Align(const core::OrientationSample& sample) {
@@ -658,10 +658,7 @@ void Estimator::ApplyImageUpdate(const std::vector<ImageMatch>& matches,
                                  const std::vector<int>& which, std::vector<bool>* measured) {
   MeasurementStack stack;
   for (const int k : which) AppendImageMeasurement(*matches[k].prediction, matches[k].z_px, &stack);
-  if (stack.empty()) return;
-  const int rejected_before = rejected_updates_;
-  ApplyUpdate(stack, "image", &innovations_.image);
-  if (rejected_updates_ != rejected_before) return;  // the update did not happen
+  if (stack.empty() || !ApplyUpdate(stack, "image", &innovations_.image)) return;
   for (const int k : which) (*measured)[k] = true;
 }
 

@@ -152,8 +152,9 @@ class Estimator {
   void LoadKnownPatches();
   bool PredictTo(core::Timestamp_ns t_ns);
   // Applies the update and adds its NIS to `tally` (when accepted), with the innovation's size
-  // less `unconstrained_rows` as its degrees of freedom.
-  void ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally,
+  // less `unconstrained_rows` as its degrees of freedom. False when the update was rejected
+  // (an empty stack is a no-op, true).
+  bool ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally,
                    int unconstrained_rows = 0);
   // The per-frame steps (GoOneStep).
   void SelectFeatures(FrameWork* work) const;

@@ -101,13 +101,5 @@ int main(int argc, char** argv) {
   }
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
-  try {
-    return Run();
-  } catch (const mimic::core::Error& e) {
-    std::cerr << e.what() << "\n";
-    return mimic::tools::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "mimic_simulate: " << e.what() << "\n";
-    return mimic::tools::kExitFailure;
-  }
+  return mimic::tools::RunWithExitStatus("mimic_simulate", Run);
 }
