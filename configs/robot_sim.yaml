@@ -15,9 +15,13 @@ robot_sim:
                                     # the protocol requires 10 Hz or more: at most 0.1)
   heartbeat_timeout_s: 0.5          # stop when no valid message has come for this long
   max_send_buffer_bytes: 65536      # bytes queued for a client that does not read; then drop it
-  max_read_bytes_per_tick: 65536    # bytes read from the client per loop (the rest waits in the
-                                    # socket), so a flooding client cannot hold off the state
+  max_read_bytes_per_tick: 65536    # bytes read from each connection per loop (the rest waits in
+                                    # the socket), so a flooding client cannot hold off the state
                                     # messages and the watchdog
+  hello_timeout_s: 2.0              # a new connection is the client once it says hello; one that
+                                    # has not within this time is closed
+  max_pending_connections: 4        # connections waiting for their hello; a newer one closes the
+                                    # oldest, so a connection storm cannot exhaust descriptors
   base:                             # two-wheel differential drive: it cannot move sideways
     max_speed_mps: 0.3              # the paper's maximum base speed; faster move_to are refused
     max_accel_mps2: 0.5             # speeding up

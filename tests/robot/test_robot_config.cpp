@@ -146,6 +146,9 @@ TEST(RobotSimConfig, FileEqualsTheCodeDefaults) {
   EXPECT_EQ(f.state_period_s, d.state_period_s);
   EXPECT_EQ(f.heartbeat_timeout_s, d.heartbeat_timeout_s);
   EXPECT_EQ(f.max_send_buffer_bytes, d.max_send_buffer_bytes);
+  EXPECT_EQ(f.max_read_bytes_per_tick, d.max_read_bytes_per_tick);
+  EXPECT_EQ(f.hello_timeout_s, d.hello_timeout_s);
+  EXPECT_EQ(f.max_pending_connections, d.max_pending_connections);
   EXPECT_EQ(f.model.max_speed_mps, d.model.max_speed_mps);
   EXPECT_EQ(f.model.max_speed_mps, 0.3);
   EXPECT_EQ(f.model.max_accel_mps2, d.model.max_accel_mps2);

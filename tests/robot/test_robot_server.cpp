@@ -16,6 +16,7 @@
 #include <cerrno>
 #include <cmath>
 #include <thread>
+#include <vector>
 
 #include "core/text_table.h"
 #include "robot/clock.h"
@@ -316,6 +317,7 @@ TEST_F(RobotServerTest, ASecondConnectionReplacesTheFirst) {
   second->Send(R"({"type":"stop","seq":1})");
   EXPECT_EQ(second->NextAnswer(), R"({"type":"ack","seq":1})");
   EXPECT_EQ(server_->Stats().connections, 2);
+  EXPECT_EQ(server_->Stats().clients, 2);
 }
 
 // Sends garbage lines on `fd` from its own thread, as fast as the socket takes them, until
@@ -399,6 +401,72 @@ TEST_F(RobotServerTest, AFloodingClientThatNeverReadsIsDroppedWithBoundedMemory)
   EXPECT_LE(server_->Stats().max_pending_bytes,
             options_.max_send_buffer_bytes + static_cast<std::int64_t>(robot::kMaxLineBytes));
   EXPECT_GT(server_->Stats().nacks, 0);
+}
+
+// A connection becomes the client by its hello, not by connecting: one that sends anything else
+// (here a stop, then a garbage flood) gets its nacks but reaches neither the robot nor the
+// client, which drives on with a state every period.
+TEST_F(RobotServerTest, AConnectionWithoutAHelloCannotTakeTheRobotFromItsClient) {
+  auto client = Hello();
+  DriveAtFullSpeed(client.get());
+  RawClient intruder(server_->port());
+  ASSERT_TRUE(intruder.connected());
+  intruder.Send(R"({"type":"stop","seq":1})");
+  EXPECT_EQ(intruder.NextAnswer(),
+            R"({"type":"nack","seq":1,"reason":"hello_required: send a hello first"})");
+  const std::int64_t nacks_before = server_->Stats().nacks;
+  Flooder flood(intruder.fd());
+  ASSERT_TRUE(test::WaitFor([&] { return server_->Stats().nacks > nacks_before + 1000; }));
+  for (int seq = 100; seq < 100 + PeriodsIn(1.0); ++seq) {
+    AdvanceStatePeriods(client.get(), 1);
+    client->Send(R"({"type":"heartbeat","seq":)" + std::to_string(seq) + "}");
+    ASSERT_EQ(client->NextAnswer(), R"({"type":"ack","seq":)" + std::to_string(seq) + "}");
+  }
+  EXPECT_TRUE(server_->ModelState().has_target);
+  EXPECT_EQ(server_->ModelState().v_mps, 0.3);
+  const ServerStats stats = server_->Stats();
+  EXPECT_EQ(stats.disconnect_stops, 0);
+  EXPECT_EQ(stats.heartbeat_stops, 0);
+  EXPECT_EQ(stats.clients, 1);
+  EXPECT_EQ(stats.connections, 2);
+  EXPECT_FALSE(client->eof());
+}
+
+// A connection silent for exactly hello_timeout_s is still open; one state period later it is
+// closed. The client is untouched.
+TEST_F(RobotServerTest, AConnectionWithoutAHelloIsClosedAfterTheHelloTimeout) {
+  auto client = Hello();
+  RawClient quiet(server_->port());
+  ASSERT_TRUE(quiet.connected());
+  ASSERT_TRUE(test::WaitFor([&] { return server_->Stats().connections == 2; }));
+  AdvanceStatePeriods(client.get(), PeriodsIn(options_.hello_timeout_s));
+  EXPECT_EQ(server_->Stats().hello_timeouts, 0);
+  AdvanceStatePeriods(client.get(), 1);
+  EXPECT_EQ(server_->Stats().hello_timeouts, 1);
+  EXPECT_EQ(quiet.NextLine(1.0), "");
+  EXPECT_TRUE(quiet.eof());
+  EXPECT_FALSE(client->eof());
+  EXPECT_EQ(server_->Stats().clients, 1);
+}
+
+// At most max_pending_connections wait for their hello: one more closes the oldest, and any of
+// the rest can still become the client.
+TEST_F(RobotServerTest, TooManyConnectionsWithoutAHelloCloseTheOldest) {
+  std::vector<std::unique_ptr<RawClient>> waiting;
+  for (int i = 0; i <= options_.max_pending_connections; ++i) {
+    waiting.push_back(std::make_unique<RawClient>(server_->port()));
+    ASSERT_TRUE(waiting.back()->connected());
+  }
+  ASSERT_TRUE(test::WaitFor([&] { return server_->Stats().pending_evicted == 1; }));
+  EXPECT_EQ(waiting.front()->NextLine(1.0), "");
+  EXPECT_TRUE(waiting.front()->eof());
+  RawClient& last = *waiting.back();
+  last.Send(kHello);
+  EXPECT_THAT(last.NextAnswer(), StartsWith(R"({"type":"hello")"));
+  last.Send(R"({"type":"move_to","seq":1,"x":1,"y":0,"max_speed":0.3})");
+  EXPECT_EQ(last.NextAnswer(), R"({"type":"ack","seq":1})");
+  EXPECT_TRUE(server_->ModelState().has_target);
+  EXPECT_EQ(server_->Stats().clients, 1);
 }
 
 class RobotServerStateLogTest : public RobotServerTest {

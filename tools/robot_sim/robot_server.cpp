@@ -72,29 +72,37 @@ ServerStats RobotServer::Stats() const {
 
 void RobotServer::Run() {
   LOG(INFO) << "mimic_robot_sim: listening on " << listen_address_.host << ":" << port_;
+  std::vector<pollfd> fds;
+  std::vector<Connection*> polled;  // polled[i] owns fds[i + 2]
   while (!stop_.load()) {
     const Timestamp_ns now_ns = clock_->Now_ns();
     Simulate(now_ns);
     CheckWatchdog(now_ns);
+    ClosePendingWithoutHello(now_ns);
     if (now_ns >= next_state_ns_) {
       PublishState(now_ns);
       next_state_ns_ += state_period_ns_;
       if (next_state_ns_ <= now_ns) next_state_ns_ = now_ns + state_period_ns_;
     }
-    if (client_) Flush();
+    if (client_) Flush(*client_);
+    // Flush may close a pending connection (and erase it): iterate over a copy.
+    for (Connection* p : PendingConnections()) Flush(*p);
+    FreeClosed();
 
-    pollfd fds[3] = {{wake_.fd(), POLLIN, 0}, {listen_fd_.get(), POLLIN, 0}, {-1, 0, 0}};
-    nfds_t count = 2;
-    if (client_) {
-      fds[2].fd = client_->fd.get();
-      fds[2].events = static_cast<short>(POLLIN | (client_->out.pending() > 0 ? POLLOUT : 0));
-      count = 3;
-    }
+    fds.assign({{wake_.fd(), POLLIN, 0}, {listen_fd_.get(), POLLIN, 0}});
+    polled.clear();
+    const auto watch = [&](Connection& c) {
+      fds.push_back({c.fd.get(),
+                     static_cast<short>(POLLIN | (c.out.pending() > 0 ? POLLOUT : 0)), 0});
+      polled.push_back(&c);
+    };
+    if (client_) watch(*client_);
+    for (Connection* p : PendingConnections()) watch(*p);
     const Timestamp_ns deadline_ns = std::min(next_step_ns_, next_state_ns_);
     const Timestamp_ns wait_ns = std::max<Timestamp_ns>(deadline_ns - clock_->Now_ns(), 0);
     const int timeout_ms =
         static_cast<int>((wait_ns + kNanosecondsPerMillisecond - 1) / kNanosecondsPerMillisecond);
-    const int ready = ::poll(fds, count, timeout_ms);
+    const int ready = ::poll(fds.data(), fds.size(), timeout_ms);
     if (ready < 0) {
       PLOG_IF(ERROR, errno != EINTR) << "mimic_robot_sim: poll";
       continue;
@@ -102,17 +110,23 @@ void RobotServer::Run() {
     const Timestamp_ns woke_ns = clock_->Now_ns();
     if (fds[0].revents & POLLIN) wake_.Drain();
     if (fds[1].revents & POLLIN) Accept(woke_ns);
-    // The client may have been replaced by Accept: only read the one polled.
-    if (count == 3 && client_ && client_->fd.get() == fds[2].fd) {
-      if (fds[2].revents & (POLLIN | POLLHUP | POLLERR)) Read(woke_ns);
-      if (client_ && (fds[2].revents & POLLOUT)) Flush();
+    // A connection closed while serving an earlier one (replaced, evicted) stays allocated
+    // until FreeClosed, so `polled` holds no dangling pointer; it is skipped.
+    for (std::size_t i = 0; i < polled.size(); ++i) {
+      Connection& c = *polled[i];
+      const short revents = fds[i + 2].revents;
+      if (!c.closed && (revents & (POLLIN | POLLHUP | POLLERR))) Read(c, woke_ns);
+      if (!c.closed && (revents & POLLOUT)) Flush(c);
     }
+    FreeClosed();
   }
   StopRobot();
   if (client_) {
-    Flush();
+    Flush(*client_);
     client_.reset();
   }
+  pending_.clear();
+  retired_.clear();
   listen_fd_.Reset();
   LOG(INFO) << "mimic_robot_sim: stopped";
 }
@@ -149,112 +163,161 @@ void RobotServer::Accept(Timestamp_ns now_ns) {
       if (!error.empty()) LOG(WARNING) << "mimic_robot_sim: " << error;
       return;
     }
-    if (client_) DropClient("replaced by a new connection from " + peer, /*stop_robot=*/true);
-    client_.emplace();
-    client_->fd = std::move(fd);
-    client_->peer = peer;
-    client_->last_valid_ns = now_ns;
+    if (static_cast<int>(pending_.size()) >= options_.max_pending_connections) {
+      Drop(*pending_.front(), "closed: too many connections without a hello, " + peer + " is newer");
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.pending_evicted;
+    }
+    auto c = std::make_unique<Connection>();
+    c->fd = std::move(fd);
+    c->peer = peer;
+    c->connected_ns = now_ns;
+    c->last_valid_ns = now_ns;
+    pending_.push_back(std::move(c));
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ++stats_.connections;
     }
-    LOG(INFO) << "mimic_robot_sim: client connected from " << peer;
+    LOG(INFO) << "mimic_robot_sim: connection from " << peer << " (the client once it says hello)";
   }
 }
 
-void RobotServer::DropClient(const std::string& why, bool stop_robot) {
-  LOG(INFO) << "mimic_robot_sim: client " << client_->peer << " " << why
-            << (stop_robot ? "; stopping the robot" : "");
-  client_.reset();
-  if (!stop_robot) return;
-  std::lock_guard<std::mutex> lock(mutex_);
-  model_.Stop();
-  ++stats_.disconnect_stops;
+void RobotServer::Drop(Connection& c, const std::string& why) {
+  if (c.closed) return;
+  c.closed = true;
+  const bool is_client = client_.get() == &c;
+  LOG(INFO) << "mimic_robot_sim: " << (is_client ? "client " : "connection ") << c.peer << " "
+            << why << (is_client ? "; stopping the robot" : "");
+  if (is_client) {
+    retired_.push_back(std::move(client_));
+    std::lock_guard<std::mutex> lock(mutex_);
+    model_.Stop();
+    ++stats_.disconnect_stops;
+    return;
+  }
+  for (auto& p : pending_) {
+    if (p.get() == &c) retired_.push_back(std::move(p));
+  }
+  pending_.erase(std::remove(pending_.begin(), pending_.end(), nullptr), pending_.end());
 }
 
-// At most max_read_bytes_per_tick per loop: a client that sends faster than the server parses
-// must not keep it here, away from its simulation steps, state messages and watchdog (a garbage
-// flood used to hold it 6.4 s, issue 23). What is left stays in the socket for the next loop.
-void RobotServer::Read(Timestamp_ns now_ns) {
+void RobotServer::Promote(Connection& c) {
+  if (client_) Drop(*client_, "replaced by a new client from " + c.peer);
+  for (auto& p : pending_) {
+    if (p.get() == &c) client_ = std::move(p);
+  }
+  pending_.erase(std::remove(pending_.begin(), pending_.end(), nullptr), pending_.end());
+  CHECK(client_.get() == &c) << "Promote: not a pending connection";
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++stats_.clients;
+}
+
+void RobotServer::FreeClosed() { retired_.clear(); }
+
+std::vector<RobotServer::Connection*> RobotServer::PendingConnections() const {
+  std::vector<Connection*> out;
+  out.reserve(pending_.size());
+  for (const auto& p : pending_) out.push_back(p.get());
+  return out;
+}
+
+void RobotServer::ClosePendingWithoutHello(Timestamp_ns now_ns) {
+  const Timestamp_ns timeout_ns = core::SecondsToNanoseconds(options_.hello_timeout_s);
+  while (!pending_.empty() && now_ns - pending_.front()->connected_ns > timeout_ns) {
+    Drop(*pending_.front(), "closed: no hello within " +
+                                core::FormatExact(options_.hello_timeout_s) + " s");
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.hello_timeouts;
+  }
+}
+
+// At most max_read_bytes_per_tick per connection per loop: a connection that sends faster than
+// the server parses must not keep it here, away from its simulation steps, state messages and
+// watchdog (a garbage flood used to hold it 6.4 s, issue 23). What is left stays in the socket
+// for the next loop.
+void RobotServer::Read(Connection& c, Timestamp_ns now_ns) {
   char buffer[kReadChunkBytes];
   std::size_t budget = static_cast<std::size_t>(options_.max_read_bytes_per_tick);
-  while (client_ && budget > 0) {
-    const ssize_t n =
-        ::recv(client_->fd.get(), buffer, std::min(sizeof(buffer), budget), MSG_DONTWAIT);
+  while (!c.closed && budget > 0) {
+    const ssize_t n = ::recv(c.fd.get(), buffer, std::min(sizeof(buffer), budget), MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EINTR) continue;
-      if (errno != EAGAIN && errno != EWOULDBLOCK) {
-        DropClient("failed: " + robot::ErrnoText(errno), /*stop_robot=*/true);
-      }
+      if (errno != EAGAIN && errno != EWOULDBLOCK) Drop(c, "failed: " + robot::ErrnoText(errno));
       return;
     }
     if (n == 0) {
-      DropClient("closed the connection", /*stop_robot=*/true);
+      Drop(c, "closed the connection");
       return;
     }
     budget -= static_cast<std::size_t>(n);
-    client_->lines.Append(std::string_view(buffer, static_cast<std::size_t>(n)));
+    c.lines.Append(std::string_view(buffer, static_cast<std::size_t>(n)));
     std::string line;
-    while (client_) {
-      const robot::LineSplitter::Result result = client_->lines.Next(&line);
+    while (!c.closed) {
+      const robot::LineSplitter::Result result = c.lines.Next(&line);
       if (result == robot::LineSplitter::Result::kNone) break;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         ++stats_.lines;
       }
       if (result == robot::LineSplitter::Result::kTooLong) {
-        Nack(robot::kUnknownSeq, std::string(robot::kReasonLineTooLong) + ": more than " +
-                                     std::to_string(robot::kMaxLineBytes) + " bytes");
+        Nack(c, robot::kUnknownSeq, std::string(robot::kReasonLineTooLong) + ": more than " +
+                                        std::to_string(robot::kMaxLineBytes) + " bytes");
       } else {
-        HandleLine(line, now_ns);
+        HandleLine(c, line, now_ns);
       }
-      if (client_ && !BoundSendBuffer()) return;
+      if (!c.closed && !BoundSendBuffer(c)) return;
     }
   }
 }
 
-void RobotServer::HandleLine(const std::string& line, Timestamp_ns now_ns) {
+void RobotServer::HandleLine(Connection& c, const std::string& line, Timestamp_ns now_ns) {
   robot::ClientMessage m;
   std::string reason;
   if (!robot::DecodeClientMessage(line, &m, &reason)) {
-    Nack(m.seq, reason);
+    Nack(c, m.seq, reason);
     // A client of another protocol or version understands nothing that follows.
-    if (reason.rfind(robot::kReasonUnsupportedProtocol, 0) == 0) client_->close_after_flush = true;
+    if (reason.rfind(robot::kReasonUnsupportedProtocol, 0) == 0) c.close_after_flush = true;
     return;
   }
   if (m.type == robot::MessageType::kHello) {
-    robot::RobotHello hello;
-    hello.robot = options_.robot_name;
-    hello.limits = model_.limits();  // fixed at construction: no lock needed
-    hello.heartbeat_timeout_s = options_.heartbeat_timeout_s;
-    hello.state_period_s = options_.state_period_s;
-    std::string answer;
-    CHECK(robot::EncodeRobotHello(hello, &answer)) << "the configured limits are finite";
-    Answer(answer);
-    if (!client_->hello_done) LOG(INFO) << "mimic_robot_sim: hello from '" << m.hello.client << "'";
-    client_->hello_done = true;
+    AnswerHello(c, m);
   } else {
-    if (!client_->hello_done) {
-      Nack(m.seq, std::string(robot::kReasonHelloRequired) + ": send a hello first");
+    if (!c.hello_done) {
+      Nack(c, m.seq, std::string(robot::kReasonHelloRequired) + ": send a hello first");
       return;
     }
     if (m.type != robot::MessageType::kHeartbeat) {
       const std::string invalid = robot::ValidateCommand(m.command, model_.limits());
       if (!invalid.empty()) {
-        Nack(m.seq, invalid);
+        Nack(c, m.seq, invalid);
         return;
       }
       Execute(m.command);
     }
-    Answer(robot::EncodeAck(m.seq));
+    Answer(c, robot::EncodeAck(m.seq));
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.acks;
   }
-  client_->last_valid_ns = now_ns;
-  if (client_->watchdog_stopped) {
-    LOG(INFO) << "mimic_robot_sim: client " << client_->peer << " is talking again";
-    client_->watchdog_stopped = false;
+  c.last_valid_ns = now_ns;
+  if (c.watchdog_stopped) {
+    LOG(INFO) << "mimic_robot_sim: client " << c.peer << " is talking again";
+    c.watchdog_stopped = false;
   }
+}
+
+void RobotServer::AnswerHello(Connection& c, const robot::ClientMessage& m) {
+  robot::RobotHello hello;
+  hello.robot = options_.robot_name;
+  hello.limits = model_.limits();  // fixed at construction: no lock needed
+  hello.heartbeat_timeout_s = options_.heartbeat_timeout_s;
+  hello.state_period_s = options_.state_period_s;
+  std::string answer;
+  CHECK(robot::EncodeRobotHello(hello, &answer)) << "the configured limits are finite";
+  Answer(c, answer);
+  if (c.hello_done) return;
+  LOG(INFO) << "mimic_robot_sim: hello from '" << m.hello.client << "' at " << c.peer;
+  c.hello_done = true;
+  Promote(c);
 }
 
 void RobotServer::Execute(const robot::RobotCommand& c) {
@@ -268,15 +331,15 @@ void RobotServer::Execute(const robot::RobotCommand& c) {
   }
 }
 
-void RobotServer::Answer(const std::string& line) {
-  client_->out.Append(line);
-  const auto pending = static_cast<std::int64_t>(client_->out.pending());
+void RobotServer::Answer(Connection& c, const std::string& line) {
+  c.out.Append(line);
+  const auto pending = static_cast<std::int64_t>(c.out.pending());
   std::lock_guard<std::mutex> lock(mutex_);
   stats_.max_pending_bytes = std::max(stats_.max_pending_bytes, pending);
 }
 
-void RobotServer::Nack(std::int64_t seq, const std::string& reason) {
-  Answer(robot::EncodeNack(seq, reason));
+void RobotServer::Nack(Connection& c, std::int64_t seq, const std::string& reason) {
+  Answer(c, robot::EncodeNack(seq, reason));
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.nacks;
@@ -285,28 +348,26 @@ void RobotServer::Nack(std::int64_t seq, const std::string& reason) {
   LOG_EVERY_N(WARNING, kLogEveryNthNack) << "mimic_robot_sim: nack seq " << seq << ": " << reason;
 }
 
-void RobotServer::Flush() {
+void RobotServer::Flush(Connection& c) {
   std::string error;
-  if (!client_->out.Flush(client_->fd.get(), &error)) {
-    DropClient("failed: " + error, /*stop_robot=*/true);
+  if (!c.out.Flush(c.fd.get(), &error)) {
+    Drop(c, "failed: " + error);
     return;
   }
-  if (client_->out.pending() > static_cast<std::size_t>(options_.max_send_buffer_bytes)) {
-    DropClient("is not reading", /*stop_robot=*/true);
+  if (c.out.pending() > static_cast<std::size_t>(options_.max_send_buffer_bytes)) {
+    Drop(c, "is not reading");
     return;
   }
-  if (client_->close_after_flush && client_->out.pending() == 0) {
-    DropClient("spoke an unsupported protocol", /*stop_robot=*/true);
-  }
+  if (c.close_after_flush && c.out.pending() == 0) Drop(c, "spoke an unsupported protocol");
 }
 
-bool RobotServer::BoundSendBuffer() {
-  if (client_->out.pending() > static_cast<std::size_t>(options_.max_send_buffer_bytes)) Flush();
-  return client_.has_value();
+bool RobotServer::BoundSendBuffer(Connection& c) {
+  if (c.out.pending() > static_cast<std::size_t>(options_.max_send_buffer_bytes)) Flush(c);
+  return !c.closed;
 }
 
 void RobotServer::CheckWatchdog(Timestamp_ns now_ns) {
-  if (!client_ || !client_->hello_done || client_->watchdog_stopped) return;
+  if (!client_ || client_->watchdog_stopped) return;
   const Timestamp_ns silent_ns = now_ns - client_->last_valid_ns;
   if (silent_ns <= heartbeat_timeout_ns_) return;
   client_->watchdog_stopped = true;
@@ -322,7 +383,7 @@ void RobotServer::CheckWatchdog(Timestamp_ns now_ns) {
 
 void RobotServer::PublishState(Timestamp_ns now_ns) {
   const robot::RobotModelState s = ModelState();
-  const bool client = client_ && client_->hello_done;
+  const bool client = client_ != nullptr;
   if (state_log_) state_log_->Append(now_ns, s, client);
   if (!client) return;
   robot::RobotStateMessage m;
@@ -341,7 +402,7 @@ void RobotServer::PublishState(Timestamp_ns now_ns) {
     LOG_FIRST_N(ERROR, 1) << "mimic_robot_sim: the simulated state is not finite";
     return;
   }
-  Answer(line);
+  Answer(*client_, line);
   std::lock_guard<std::mutex> lock(mutex_);
   ++stats_.states_sent;
 }

@@ -2,8 +2,13 @@
 // The robot side of the robot protocol (docs/robot-protocol.md) around a simulated robot
 // (robot/robot_model.h), in its own thread.
 //
-// - One client at a time. A new connection replaces the current one (the old socket is closed):
-//   a client that crashed and restarted must not be locked out by its own half-open socket.
+// - One client at a time: the connection that last said a valid hello. A new connection waits
+//   as a pending one (it gets answers, but its lines reach neither the robot nor the client)
+//   until it says hello, which makes it the client and closes the old one: a client that
+//   crashed and restarted is not locked out by its own half-open socket, and a connection that
+//   never says hello (a scanner, a garbage flood) cannot take the robot from its client. A
+//   pending connection is closed after hello_timeout_s; beyond max_pending_connections the
+//   oldest one is.
 // - The robot stops (brakes to a standstill, head holds) whenever it loses its client: the
 //   connection closes, is replaced, or no valid message has arrived for heartbeat_timeout_s.
 // - Every line gets an answer in order: commands and heartbeats an ack, or a nack with a reason
@@ -16,9 +21,9 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "robot/clock.h"
 #include "robot/line_splitter.h"
@@ -32,7 +37,10 @@
 namespace mimic::tools::robot_sim {
 
 struct ServerStats {
-  std::int64_t connections = 0;
+  std::int64_t connections = 0;       // accepted
+  std::int64_t clients = 0;           // connections that said hello and became the client
+  std::int64_t hello_timeouts = 0;    // pending connections closed without a hello in time
+  std::int64_t pending_evicted = 0;   // pending ones closed for a newer (too many pending)
   std::int64_t lines = 0;  // lines received
   std::int64_t acks = 0;
   std::int64_t nacks = 0;
@@ -66,32 +74,41 @@ class RobotServer {
   ServerStats Stats() const;
 
  private:
-  struct Client {
+  struct Connection {
     robot::UniqueFd fd;
     std::string peer;
     robot::LineSplitter lines{robot::kMaxLineBytes};
     robot::SendBuffer out;
     bool hello_done = false;
     bool close_after_flush = false;
+    core::Timestamp_ns connected_ns = 0;
     core::Timestamp_ns last_valid_ns = 0;
     bool watchdog_stopped = false;
+    bool closed = false;  // dropped in this loop; freed at its end (retired_)
   };
 
   void Run();
   void Simulate(core::Timestamp_ns now_ns);
   void Accept(core::Timestamp_ns now_ns);
-  void Read(core::Timestamp_ns now_ns);
-  void HandleLine(const std::string& line, core::Timestamp_ns now_ns);
+  void Read(Connection& c, core::Timestamp_ns now_ns);
+  void HandleLine(Connection& c, const std::string& line, core::Timestamp_ns now_ns);
+  void AnswerHello(Connection& c, const robot::ClientMessage& m);
+  // A pending connection said hello: it becomes the client, the old client is closed.
+  void Promote(Connection& c);
   // Applies a decoded, validated command under the model's mutex.
   void Execute(const robot::RobotCommand& command);
-  void Answer(const std::string& line);
-  void Nack(std::int64_t seq, const std::string& reason);
-  void Flush();
-  // After an answer: beyond max_send_buffer_bytes queued, flushes (dropping a client that does
-  // not read). False when the client is gone.
-  bool BoundSendBuffer();
-  void DropClient(const std::string& why, bool stop_robot);
+  void Answer(Connection& c, const std::string& line);
+  void Nack(Connection& c, std::int64_t seq, const std::string& reason);
+  void Flush(Connection& c);
+  // After an answer: beyond max_send_buffer_bytes queued, flushes (dropping a connection that
+  // does not read). False when the connection is gone.
+  bool BoundSendBuffer(Connection& c);
+  // Closes `c` (the client or a pending one); the client's loss stops the robot.
+  void Drop(Connection& c, const std::string& why);
   void CheckWatchdog(core::Timestamp_ns now_ns);
+  void ClosePendingWithoutHello(core::Timestamp_ns now_ns);
+  void FreeClosed();
+  std::vector<Connection*> PendingConnections() const;
   void PublishState(core::Timestamp_ns now_ns);
   void StopRobot();
 
@@ -108,7 +125,10 @@ class RobotServer {
 
   // The server thread's own.
   robot::UniqueFd listen_fd_;
-  std::optional<Client> client_;
+  std::unique_ptr<Connection> client_;                // said hello; may be null
+  std::vector<std::unique_ptr<Connection>> pending_;  // no hello yet, oldest first
+  // Dropped in this loop: kept alive to its end, so no reference taken in the loop dangles.
+  std::vector<std::unique_ptr<Connection>> retired_;
   std::unique_ptr<StateLog> state_log_;
   core::Timestamp_ns next_step_ns_ = 0;
   core::Timestamp_ns next_state_ns_ = 0;

@@ -22,6 +22,9 @@ RobotSimOptions LoadRobotSimOptions(const core::ConfigNode& node) {
                                         Range::AtLeast(kMinSendBufferBytes));
   o.max_read_bytes_per_tick =
       node.GetInt("max_read_bytes_per_tick", o.max_read_bytes_per_tick, Range::AtLeast(1));
+  o.hello_timeout_s = node.GetDouble("hello_timeout_s", o.hello_timeout_s, Range::Positive());
+  o.max_pending_connections =
+      node.GetInt("max_pending_connections", o.max_pending_connections, Range::AtLeast(1));
   o.robot_name = node.GetString("robot_name", o.robot_name);
   if (o.state_period_s <= 0.0) node.Fail("state_period_s", "must be positive");
   if (o.step_s > o.state_period_s) node.Fail("step_s", "must not exceed state_period_s");

@@ -16,7 +16,9 @@ struct RobotSimOptions {
   double state_period_s = 0.05;       // a state message and a state CSV row this often (20 Hz)
   double heartbeat_timeout_s = 0.5;   // the robot stops when its client is silent this long
   int max_send_buffer_bytes = 65536;  // to a client that does not read; beyond it, disconnect
-  int max_read_bytes_per_tick = 65536;  // read from the client per loop, the rest waits
+  int max_read_bytes_per_tick = 65536;  // read from each connection per loop, the rest waits
+  double hello_timeout_s = 2.0;  // a new connection must say hello this soon, or is closed
+  int max_pending_connections = 4;  // connections without a hello yet; a newer closes the oldest
   std::string robot_name = "mimic_robot_sim";  // in the hello
 };
 
