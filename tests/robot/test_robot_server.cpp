@@ -479,24 +479,28 @@ class RobotServerStateLogTest : public RobotServerTest {
 };
 
 // A row per state period of the robot's clock: the one at the start (before any client) and
-// one for each of the 10 periods advanced; the robot drove toward its target meanwhile.
+// one for each of the 10 periods advanced; the robot drove toward its target meanwhile, and
+// since_valid_s counts the time since the client's move_to (sent at the start: no time passed).
 TEST_F(RobotServerStateLogTest, StateLogHasARowPerStatePeriod) {
+  const core::Timestamp_ns start_ns = clock_->Now_ns();
   auto client = Hello();
   client->Send(R"({"type":"move_to","seq":1,"x":0.5,"y":0,"max_speed":0.3})");
   ASSERT_EQ(client->NextAnswer(), R"({"type":"ack","seq":1})");
   const int periods = PeriodsIn(0.5);
   AdvanceStatePeriods(client.get(), periods);
   server_->Stop();
-  core::TableReader reader(state_csv_, ',');
-  int rows = 0;
+  const std::vector<StateLogRow> rows = ReadStateLog(state_csv_);
+  ASSERT_EQ(static_cast<int>(rows.size()), 1 + periods);
+  EXPECT_FALSE(rows[0].client);
+  EXPECT_FALSE(rows[0].since_valid_s.has_value()) << "no client had spoken yet";
   bool moved = false;
-  while (reader.Next()) {
-    reader.RequireFields(13);
-    EXPECT_EQ(reader.size(), 13);
-    moved = moved || reader.Double(4) > 0.0;  // v_mps
-    ++rows;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    moved = moved || rows[i].v_mps > 0.0;
+    EXPECT_TRUE(rows[i].client);
+    ASSERT_TRUE(rows[i].since_valid_s.has_value());
+    EXPECT_NEAR(*rows[i].since_valid_s, core::NanosecondsToSeconds(rows[i].t_ns - start_ns), 1e-12);
+    EXPECT_NEAR(*rows[i].since_valid_s, static_cast<double>(i) * options_.state_period_s, 1e-9);
   }
-  EXPECT_EQ(rows, 1 + periods);
   EXPECT_TRUE(moved);
 }
 

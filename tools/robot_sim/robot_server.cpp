@@ -299,6 +299,7 @@ void RobotServer::HandleLine(Connection& c, const std::string& line, Timestamp_n
     ++stats_.acks;
   }
   c.last_valid_ns = now_ns;
+  if (client_.get() == &c) last_valid_ns_ = now_ns;
   if (c.watchdog_stopped) {
     LOG(INFO) << "mimic_robot_sim: client " << c.peer << " is talking again";
     c.watchdog_stopped = false;
@@ -384,7 +385,9 @@ void RobotServer::CheckWatchdog(Timestamp_ns now_ns) {
 void RobotServer::PublishState(Timestamp_ns now_ns) {
   const robot::RobotModelState s = ModelState();
   const bool client = client_ != nullptr;
-  if (state_log_) state_log_->Append(now_ns, s, client);
+  std::optional<double> since_valid_s;
+  if (last_valid_ns_) since_valid_s = core::NanosecondsToSeconds(now_ns - *last_valid_ns_);
+  if (state_log_) state_log_->Append(now_ns, s, client, since_valid_s);
   if (!client) return;
   robot::RobotStateMessage m;
   m.t_ns = now_ns;

@@ -21,6 +21,7 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -132,6 +133,8 @@ class RobotServer {
   std::unique_ptr<StateLog> state_log_;
   core::Timestamp_ns next_step_ns_ = 0;
   core::Timestamp_ns next_state_ns_ = 0;
+  // The last valid message from the client (or from one that has gone), for the state log.
+  std::optional<core::Timestamp_ns> last_valid_ns_;
 
   int port_ = 0;
   robot::WakeEvent wake_;

@@ -12,10 +12,10 @@
 namespace mimic::tools::robot_sim {
 
 namespace {
-constexpr int kColumns = 13;
+constexpr int kColumns = 14;
 constexpr char kHeader[] =
     "#timestamp [ns],x_m,y_m,yaw_rad,v_mps,omega_radps,pan_rad,tilt_rad,moving,mode,"
-    "target_x_m,target_y_m,client";
+    "target_x_m,target_y_m,client,since_valid_s";
 }  // namespace
 
 StateLog::StateLog(const std::string& path)
@@ -25,14 +25,16 @@ StateLog::StateLog(const std::string& path)
   out_ << kHeader << '\n';
 }
 
-void StateLog::Append(core::Timestamp_ns t_ns, const robot::RobotModelState& s, bool client) {
+void StateLog::Append(core::Timestamp_ns t_ns, const robot::RobotModelState& s, bool client,
+                      std::optional<double> since_valid_s) {
   using core::FormatExact;
   out_ << t_ns << ',' << FormatExact(s.p_WE_m.x()) << ',' << FormatExact(s.p_WE_m.y()) << ','
        << FormatExact(s.yaw_rad) << ',' << FormatExact(s.v_mps) << ',' << FormatExact(s.omega_radps)
        << ',' << FormatExact(s.pan_rad) << ',' << FormatExact(s.tilt_rad) << ','
        << (s.moving() ? 1 : 0) << ',' << robot::BaseModeName(s.mode) << ','
        << (s.has_target ? FormatExact(s.target_WE_m.x()) : "") << ','
-       << (s.has_target ? FormatExact(s.target_WE_m.y()) : "") << ',' << (client ? 1 : 0) << '\n';
+       << (s.has_target ? FormatExact(s.target_WE_m.y()) : "") << ',' << (client ? 1 : 0) << ','
+       << (since_valid_s ? FormatExact(*since_valid_s) : "") << '\n';
   out_.flush();
   // A full disk must not stop the robot simulation; say so once.
   if (!out_.good()) {
@@ -56,6 +58,7 @@ std::vector<StateLogRow> ReadStateLog(const std::string& path) {
     r.moving = reader.Int64(8) != 0;
     r.mode = reader.String(9);
     r.client = reader.Int64(12) != 0;
+    if (!reader.String(13).empty()) r.since_valid_s = reader.Double(13);
     rows.push_back(r);
   }
   return rows;

@@ -3,13 +3,17 @@
 // and flushed row by row, so a simulator that is killed leaves every row up to its end.
 //
 //   #timestamp [ns],x_m,y_m,yaw_rad,v_mps,omega_radps,pan_rad,tilt_rad,moving,mode,
-//    target_x_m,target_y_m,client
+//    target_x_m,target_y_m,client,since_valid_s
 //
 // Pose in the robot frame WE; timestamps on the steady clock (robot/clock.h); moving and
-// client are 0/1 (client: a client has completed its hello); target_* empty without a target.
+// client are 0/1 (client: a client has completed its hello); target_* empty without a target;
+// since_valid_s: seconds since the last valid message from a client (this one or one that has
+// gone), empty before the first, so "how long did the robot move after its operator's last
+// word" is read off the log (the robot-link soak, docs/robot.md).
 
 #include <Eigen/Core>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,7 +25,8 @@ namespace mimic::tools::robot_sim {
 class StateLog {
  public:
   explicit StateLog(const std::string& path);  // throws core::Error if unwritable
-  void Append(core::Timestamp_ns t_ns, const robot::RobotModelState& state, bool client);
+  void Append(core::Timestamp_ns t_ns, const robot::RobotModelState& state, bool client,
+              std::optional<double> since_valid_s);
 
  private:
   std::string path_;
@@ -40,6 +45,7 @@ struct StateLogRow {
   bool moving = false;
   std::string mode;
   bool client = false;
+  std::optional<double> since_valid_s;
 };
 
 // Reads a state log; throws core::Error naming the file and line on a malformed row.
