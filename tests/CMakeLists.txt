@@ -26,6 +26,11 @@ foreach(source ${MIMIC_TEST_SOURCES})
     mimic::core mimic::frontend mimic::backend mimic::robot mimic_tools_common
     ${MIMIC_TOOL_LIBRARIES})
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  # GCC 12 under -fsanitize=address reports libstdc++'s own std::regex / std::function members
+  # as maybe-uninitialized (a false positive in its headers; the release build keeps the error).
+  if(MIMIC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND name STREQUAL "test_app_config")
+    target_compile_options(${target} PRIVATE -Wno-error=maybe-uninitialized)
+  endif()
   # The headless-Chromium test of the operator page carries the label `browser` instead (one
   # label: a list would be split into separate PROPERTIES arguments).
   set(labels "${module}")
