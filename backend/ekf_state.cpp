@@ -167,6 +167,15 @@ std::shared_ptr<SensorAlignment> EkfState::AddSensorAlignment(const Eigen::Vecto
   return alignment;
 }
 
+std::shared_ptr<TimeOffset> EkfState::AddTimeOffset(double t_d_s, double variance_s2) {
+  CHECK(!has_time_offset_) << "the state already has a time offset";
+  CHECK(std::isfinite(variance_s2) && variance_s2 >= 0.0) << "bad time-offset variance " << variance_s2;
+  auto offset = std::make_shared<TimeOffset>();
+  Insert(offset, Eigen::Matrix<double, 1, 1>(t_d_s), {}, Eigen::Matrix<double, 1, 1>(variance_s2));
+  has_time_offset_ = true;
+  return offset;
+}
+
 std::shared_ptr<RayFeature> EkfState::AddRayFeature(const RayFeature::Vector& ray_W,
                                                     const std::vector<JacobianBlock>& blocks,
                                                     const Eigen::Matrix<double, 6, 6>& N) {
@@ -184,6 +193,7 @@ void EkfState::Remove(const Variable& feature) {
   CHECK(it != variables_.end());
   CHECK_GE(it - variables_.begin(), kNumInterfaceVariables) << "the interface variables stay";
   if (dynamic_cast<const SensorAlignment*>(&feature) != nullptr) has_alignment_ = false;
+  if (dynamic_cast<const TimeOffset*>(&feature) != nullptr) has_time_offset_ = false;
 
   const int i = feature.index();
   const int k = feature.size();
@@ -304,6 +314,12 @@ void EkfState::AddPointFeatureNoise(double variance_m2) {
     if (point == nullptr || point->known()) continue;
     P_.block<3, 3>(v->index(), v->index()).diagonal().array() += variance_m2;
   }
+}
+
+void EkfState::AddVariableNoise(const Variable& v, double variance) {
+  CheckContains(v);
+  CHECK(std::isfinite(variance) && variance >= 0.0);
+  P_.block(v.index(), v.index(), v.size(), v.size()).diagonal().array() += variance;
 }
 
 }  // namespace mimic::backend

@@ -53,9 +53,10 @@ class EkfState {
   // All variables in state order: the six interface variables, then the features.
   const std::vector<std::shared_ptr<Variable>>& variables() const { return variables_; }
   // Map features (points and rays): the variables after the interface block, less the
-  // sensor alignment when there is one.
+  // calibration variables (sensor alignment, time offset) there are.
   int num_features() const {
-    return static_cast<int>(variables_.size()) - kNumInterfaceVariables - (has_alignment_ ? 1 : 0);
+    return static_cast<int>(variables_.size()) - kNumInterfaceVariables - (has_alignment_ ? 1 : 0) -
+           (has_time_offset_ ? 1 : 0);
   }
   bool Contains(const Variable& v) const { return v.owner_ == this; }
 
@@ -97,6 +98,9 @@ class EkfState {
   // block's variables and among the features; the motion model leaves it constant.
   std::shared_ptr<SensorAlignment> AddSensorAlignment(const Eigen::Vector3d& dtheta_WO_rad,
                                                       const Eigen::Matrix3d& P_dtheta_rad2);
+  // The camera-inertial time offset t_d (TimeOffset), independent of all, with variance
+  // variance_s2; like the alignment it stays in the state among the features.
+  std::shared_ptr<TimeOffset> AddTimeOffset(double t_d_s, double variance_s2);
   std::shared_ptr<RayFeature> AddRayFeature(const RayFeature::Vector& ray_W,
                                             const std::vector<JacobianBlock>& blocks,
                                             const Eigen::Matrix<double, 6, 6>& N);
@@ -134,6 +138,8 @@ class EkfState {
   // P_yy ← P_yy + variance I for every point feature that is not known (a random walk of the
   // map points; ProcessNoiseOptions::sigma_point_drift_m_per_sqrt_s).
   void AddPointFeatureNoise(double variance_m2);
+  // P_vv ← P_vv + variance I: a random walk of one variable over a step (e.g. the time offset).
+  void AddVariableNoise(const Variable& v, double variance);
 
  private:
   static constexpr int kNumInterfaceVariables = 6;
@@ -156,6 +162,7 @@ class EkfState {
   std::shared_ptr<Acceleration> a_W_;
   std::shared_ptr<AccelBias> b_W_;
   bool has_alignment_ = false;
+  bool has_time_offset_ = false;
 };
 
 }  // namespace mimic::backend

@@ -98,6 +98,16 @@ class SensorAlignment final : public VectorVariable<3> {
   const char* name() const override { return "dtheta_WO"; }
 };
 
+// The camera-inertial time offset t_d (s): the camera frame stamped t_c was exposed at
+// t_c + t_d on the inertial clock, the clock the state runs on (OpenVINS' and VINS-Mono's
+// convention). A camera stamped on arrival has t_d < 0 (its latency). The image measurement is
+// predicted at t_c + t_d (backend/exposure_pose.h); the motion model leaves t_d constant, up
+// to an optional random walk (a drifting clock).
+class TimeOffset final : public VectorVariable<1> {
+ public:
+  const char* name() const override { return "t_d"; }
+};
+
 // ---- Map features -----------------------------------------------------------------------
 
 // A 3-D point y^W (m). Known features (the screen corners) enter with zero or tiny covariance.

@@ -128,6 +128,10 @@ bool Estimator::PredictTo(core::Timestamp_ns t_ns) {
     LOG(WARNING) << "prediction to " << t_ns << " ns failed: " << EkfStatusName(status);
     return false;
   }
+  if (time_offset_ && dt_s > 0.0) {
+    const double q = filter_.time_offset.random_walk_s_per_sqrt_s;
+    state_->AddVariableNoise(*time_offset_, q * q * dt_s);
+  }
   t_state_ns_ = t_ns;
   return true;
 }
@@ -299,6 +303,10 @@ bool Estimator::Bootstrap(const core::CameraFrame& frame) {
   if (verify && !start_pose_from_pnp_ && !AssumedStartVerified(cuts, x0)) return false;
 
   state_ = std::make_unique<EkfState>(x0, P0);
+  if (filter_.time_offset.estimate) {
+    const double sigma_s = filter_.time_offset.sigma_s;
+    time_offset_ = state_->AddTimeOffset(filter_.time_offset.initial_s, sigma_s * sigma_s);
+  }
   t_state_ns_ = frame.t_ns;
   if (latest_orientation_) Align(*latest_orientation_);
   bootstrap_missing_.clear();
@@ -493,6 +501,7 @@ bool Estimator::JudgeProbation(const FrameResult& result) {
   alignment_end_ns_ = 0;
   alignment_mean_ = core::RotationMean();
   alignment_.reset();
+  time_offset_.reset();
   q_WO_ = Eigen::Quaterniond::Identity();
   start_pose_from_pnp_ = false;
   bootstrap_attempts_ = 0;
@@ -505,6 +514,7 @@ bool Estimator::JudgeProbation(const FrameResult& result) {
 
 void Estimator::SelectFeatures(FrameWork* work) const {
   const double sigma_px = filter_.measurement.sigma_pixel_px;
+  const ExposurePose exposure = Exposure();
   for (const auto& entry : map_) {
     if (entry->measured()) work->points.push_back(entry.get());
     if (entry->ray) work->rays.push_back(entry.get());
@@ -513,7 +523,7 @@ void Estimator::SelectFeatures(FrameWork* work) const {
 
   for (size_t i = 0; i < work->points.size(); ++i) {
     MapEntry& entry = *work->points[i];
-    auto prediction = PredictEntry(entry);
+    auto prediction = PredictEntry(entry, exposure);
     frontend::SelectionCandidate candidate;
     candidate.in_view = prediction.has_value() && prediction->depth_m > 0.0;
     candidate.first = entry.known && stage_ == BootstrapStage::kProbation;
@@ -554,7 +564,8 @@ void Estimator::SelectFeatures(FrameWork* work) const {
     report.status = FeatureTrackStatus::kInitializing;
     double best_weight = -1.0;
     for (size_t k = 0; k < depths_m.size(); ++k) {
-      const auto p = PredictRayFeature(*state_, camera_, *entry.ray, depths_m[k], sigma_px);
+      const auto p =
+          PredictRayFeature(*state_, camera_, *entry.ray, depths_m[k], sigma_px, &exposure);
       if (!p || p->depth_m <= 0.0) continue;
       predictions[k] = ToPredicted(*p);
       if (weights[k] > best_weight) {
@@ -629,12 +640,13 @@ void Estimator::UpdateWithImage(FrameWork* work) {
   ApplyImageUpdate(matches, accepted, &measured);
   // 4. The rescue: the other gated matches predicted again from the updated state.
   if (accepted.size() < gated.size()) {
+    const ExposurePose exposure = Exposure();  // of the updated state
     std::vector<ImagePrediction> again;
     std::vector<int> rescued;
     again.reserve(gated.size());
     for (const int k : gated) {
       if (measured[k]) continue;
-      auto prediction = PredictEntry(*work->points[work->matched[k]]);
+      auto prediction = PredictEntry(*work->points[work->matched[k]], exposure);
       if (!prediction) continue;
       again.push_back(*prediction);
       if (MatchMahalanobisSquared({&again.back(), matches[k].z_px}) > outliers.chi2_gate) continue;
@@ -743,13 +755,15 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   if (!detection.detected()) return;
   auto entry = std::make_unique<MapEntry>();
   const double sigma_px = filter_.measurement.sigma_pixel_px;
+  const ExposurePose exposure = Exposure();
   if (filter_.map.feature_initialization == FeatureInitialization::kInverseDepth) {
     entry->idp = AddInverseDepthFromPixel(camera_, detection.corner.uv_px, sigma_px,
                                           filter_.map.initial_inverse_depth_per_m,
-                                          filter_.map.sigma_inverse_depth_per_m, state_.get());
+                                          filter_.map.sigma_inverse_depth_per_m, state_.get(),
+                                          &exposure);
     if (!entry->idp) return;
   } else {
-    entry->ray = AddRayFromPixel(camera_, detection.corner.uv_px, sigma_px, state_.get());
+    entry->ray = AddRayFromPixel(camera_, detection.corner.uv_px, sigma_px, state_.get(), &exposure);
     if (!entry->ray) return;
     entry->particles.emplace(frontend_.depth_init);
   }
@@ -769,12 +783,15 @@ void Estimator::DetectNewFeature(const cv::Mat& image, const FrameWork& work) {
   map_.push_back(std::move(entry));
 }
 
-std::optional<ImagePrediction> Estimator::PredictEntry(const MapEntry& entry) const {
+std::optional<ImagePrediction> Estimator::PredictEntry(const MapEntry& entry,
+                                                      const ExposurePose& exposure) const {
   const double sigma_px = filter_.measurement.sigma_pixel_px;
-  if (entry.point) return PredictPointFeature(*state_, camera_, *entry.point, sigma_px);
-  if (entry.idp) return PredictInverseDepthFeature(*state_, camera_, *entry.idp, sigma_px);
+  if (entry.point) return PredictPointFeature(*state_, camera_, *entry.point, sigma_px, &exposure);
+  if (entry.idp) return PredictInverseDepthFeature(*state_, camera_, *entry.idp, sigma_px, &exposure);
   return std::nullopt;
 }
+
+ExposurePose Estimator::Exposure() const { return ExposurePoseOf(*state_, time_offset_.get()); }
 
 std::optional<Eigen::Vector3d> Estimator::PointEstimate(const MapEntry& entry) const {
   if (entry.point) return state_->Value(*entry.point);
@@ -800,9 +817,10 @@ void Estimator::ConvertLinearFeatures() {
 }
 
 frontend::CameraPose Estimator::CameraPoseEstimate() const {
+  const ExposurePose exposure = Exposure();
   frontend::CameraPose pose;
-  pose.R_WI = core::QuatFromWxyz(state_->Value(state_->q_WI())).normalized().toRotationMatrix();
-  pose.p_WI_m = state_->Value(state_->p_WI());
+  pose.R_WI = core::QuatFromWxyz(exposure.q_WI_wxyz).normalized().toRotationMatrix();
+  pose.p_WI_m = exposure.p_WI_m;
   return pose;
 }
 
@@ -860,6 +878,10 @@ void Estimator::FillPose(FrameResult* result) const {
     for (const auto& entry : map_) {
       if (entry->measured()) ++result->features_in_map;
     }
+  }
+  if (time_offset_) {
+    result->time_offset = TimeOffsetEstimate{state_->Value(*time_offset_)(0),
+                                             std::sqrt(state_->Covariance(*time_offset_)(0, 0))};
   }
 }
 

@@ -163,8 +163,13 @@ class Estimator {
   // One image update with matches[k] for k in `which`; marks them measured when it applied.
   void ApplyImageUpdate(const std::vector<ImageMatch>& matches,
                         const std::vector<int>& which, std::vector<bool>* measured);
-  // The image prediction of a point or inverse-depth feature in the current state.
-  std::optional<ImagePrediction> PredictEntry(const MapEntry& entry) const;
+  // The image prediction of a point or inverse-depth feature in the current state, seen from
+  // `exposure` (Exposure()).
+  std::optional<ImagePrediction> PredictEntry(const MapEntry& entry, const ExposurePose& exposure) const;
+  // The pose this frame was exposed from: the state's, or with filter.time_offset.estimate
+  // extrapolated to the frame's stamp + t_d (backend/exposure_pose.h). Recomputed after each
+  // update, since it depends on the state.
+  ExposurePose Exposure() const;
   void ManageMap(const cv::Mat& image, FrameWork* work);
   void DeleteFailingFeatures();
   // Inverse-depth features whose linearity index is below map.max_linearity_index become
@@ -175,7 +180,8 @@ class Estimator {
   // The feature's 3-D point in the current estimate: the point, or an inverse-depth feature's
   // x0 + m/ρ while ρ > 0; nullopt otherwise (a ray, or ρ ≤ 0).
   std::optional<Eigen::Vector3d> PointEstimate(const MapEntry& entry) const;
-  // The camera's pose in the current state estimate (the camera frame is I).
+  // The camera's pose at this frame's exposure in the current state estimate (the camera frame
+  // is I).
   frontend::CameraPose CameraPoseEstimate() const;
   // The point feature's patch warped to the view T_WI where it is predicted at uv_px
   // (frontend/patch_warp.h); nullopt when warping is off, the feature has no reference, or the
@@ -210,6 +216,8 @@ class Estimator {
   core::RotationMean alignment_mean_;
   // The correction δθ of R^WO = R(δθ) R̂^WO (q_WO_ is R̂^WO); null until the window ends.
   std::shared_ptr<SensorAlignment> alignment_;
+  // The camera-inertial time offset t_d; null unless filter.time_offset.estimate.
+  std::shared_ptr<TimeOffset> time_offset_;
 
   std::vector<std::unique_ptr<MapEntry>> map_;
   std::optional<std::vector<cv::Mat>> known_patches_;  // LoadKnownPatches

@@ -49,15 +49,15 @@ std::optional<RayInitialization> RayFromPixel(const core::CameraModel& camera,
 
 std::shared_ptr<RayFeature> AddRayFromPixel(const core::CameraModel& camera,
                                             const Eigen::Vector2d& uv_px, double sigma_px,
-                                            EkfState* state) {
+                                            EkfState* state, const ExposurePose* exposure) {
   CHECK(state != nullptr);
+  const ExposurePose pose = exposure != nullptr ? *exposure : ExposurePoseOf(*state, nullptr);
   const std::optional<RayInitialization> init =
-      RayFromPixel(camera, state->Value(state->p_WI()), state->Value(state->q_WI()), uv_px);
+      RayFromPixel(camera, pose.p_WI_m, pose.q_WI_wxyz, uv_px);
   if (!init) return nullptr;
   const Eigen::Matrix<double, 6, 6> N =
       sigma_px * sigma_px * init->J_uv * init->J_uv.transpose();
-  return state->AddRayFeature(init->ray_W, {{&state->p_WI(), init->J_p}, {&state->q_WI(), init->J_q}},
-                              N);
+  return state->AddRayFeature(init->ray_W, ExposurePoseBlocks(*state, pose, init->J_p, init->J_q), N);
 }
 
 }  // namespace mimic::backend

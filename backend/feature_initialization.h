@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "backend/ekf_state.h"
+#include "backend/exposure_pose.h"
 #include "core/camera.h"
 
 namespace mimic::backend {
@@ -38,6 +39,7 @@ std::optional<RayInitialization> RayFromPixel(const core::CameraModel& camera,
 // nullptr when RayFromPixel fails.
 std::shared_ptr<RayFeature> AddRayFromPixel(const core::CameraModel& camera,
                                             const Eigen::Vector2d& uv_px, double sigma_px,
-                                            EkfState* state);
+                                            EkfState* state,
+    const ExposurePose* exposure = nullptr);
 
 }  // namespace mimic::backend

@@ -17,6 +17,9 @@ namespace {
 // Unit quaternions in configs are written (w, x, y, z); anything this far from unit length
 // is a typo rather than rounding.
 constexpr double kUnitQuaternionTolerance = 1e-6;
+// A camera-inertial offset beyond half a second is a broken clock, not a latency; the
+// exposure-pose extrapolation (exposure_pose.h) would not hold over it either.
+constexpr double kMaxTimeOffset_s = 0.5;
 
 // A standard deviation is squared into a covariance, multiplied with Jacobians and inverted in
 // the gain. Beyond this, in the key's SI unit (1000 km, 10^6 rad/s, ...), no value means
@@ -172,6 +175,18 @@ OutlierOptions LoadOutliers(const core::ConfigNode& node) {
   return o;
 }
 
+TimeOffsetOptions LoadTimeOffset(const core::ConfigNode& node) {
+  TimeOffsetOptions o;
+  o.estimate = node.GetBool("estimate", o.estimate);
+  o.initial_s = node.GetDouble("initial_s", o.initial_s,
+                               Range::Between(-kMaxTimeOffset_s, kMaxTimeOffset_s));
+  o.sigma_s = node.GetDouble("sigma_s", o.sigma_s, Range::Between(0.0, kMaxTimeOffset_s));
+  o.random_walk_s_per_sqrt_s =
+      node.GetDouble("random_walk_s_per_sqrt_s", o.random_walk_s_per_sqrt_s, Sigma());
+  if (o.estimate && !(o.sigma_s > 0.0)) node.Fail("sigma_s", "must be positive when estimate is true");
+  return o;
+}
+
 SensorSwitches LoadSwitches(const core::ConfigNode& node) {
   SensorSwitches o;
   o.use_vision = node.GetBool("use_vision", o.use_vision);
@@ -210,6 +225,7 @@ FilterOptions LoadFilterOptions(const core::ConfigNode& node) {
   if (node.Has("measurement_noise")) o.measurement = LoadMeasurement(node.Section("measurement_noise"));
   if (node.Has("map")) o.map = LoadMap(node.Section("map"));
   if (node.Has("outliers")) o.outliers = LoadOutliers(node.Section("outliers"));
+  if (node.Has("time_offset")) o.time_offset = LoadTimeOffset(node.Section("time_offset"));
   if (node.Has("sensors")) o.sensors = LoadSwitches(node.Section("sensors"));
   o.gravity_mps2 = node.GetDouble("gravity_mps2", o.gravity_mps2, Range::Positive());
   o.q_IS = LoadUnitQuaternion(node, "q_IS_wxyz");

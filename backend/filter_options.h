@@ -106,6 +106,19 @@ struct OutlierOptions {
   int ransac_min_matches = 3;
 };
 
+// The camera-inertial time offset t_d (backend/ekf_variable.h TimeOffset, exposure_pose.h).
+struct TimeOffsetOptions {
+  // Not in the paper: estimate t_d online (a state variable from the bootstrap on). Off, the
+  // frame is taken to be exposed at its stamp.
+  bool estimate = false;
+  double initial_s = 0.0;  // the prior mean of t_d [s] (exposure = stamp + t_d)
+  // The prior std [s]: a USB camera's latency is 30-100 ms, an AHRS's a few ms, so an unknown
+  // offset lies within about ±0.1 s (2σ).
+  double sigma_s = 0.05;
+  // A random walk of t_d [s/√s] for a drifting clock; 0: a constant offset.
+  double random_walk_s_per_sqrt_s = 0.0;
+};
+
 struct SensorSwitches {
   bool use_vision = true;
   bool use_orientation = true;
@@ -119,6 +132,7 @@ struct FilterOptions {
   MeasurementNoiseOptions measurement;
   MapManagementOptions map;
   OutlierOptions outliers;
+  TimeOffsetOptions time_offset;
   SensorSwitches sensors;
   double gravity_mps2 = 9.81;  // g^W = (0, -gravity, 0)
   // Mounting of the orientation sensor/accelerometer frame S in the interface frame I.

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,12 @@ enum class BootstrapStage {
   kVerified,   // tracking, the probation passed (or there is none: bootstrap.verify false)
 };
 
+// The camera-inertial time offset t_d (filter.time_offset.estimate), its estimate and std.
+struct TimeOffsetEstimate {
+  double t_d_s = 0.0;
+  double sigma_s = 0.0;
+};
+
 struct FrameResult {
   core::Timestamp_ns t_ns = 0;
   bool bootstrapped = false;  // false: no state yet (the pose below is the assumed start)
@@ -90,6 +97,7 @@ struct FrameResult {
   Eigen::Matrix3d P_p_theta_W = Eigen::Matrix3d::Zero();
   Eigen::Vector3d v_W_mps = Eigen::Vector3d::Zero();   // velocity
   Eigen::Vector3d b_W_mps2 = Eigen::Vector3d::Zero();  // world-frame accelerometer bias
+  std::optional<TimeOffsetEstimate> time_offset;        // when the filter estimates it
   // The updates applied since the previous frame's result (this frame's image update included).
   InnovationTally innovations;
   std::vector<FeatureReport> features;

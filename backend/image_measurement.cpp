@@ -45,19 +45,32 @@ void FinishPrediction(const EkfState& state, double sigma_px, ImagePrediction* p
   prediction->S_px2 = InnovationCovariance(state, prediction->H, prediction->R_px2);
 }
 
+ExposurePose PoseOrState(const EkfState& state, const ExposurePose* exposure) {
+  return exposure != nullptr ? *exposure : ExposurePoseOf(state, nullptr);
+}
+
+// The pose blocks (exposure_pose.h) followed by the feature's.
+std::vector<JacobianBlock> WithFeatureBlock(std::vector<JacobianBlock> pose_blocks,
+                                            JacobianBlock feature_block) {
+  pose_blocks.push_back(std::move(feature_block));
+  return pose_blocks;
+}
+
 }  // namespace
 
 std::optional<ImagePrediction> PredictPointFeature(const EkfState& state,
                                                    const core::CameraModel& camera,
-                                                   const PointFeature& feature, double sigma_px) {
+                                                   const PointFeature& feature, double sigma_px,
+                                                   const ExposurePose* exposure) {
+  const ExposurePose pose = PoseOrState(state, exposure);
   const std::optional<PointProjection> proj =
-      ProjectWorldPoint(camera, state.Value(state.p_WI()), state.Value(state.q_WI()),
-                        state.Value(feature));
+      ProjectWorldPoint(camera, pose.p_WI_m, pose.q_WI_wxyz, state.Value(feature));
   if (!proj) return std::nullopt;
   ImagePrediction prediction;
   prediction.uv_px = proj->uv_px;
   prediction.depth_m = proj->y_I_m.z();
-  prediction.H = {{&state.p_WI(), proj->H_p}, {&state.q_WI(), proj->H_q}, {&feature, proj->H_y}};
+  prediction.H = WithFeatureBlock(ExposurePoseBlocks(state, pose, proj->H_p, proj->H_q),
+                                  {&feature, proj->H_y});
   FinishPrediction(state, sigma_px, &prediction);
   return prediction;
 }
@@ -65,18 +78,17 @@ std::optional<ImagePrediction> PredictPointFeature(const EkfState& state,
 std::optional<ImagePrediction> PredictRayFeature(const EkfState& state,
                                                  const core::CameraModel& camera,
                                                  const RayFeature& feature, double depth_m,
-                                                 double sigma_px) {
+                                                 double sigma_px, const ExposurePose* exposure) {
+  const ExposurePose pose = PoseOrState(state, exposure);
   const RayFeature::Vector ray = state.Value(feature);
-  const std::optional<PointProjection> proj =
-      ProjectWorldPoint(camera, state.Value(state.p_WI()), state.Value(state.q_WI()),
-                        RayFeature::PointAtDepth(ray, depth_m));
+  const std::optional<PointProjection> proj = ProjectWorldPoint(
+      camera, pose.p_WI_m, pose.q_WI_wxyz, RayFeature::PointAtDepth(ray, depth_m));
   if (!proj) return std::nullopt;
   ImagePrediction prediction;
   prediction.uv_px = proj->uv_px;
   prediction.depth_m = proj->y_I_m.z();
-  prediction.H = {{&state.p_WI(), proj->H_p},
-                  {&state.q_WI(), proj->H_q},
-                  {&feature, proj->H_y * RayFeature::dPointAtDepth_dRay(depth_m)}};
+  prediction.H = WithFeatureBlock(ExposurePoseBlocks(state, pose, proj->H_p, proj->H_q),
+                                  {&feature, proj->H_y * RayFeature::dPointAtDepth_dRay(depth_m)});
   FinishPrediction(state, sigma_px, &prediction);
   return prediction;
 }
@@ -84,12 +96,14 @@ std::optional<ImagePrediction> PredictRayFeature(const EkfState& state,
 std::optional<ImagePrediction> PredictInverseDepthFeature(const EkfState& state,
                                                           const core::CameraModel& camera,
                                                           const InverseDepthFeature& feature,
-                                                          double sigma_px) {
+                                                          double sigma_px,
+                                                          const ExposurePose* exposure) {
+  const ExposurePose pose = PoseOrState(state, exposure);
   const InverseDepthFeature::Vector f = state.Value(feature);
   const double rho = InverseDepthFeature::InverseDepth(f);
-  const Eigen::Vector3d x0_minus_p = InverseDepthFeature::Anchor(f) - state.Value(state.p_WI());
+  const Eigen::Vector3d x0_minus_p = InverseDepthFeature::Anchor(f) - pose.p_WI_m;
   const std::optional<DirectionProjection> proj = ProjectWorldDirection(
-      camera, state.Value(state.q_WI()), rho * x0_minus_p + InverseDepthFeature::Direction(f));
+      camera, pose.q_WI_wxyz, rho * x0_minus_p + InverseDepthFeature::Direction(f));
   if (!proj) return std::nullopt;
   ImagePrediction prediction;
   prediction.uv_px = proj->uv_px;
@@ -99,7 +113,8 @@ std::optional<ImagePrediction> PredictInverseDepthFeature(const EkfState& state,
                                  : (proj->d_I.z() > 0.0 ? std::numeric_limits<double>::infinity() : -1.0);
   Eigen::Matrix<double, 2, InverseDepthFeature::kSize> H_f;
   H_f << rho * proj->H_d, proj->H_d * InverseDepthFeature::dDirection_dAngles(f), proj->H_d * x0_minus_p;
-  prediction.H = {{&state.p_WI(), -rho * proj->H_d}, {&state.q_WI(), proj->H_q}, {&feature, H_f}};
+  prediction.H = WithFeatureBlock(ExposurePoseBlocks(state, pose, -rho * proj->H_d, proj->H_q),
+                                  {&feature, H_f});
   FinishPrediction(state, sigma_px, &prediction);
   return prediction;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "backend/ekf_state.h"
+#include "backend/exposure_pose.h"
 #include "backend/measurement_stack.h"
 #include "core/camera.h"
 
@@ -52,19 +53,24 @@ std::optional<PointProjection> ProjectWorldPoint(const core::CameraModel& camera
 struct ImagePrediction {
   Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();
   double depth_m = 0.0;                             // y^I_z, along the optical axis
-  std::vector<JacobianBlock> H;                     // w.r.t. p_WI, q_WI and the feature
+  std::vector<JacobianBlock> H;  // w.r.t. p_WI, q_WI (with a time offset also v_W, w_W, a_W, t_d), the feature
   Eigen::Matrix2d R_px2 = Eigen::Matrix2d::Zero();  // σ_px² I
   Eigen::Matrix2d S_px2 = Eigen::Matrix2d::Zero();  // H P Hᵀ + R from the sparse H, O(1) in the map size
 };
 
+// `exposure`: the pose the frame was taken from (exposure_pose.h: with a time offset in the
+// state, extrapolated to the exposure, and the Jacobians carried to the state); null: the
+// state's pose.
 std::optional<ImagePrediction> PredictPointFeature(const EkfState& state,
                                                    const core::CameraModel& camera,
-                                                   const PointFeature& feature, double sigma_px);
+                                                   const PointFeature& feature, double sigma_px,
+                                                   const ExposurePose* exposure = nullptr);
 // The ray feature seen at depth_m along its line (one depth-initialization particle).
 std::optional<ImagePrediction> PredictRayFeature(const EkfState& state,
                                                  const core::CameraModel& camera,
                                                  const RayFeature& feature, double depth_m,
-                                                 double sigma_px);
+                                                 double sigma_px,
+                                                 const ExposurePose* exposure = nullptr);
 
 // The inverse-depth feature (backend/inverse_depth.h): d^W = ρ (x0 − p^W) + m(θ, φ), so
 //   ∂h/∂p^W = −ρ H_d,   ∂h/∂x0 = ρ H_d,   ∂h/∂(θ, φ) = H_d ∂m/∂(θ, φ),   ∂h/∂ρ = H_d (x0 − p^W),
@@ -72,7 +78,8 @@ std::optional<ImagePrediction> PredictRayFeature(const EkfState& state,
 std::optional<ImagePrediction> PredictInverseDepthFeature(const EkfState& state,
                                                           const core::CameraModel& camera,
                                                           const InverseDepthFeature& feature,
-                                                          double sigma_px);
+                                                          double sigma_px,
+                                                          const ExposurePose* exposure = nullptr);
 
 // Appends the 2 rows of a matched feature: z = the measured pixel, h = prediction.uv_px.
 void AppendImageMeasurement(const ImagePrediction& prediction, const Eigen::Vector2d& uv_measured_px,

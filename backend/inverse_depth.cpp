@@ -49,16 +49,18 @@ std::optional<InverseDepthInitialization> InverseDepthFromPixel(const core::Came
 std::shared_ptr<InverseDepthFeature> AddInverseDepthFromPixel(const core::CameraModel& camera,
                                                               const Eigen::Vector2d& uv_px,
                                                               double sigma_px, double rho0_per_m,
-                                                              double sigma_rho_per_m, EkfState* state) {
+                                                              double sigma_rho_per_m, EkfState* state,
+                                                              const ExposurePose* exposure) {
   CHECK(state != nullptr);
-  const std::optional<InverseDepthInitialization> init = InverseDepthFromPixel(
-      camera, state->Value(state->p_WI()), state->Value(state->q_WI()), uv_px, rho0_per_m);
+  const ExposurePose pose = exposure != nullptr ? *exposure : ExposurePoseOf(*state, nullptr);
+  const std::optional<InverseDepthInitialization> init =
+      InverseDepthFromPixel(camera, pose.p_WI_m, pose.q_WI_wxyz, uv_px, rho0_per_m);
   if (!init) return nullptr;
   Eigen::Matrix<double, 6, 6> N = sigma_px * sigma_px * init->J_uv * init->J_uv.transpose();
   N(InverseDepthFeature::kInverseDepthOffset, InverseDepthFeature::kInverseDepthOffset) +=
       sigma_rho_per_m * sigma_rho_per_m;
-  return state->AddInverseDepthFeature(
-      init->f_W, {{&state->p_WI(), init->J_p}, {&state->q_WI(), init->J_q}}, N);
+  return state->AddInverseDepthFeature(init->f_W,
+                                       ExposurePoseBlocks(*state, pose, init->J_p, init->J_q), N);
 }
 
 double LinearityIndex(const EkfState& state, const InverseDepthFeature& feature,

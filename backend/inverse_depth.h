@@ -22,6 +22,7 @@
 #include <optional>
 
 #include "backend/ekf_state.h"
+#include "backend/exposure_pose.h"
 #include "core/camera.h"
 
 namespace mimic::backend {
@@ -46,7 +47,8 @@ std::optional<InverseDepthInitialization> InverseDepthFromPixel(const core::Came
 std::shared_ptr<InverseDepthFeature> AddInverseDepthFromPixel(const core::CameraModel& camera,
                                                               const Eigen::Vector2d& uv_px,
                                                               double sigma_px, double rho0_per_m,
-                                                              double sigma_rho_per_m, EkfState* state);
+                                                              double sigma_rho_per_m, EkfState* state,
+    const ExposurePose* exposure = nullptr);
 
 // Civera's linearity index of the feature seen from p_WI (see above); +inf while ρ ≤ 0.
 double LinearityIndex(const EkfState& state, const InverseDepthFeature& feature,

@@ -119,6 +119,14 @@ filter:
                                       # RANSAC), then rescue the rest by chi2_gate after the update
     ransac_inlier_threshold_px: 2.0   # a match supports a hypothesis within this [px] (2 sigma_px)
     ransac_min_matches: 3             # fewer matches: only the gate
+  time_offset:
+    # The camera-inertial time offset t_d: the frame stamped t_c was exposed at t_c + t_d on the
+    # inertial clock (docs/filter.md "Time offset"). Not in the paper.
+    estimate: false                   # estimate t_d online (a state variable from the bootstrap)
+    initial_s: 0.0                    # prior mean [s]
+    sigma_s: 0.05                     # prior std [s]: camera latencies of 30-100 ms (USB), AHRS a
+                                      # few ms, so |t_d| < 0.1 s at 2 sigma
+    random_walk_s_per_sqrt_s: 0.0     # drift of t_d [s/sqrt(s)]; 0: a constant offset
   sensors:
     use_vision: true                # camera measurements
     use_orientation: true           # orientation sensor (InertiaCube3 in the paper)

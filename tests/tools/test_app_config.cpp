@@ -324,6 +324,34 @@ TEST(PaperConfig, FocalScaleSigmaOutOfRangeIsRejectedByName) {
   EXPECT_THAT(ErrorLoading(path), HasSubstr("smoother.sigma_focal_scale"));
 }
 
+// The time offset's prior: an offset beyond 0.5 s is a broken clock, and an estimate needs a
+// positive prior std.
+TEST(PaperConfig, TimeOffsetPriorOutOfRangeIsRejectedByName) {
+  test::ScopedTempDir dir("app_config_time_offset");
+  const std::pair<std::string, std::string> cases[] = {
+      {"initial_s: 0.0", "initial_s: 0.6"},
+      {"sigma_s: 0.05", "sigma_s: -0.01"},
+      {"estimate: false                   # estimate t_d", "estimate: true\n    sigma_s_unused: 0"},
+  };
+  for (const auto& [key, replacement] : cases) {
+    std::string text = ReadAll(kPaperConfig);
+    ASSERT_NE(text.find(key), std::string::npos) << key;
+    text.replace(text.find(key), key.size(), replacement);
+    const std::string path = dir.Join("time_offset.yaml");
+    std::ofstream(path) << text;
+    EXPECT_THAT(ErrorLoading(path), HasSubstr("filter.time_offset.")) << replacement;
+  }
+  std::string text = ReadAll(kPaperConfig);
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"estimate: false", "estimate: true"},
+                                 {"sigma_s: 0.05", "sigma_s: 0.0"}}) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  }
+  const std::string path = dir.Join("zero_sigma.yaml");
+  std::ofstream(path) << text;
+  EXPECT_THAT(ErrorLoading(path), HasSubstr("filter.time_offset.sigma_s"));
+}
+
 // mimic_refine's cleaning thresholds are positive: a zero sigma or residual bound (which
 // would empty the map) is refused, naming the key.
 TEST(PaperConfig, RefineCleaningBoundsMustBePositive) {

@@ -108,6 +108,18 @@ TEST(SimulateFaults, BadValuesAreErrorsNamingTheKey) {
               HasSubstr("key 'faults.orientation_mount_error_deg': the rotation's norm 30 deg"));
   EXPECT_THAT(ErrorWithFaults("  orientation_mount_error_deg: [0.0, 45.0, 0.0]\n"),
               HasSubstr("key 'faults.orientation_mount_error_deg'"));
+  // Camera stamps: late only (an early stamp could go below 0), by at most 0.5 s, with a
+  // drift of at most 1 %.
+  for (const char* bad : {"-0.01", "0.6", "1"}) {
+    EXPECT_THAT(ErrorWithFaults(std::string("  camera_stamp_offset_s: ") + bad + "\n"),
+                HasSubstr("key 'faults.camera_stamp_offset_s'"))
+        << bad;
+  }
+  for (const char* bad : {"-1e-4", "0.02", ".nan"}) {
+    EXPECT_THAT(ErrorWithFaults(std::string("  camera_stamp_drift_s_per_s: ") + bad + "\n"),
+                HasSubstr("key 'faults.camera_stamp_drift_s_per_s'"))
+        << bad;
+  }
   EXPECT_THAT(test::ScenarioErrorWith(kPaperRapid, "duration_s: 4.0", "duration_s: 4.0\nfaults: 1.05"),
               HasSubstr("key 'faults': expected a map"));
 }
@@ -212,12 +224,46 @@ TEST(SimulateFaults, FocalScaleChangesTheRecordedFocalLengthAndNothingElse) {
   EXPECT_EQ(DifferingFiles(temp.Join("clean"), temp.Join("focal")), std::set<std::string>{kCameraYaml});
 }
 
+// The late camera: every cam0 stamp (and so every frame's file name) is the true one plus
+// offset + drift · t, the images are the same bytes, and the inertial streams and the ground
+// truth are untouched.
+TEST(SimulateFaults, CameraStampOffsetMovesOnlyTheCameraStamps) {
+  constexpr double kDuration_s = 0.2;  // 7 frames
+  constexpr std::uint64_t kSeed = 3;
+  constexpr double kOffset_s = 0.04;
+  constexpr double kDrift = 0.001;
+  test::ScopedTempDir temp("simulate_faults_stamps");
+  Scenario late = ShortRun(kFaultsClean, kDuration_s);
+  late.faults.camera_stamp_offset_s = kOffset_s;
+  late.faults.camera_stamp_drift_s_per_s = kDrift;
+  EXPECT_TRUE(late.faults.Any());
+  Simulate(ShortRun(kFaultsClean, kDuration_s), kSeed, temp.Join("clean"));
+  Simulate(late, kSeed, temp.Join("late"));
+  const core::Dataset clean = core::LoadDataset(temp.Join("clean"));
+  const core::Dataset shifted = core::LoadDataset(temp.Join("late"));
+  ASSERT_EQ(shifted.frames.size(), clean.frames.size());
+  for (size_t k = 0; k < clean.frames.size(); ++k) {
+    const double t_s = static_cast<double>(clean.frames[k].t_ns) * 1e-9;
+    EXPECT_EQ(shifted.frames[k].t_ns,
+              clean.frames[k].t_ns + std::llround((kOffset_s + kDrift * t_s) * 1e9))
+        << "frame " << k;
+    EXPECT_EQ(test::ReadAll(shifted.frames[k].path), test::ReadAll(clean.frames[k].path)) << "frame " << k;
+  }
+  const std::set<std::string> differ = DifferingFiles(temp.Join("clean"), temp.Join("late"));
+  for (const char* same : {kImuCsv, kOrientationCsv, "mav0/state_groundtruth_estimate0/data.csv",
+                           kCameraYaml}) {
+    EXPECT_EQ(differ.count(same), 0u) << same;
+  }
+  EXPECT_EQ(differ.count("mav0/cam0/data.csv"), 1u);
+}
+
 TEST(SimulateFaults, ExplicitDefaultsWriteTheFilesOfAScenarioWithoutTheSection) {
   constexpr double kDuration_s = 0.1;
   test::ScopedTempDir temp("simulate_faults_defaults");
   const std::string with_defaults = temp.Join("defaults.yaml");
   std::ofstream(with_defaults) << test::ReadAll(kFaultsClean)
-                               << "faults:\n  camera_focal_scale: 1.0\n  orientation_mount_error_deg: [0.0, 0.0, 0.0]\n";
+                               << "faults:\n  camera_focal_scale: 1.0\n  orientation_mount_error_deg: [0.0, 0.0, 0.0]\n"
+                               << "  camera_stamp_offset_s: 0.0\n  camera_stamp_drift_s_per_s: 0.0\n";
   Simulate(ShortRun(kFaultsClean, kDuration_s), 1, temp.Join("without"));
   Simulate(ShortRun(with_defaults, kDuration_s), 1, temp.Join("with"));
   EXPECT_TRUE(DifferingFiles(temp.Join("without"), temp.Join("with")).empty());

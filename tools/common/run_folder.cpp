@@ -27,6 +27,7 @@ const char* const kPoseCovarianceFile = "pose_covariance.csv";
 const char* const kTracksFile = "tracks.csv";
 const char* const kCommandsFile = "commands.csv";
 const char* const kSummaryFile = "summary.json";
+const char* const kTimeOffsetFile = "time_offset.csv";
 
 const char* const kMapHeader =
     "#feature_id,x_W [m],y_W [m],z_W [m],"
@@ -161,6 +162,10 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
 std::string RunFolderLayout::Trajectory() const { return (fs::path(root_) / kTrajectoryFile).string(); }
 std::string RunFolderLayout::Map() const { return (fs::path(root_) / kMapFile).string(); }
 std::string RunFolderLayout::Timing() const { return (fs::path(root_) / kTimingFile).string(); }
+std::string RunFolderLayout::TimeOffset() const {
+  return (fs::path(root_) / kTimeOffsetFile).string();
+}
+
 std::string RunFolderLayout::PoseCovariance() const {
   return (fs::path(root_) / kPoseCovarianceFile).string();
 }
@@ -446,6 +451,7 @@ void WriteRunFolder(const std::string& dir, const RunFolder& run) {
   WriteSummaryJson(layout.Summary(), run.summary);
   if (run.consistency) WriteConsistencyCsv(layout.Consistency(), *run.consistency);
   if (run.smoother_updates) WriteSmootherCsv(layout.Smoother(), *run.smoother_updates);
+  if (run.time_offset) WriteTimeOffsetCsv(layout.TimeOffset(), *run.time_offset);
 }
 
 }  // namespace mimic::tools

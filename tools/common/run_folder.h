@@ -12,6 +12,7 @@
 //   RUN/summary.json          what was run, on what, and how it ended           optional
 //   RUN/consistency.csv       the consistency monitor per settled keyframe     --smoother
 //   RUN/smoother.csv          the smoother's window solves                      --smoother
+//   RUN/time_offset.csv       the camera-inertial time offset per frame         when estimated
 //
 // "Required" is what ReadRunFolder needs; the teleoperation tool writes all of them.
 // Readers throw core::Error naming the file and line (or the missing file); writers go through
@@ -30,6 +31,7 @@
 #include "backend/smoother/background_smoother.h"
 #include "backend/smoother/consistency_monitor.h"
 #include "robot/command_policy.h"
+#include "tools/common/time_offset_csv.h"
 
 namespace mimic::tools {
 
@@ -47,6 +49,7 @@ class RunFolderLayout {
   std::string Summary() const;         // summary.json
   std::string Consistency() const;     // consistency.csv
   std::string Smoother() const;        // smoother.csv
+  std::string TimeOffset() const;      // time_offset.csv
 
  private:
   std::string root_;
@@ -124,6 +127,8 @@ struct RunFolder {
   // Written when present (mimic_teleop --smoother; smoother_csv.h); not read back.
   std::optional<std::vector<backend::smoother::ConsistencyReport>> consistency;
   std::optional<std::vector<backend::smoother::SmootherUpdate>> smoother_updates;
+  // Written when present (filter.time_offset.estimate; time_offset_csv.h); not read back.
+  std::optional<std::vector<TimeOffsetRow>> time_offset;
 };
 
 // Reads the required files and those optional ones that exist (summary.json is not parsed).

@@ -19,13 +19,21 @@ constexpr double kMaxFocalScale = 2.0;
 // different mounting.
 constexpr double kMaxMountError_deg = 30.0;
 
+// A camera stamp late by more than half a second is a broken clock, not a latency; a drift of
+// more than 1 % is not a clock's (crystals drift by ~1e-5 to 1e-4).
+constexpr double kMaxStampOffset_s = 0.5;
+constexpr double kMaxStampDrift = 0.01;
+
 constexpr char kFocalScaleKey[] = "camera_focal_scale";
+constexpr char kStampOffsetKey[] = "camera_stamp_offset_s";
+constexpr char kStampDriftKey[] = "camera_stamp_drift_s_per_s";
 constexpr char kMountErrorKey[] = "orientation_mount_error_deg";
 
 }  // namespace
 
 bool FaultOptions::Any() const {
-  return camera_focal_scale != 1.0 || !orientation_mount_error_S_rad.isZero(0.0);
+  return camera_focal_scale != 1.0 || !orientation_mount_error_S_rad.isZero(0.0) ||
+         camera_stamp_offset_s != 0.0 || camera_stamp_drift_s_per_s != 0.0;
 }
 
 FaultOptions LoadFaultOptions(const ConfigNode& node) {
@@ -45,6 +53,11 @@ FaultOptions LoadFaultOptions(const ConfigNode& node) {
     node.Fail(kMountErrorKey, message.str());
   }
   f.orientation_mount_error_S_rad = error_deg * kRadiansPerDegree;
+  // Late, never early: the recorded stamps stay at or after the true ones (and non-negative).
+  f.camera_stamp_offset_s = node.GetDouble(kStampOffsetKey, f.camera_stamp_offset_s,
+                                           core::Range::Between(0.0, kMaxStampOffset_s));
+  f.camera_stamp_drift_s_per_s = node.GetDouble(kStampDriftKey, f.camera_stamp_drift_s_per_s,
+                                                core::Range::Between(0.0, kMaxStampDrift));
   return f;
 }
 
@@ -66,11 +79,18 @@ InertialUnitOptions MountedInertialUnit(const InertialUnitOptions& nominal, cons
   return mounted;
 }
 
+core::Timestamp_ns RecordedCameraStamp_ns(core::Timestamp_ns t_ns, const FaultOptions& faults) {
+  const double late_s = faults.camera_stamp_offset_s +
+                        faults.camera_stamp_drift_s_per_s * core::NanosecondsToSeconds(t_ns);
+  return t_ns + core::SecondsToNanoseconds(late_s);
+}
+
 std::string DescribeFaults(const FaultOptions& faults) {
   const Eigen::Vector3d error_deg = faults.orientation_mount_error_S_rad / kRadiansPerDegree;
   std::ostringstream out;
   out << kFocalScaleKey << " " << faults.camera_focal_scale << ", " << kMountErrorKey << " [" << error_deg.x()
-      << ", " << error_deg.y() << ", " << error_deg.z() << "]";
+      << ", " << error_deg.y() << ", " << error_deg.z() << "], " << kStampOffsetKey << " "
+      << faults.camera_stamp_offset_s << ", " << kStampDriftKey << " " << faults.camera_stamp_drift_s_per_s;
   return out.str();
 }
 

@@ -11,6 +11,12 @@
 // - orientation mount error: the inertial unit S (orientation sensor and IMU, one physical
 //   sensor) is really mounted at q_IS_true = q_IS (x) q(e), e a rotation vector in the nominal
 //   S; orient0 and imu0 are sampled with q_IS_true, their sensor.yaml T_BS stay the nominal q_IS.
+// - camera stamp offset: cam0's stamps (data.csv, the file names, markers.csv) are written
+//   late by camera_stamp_offset_s + camera_stamp_drift_s_per_s · t (t the exposure time): a
+//   camera stamped on arrival, with its latency, and a clock that drifts. The frames are
+//   rendered at their true exposure; imu0, orient0 and the ground truth keep the true clock.
+//   A filter that takes the stamps as exposure times then sees the frames too late; one that
+//   estimates the time offset should find t_d = −(offset + drift · t).
 // Ground truth is unaffected: it is the true pose of I.
 
 #include <Eigen/Core>
@@ -18,6 +24,7 @@
 
 #include "core/camera_calibration.h"
 #include "core/config.h"
+#include "core/time.h"
 #include "tools/simulate/sensor_options.h"
 
 namespace mimic::tools::simulate {
@@ -27,6 +34,9 @@ struct FaultOptions {
   double camera_focal_scale = 1.0;
   // Rotation vector e of the true mounting relative to the nominal one, in the nominal S [rad].
   Eigen::Vector3d orientation_mount_error_S_rad = Eigen::Vector3d::Zero();
+  // cam0's stamps are late by offset + drift · t [s]; 0, 0: stamped at the exposure.
+  double camera_stamp_offset_s = 0.0;
+  double camera_stamp_drift_s_per_s = 0.0;
 
   // True when any fault is injected (the defaults inject none).
   bool Any() const;
@@ -44,6 +54,9 @@ core::CameraCalibration RecordedCameraCalibration(const core::CameraCalibration&
 // The inertial unit as physically mounted, which the samples come from: `nominal` with
 // q_IS replaced by q_IS (x) q(e).
 InertialUnitOptions MountedInertialUnit(const InertialUnitOptions& nominal, const FaultOptions& faults);
+
+// The stamp cam0 records for a frame exposed at t_ns (the true stamp without the fault).
+core::Timestamp_ns RecordedCameraStamp_ns(core::Timestamp_ns t_ns, const FaultOptions& faults);
 
 // One line for the log, e.g. "camera_focal_scale 1.05, orientation_mount_error_deg [0, 0, 3]".
 std::string DescribeFaults(const FaultOptions& faults);

@@ -63,7 +63,7 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
     FrameRenderInfo info;
     const cv::Mat image = renderer.RenderFrame(pose_at, core::NanosecondsToSeconds(frame_times[k]),
                                                StreamSeed(seed, RandomStream::kImageNoise, k), &info);
-    writer.AddCameraFrame(frame_times[k], image);
+    writer.AddCameraFrame(RecordedCameraStamp_ns(frame_times[k], scenario.faults), image);
     if (info.subframes > 1) ++summary.blurred_frames;
     summary.max_subframes = std::max(summary.max_subframes, info.subframes);
     summary.max_image_motion_px = std::max(summary.max_image_motion_px, info.image_motion_px);
@@ -92,7 +92,10 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
   summary.ground_truth_samples = static_cast<int>(truth.size());
 
   for (const MarkerEventOptions& e : scenario.markers.events) {
-    writer.AddMarkerEvent({SampleTime_ns(e.frame, scenario.camera.rate_hz), e.marker_id});
+    // A marker event is a camera frame's: it carries that frame's (recorded) stamp.
+    writer.AddMarkerEvent(
+        {RecordedCameraStamp_ns(SampleTime_ns(e.frame, scenario.camera.rate_hz), scenario.faults),
+         e.marker_id});
   }
   writer.Finish();
   summary.total_seconds = SecondsSince(start);

@@ -61,6 +61,11 @@ void AddFrameNumbers(const TeleopOutcome& o, const RunFolder& run, Numbers* n) {
         {"heads_sent", static_cast<double>(o.heads_sent)},
         {"stops_sent", static_cast<double>(o.stops_sent)},
         {"decisions_suppressed", static_cast<double>(o.suppressed)}};
+  // The camera-inertial time offset at the end (filter.time_offset.estimate).
+  if (run.time_offset && !run.time_offset->empty()) {
+    n->emplace_back("time_offset_s", run.time_offset->back().t_d_s);
+    n->emplace_back("time_offset_sigma_s", run.time_offset->back().sigma_s);
+  }
 }
 
 // The verified start (issue 22; docs/teleop.md, "summary.json").

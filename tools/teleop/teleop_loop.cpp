@@ -44,6 +44,10 @@ void AppendFrame(int frame, const backend::FrameResult& r, double total_ms, RunF
   covariance.P_theta_W_rad2 = r.P_theta_W_rad2;
   if (!run->pose_covariance) run->pose_covariance.emplace();
   run->pose_covariance->push_back(covariance);
+  if (r.time_offset) {
+    if (!run->time_offset) run->time_offset.emplace();
+    run->time_offset->push_back({r.t_ns, r.time_offset->t_d_s, r.time_offset->sigma_s});
+  }
 
   FrameTiming timing;
   timing.frame = frame;
