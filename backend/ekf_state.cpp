@@ -316,10 +316,10 @@ void EkfState::AddPointFeatureNoise(double variance_m2) {
   }
 }
 
-void EkfState::AddVariableNoise(const Variable& v, double variance) {
+void EkfState::AddCovariance(const Variable& v, const Eigen::MatrixXd& Q) {
   CheckContains(v);
-  CHECK(std::isfinite(variance) && variance >= 0.0);
-  P_.block(v.index(), v.index(), v.size(), v.size()).diagonal().array() += variance;
+  CHECK(Q.rows() == v.size() && Q.cols() == v.size() && Q.allFinite()) << "bad covariance for " << v.name();
+  P_.block(v.index(), v.index(), v.size(), v.size()) += 0.5 * (Q + Q.transpose());
 }
 
 }  // namespace mimic::backend

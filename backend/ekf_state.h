@@ -138,8 +138,9 @@ class EkfState {
   // P_yy ← P_yy + variance I for every point feature that is not known (a random walk of the
   // map points; ProcessNoiseOptions::sigma_point_drift_m_per_sqrt_s).
   void AddPointFeatureNoise(double variance_m2);
-  // P_vv ← P_vv + variance I: a random walk of one variable over a step (e.g. the time offset).
-  void AddVariableNoise(const Variable& v, double variance);
+  // P_vv ← P_vv + Q (Q symmetric PSD, size x size): a random walk of one variable over a step
+  // (the time offset), or a covariance an update must leave as it was (ekf_update.h).
+  void AddCovariance(const Variable& v, const Eigen::MatrixXd& Q);
 
  private:
   static constexpr int kNumInterfaceVariables = 6;

@@ -23,7 +23,8 @@ Eigen::MatrixXd InnovationCovariance(const EkfState& state, const std::vector<Ja
   return kHalf * (S + S.transpose());
 }
 
-UpdateResult Update(const MeasurementStack& measurement, EkfState* state) {
+UpdateResult Update(const MeasurementStack& measurement, EkfState* state,
+                    const std::vector<const Variable*>& consider) {
   CHECK(state != nullptr);
   UpdateResult result;
   if (measurement.empty()) return result;
@@ -63,12 +64,19 @@ UpdateResult Update(const MeasurementStack& measurement, EkfState* state) {
   result.nis = w.squaredNorm();
   Eigen::MatrixXd W = std::move(PHt);
   llt.matrixU().solveInPlace<Eigen::OnTheRight>(W);
-  const Eigen::VectorXd dx = W * w;
+  Eigen::VectorXd dx = W * w;
   if (!dx.allFinite() || !W.allFinite()) {
     result.status = EkfStatus::kNonFiniteResult;
     return result;
   }
+  std::vector<Eigen::MatrixXd> kept;  // W_c W_cᵀ of each consider variable, restored below
+  for (const Variable* c : consider) {
+    const Eigen::MatrixXd W_c = W.middleRows(c->index(), c->size());
+    kept.push_back(W_c * W_c.transpose());
+    dx.segment(c->index(), c->size()).setZero();
+  }
   state->ApplyCorrection(dx, W);
+  for (size_t i = 0; i < consider.size(); ++i) state->AddCovariance(*consider[i], kept[i]);
   return result;
 }
 

@@ -33,7 +33,14 @@ struct UpdateResult {
 // kNotPositiveDefinite when S has no Cholesky factor; kNonFiniteResult when the correction
 // would not be finite. On any status but kOk the state and P are unchanged. An empty stack is
 // a no-op with status kOk.
-UpdateResult Update(const MeasurementStack& measurement, EkfState* state);
+//
+// `consider`: variables the update must not change (Schmidt's consider parameters): their
+// uncertainty enters S and their cross-covariances with the rest are updated as by the optimal
+// gain, but their mean and their own covariance block stay. This is the Joseph form
+// (I − K H) P (I − K H)ᵀ + K R Kᵀ of the gain K = [K_x; 0], K_x = P_x Hᵀ S⁻¹, which reduces to
+// P − W Wᵀ with the consider block restored (docs/filter.md, "Time offset").
+UpdateResult Update(const MeasurementStack& measurement, EkfState* state,
+                    const std::vector<const Variable*>& consider = {});
 
 // S = H P Hᵀ + R for one measurement given by its Jacobian blocks (e.g. a single image
 // feature: the blocks for p_WI, q_WI and the feature, 2x2), without updating. O(d²) in the

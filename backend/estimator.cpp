@@ -130,16 +130,16 @@ bool Estimator::PredictTo(core::Timestamp_ns t_ns) {
   }
   if (time_offset_ && dt_s > 0.0) {
     const double q = filter_.time_offset.random_walk_s_per_sqrt_s;
-    state_->AddVariableNoise(*time_offset_, q * q * dt_s);
+    state_->AddCovariance(*time_offset_, Eigen::Matrix<double, 1, 1>(q * q * dt_s));
   }
   t_state_ns_ = t_ns;
   return true;
 }
 
 bool Estimator::ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally,
-                            int unconstrained_rows) {
+                            int unconstrained_rows, const std::vector<const Variable*>& consider) {
   if (stack.empty()) return true;
-  const UpdateResult result = Update(stack, state_.get());
+  const UpdateResult result = Update(stack, state_.get(), consider);
   if (result.status == EkfStatus::kOk) {
     tally->Add(result.nis, static_cast<int>(result.innovation.size()) - unconstrained_rows);
     return true;
@@ -670,7 +670,10 @@ void Estimator::ApplyImageUpdate(const std::vector<ImageMatch>& matches,
                                  const std::vector<int>& which, std::vector<bool>* measured) {
   MeasurementStack stack;
   for (const int k : which) AppendImageMeasurement(*matches[k].prediction, matches[k].z_px, &stack);
-  if (stack.empty() || !ApplyUpdate(stack, "image", &innovations_.image)) return;
+  if (stack.empty() ||
+      !ApplyUpdate(stack, "image", &innovations_.image, 0, ImageConsiderVariables())) {
+    return;
+  }
   for (const int k : which) (*measured)[k] = true;
 }
 
@@ -789,6 +792,23 @@ std::optional<ImagePrediction> Estimator::PredictEntry(const MapEntry& entry,
   if (entry.point) return PredictPointFeature(*state_, camera_, *entry.point, sigma_px, &exposure);
   if (entry.idp) return PredictInverseDepthFeature(*state_, camera_, *entry.idp, sigma_px, &exposure);
   return std::nullopt;
+}
+
+// t_d is seen only through the motion: ∂h/∂t_d = H_p v + H_q ∂q'/∂t_d. Where the camera is not
+// seen to move, v̂ and ω̂ are their noise (and the gyro's unmodelled bias), and the linearized
+// update would take that for motion: every image "confirms" that t̂_d · ω̂ shifted nothing,
+// which pulls t̂_d toward 0 and shrinks its variance without any information on it (a bilinear
+// model linearized where both factors are uncertain), and the correlations it builds pass the
+// same pull on through the inertial updates. So a frame's image update changes t_d only when
+// its (v, ω) differ from rest by more than chance; otherwise t_d is a consider parameter of it
+// (its uncertainty in S, its estimate and variance kept).
+std::vector<const Variable*> Estimator::ImageConsiderVariables() const {
+  if (!time_offset_) return {};
+  Eigen::Matrix<double, 6, 1> u;
+  u << state_->Value(state_->v_W()), state_->Value(state_->w_W());
+  const Eigen::MatrixXd P_u = state_->JointCovariance({&state_->v_W(), &state_->w_W()});
+  if (u.dot(P_u.ldlt().solve(u)) > filter_.time_offset.min_motion_chi2) return {};
+  return {time_offset_.get()};
 }
 
 ExposurePose Estimator::Exposure() const { return ExposurePoseOf(*state_, time_offset_.get()); }

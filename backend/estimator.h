@@ -155,7 +155,11 @@ class Estimator {
   // less `unconstrained_rows` as its degrees of freedom. False when the update was rejected
   // (an empty stack is a no-op, true).
   bool ApplyUpdate(const MeasurementStack& stack, const char* what, NisSum* tally,
-                   int unconstrained_rows = 0);
+                   int unconstrained_rows = 0, const std::vector<const Variable*>& consider = {});
+  // The variables this frame's image updates must leave unchanged (Schmidt's consider
+  // parameters, ekf_update.h): the time offset while the camera is not seen to move, i.e.
+  // while the state's (v, ω) do not differ from rest (TimeOffsetOptions::min_motion_chi2).
+  std::vector<const Variable*> ImageConsiderVariables() const;
   // The per-frame steps (GoOneStep).
   void SelectFeatures(FrameWork* work) const;
   void Measure(const cv::Mat& image, FrameWork* work);

@@ -183,6 +183,7 @@ TimeOffsetOptions LoadTimeOffset(const core::ConfigNode& node) {
   o.sigma_s = node.GetDouble("sigma_s", o.sigma_s, Range::Between(0.0, kMaxTimeOffset_s));
   o.random_walk_s_per_sqrt_s =
       node.GetDouble("random_walk_s_per_sqrt_s", o.random_walk_s_per_sqrt_s, Sigma());
+  o.min_motion_chi2 = node.GetDouble("min_motion_chi2", o.min_motion_chi2, Range::AtLeast(0.0));
   if (o.estimate && !(o.sigma_s > 0.0)) node.Fail("sigma_s", "must be positive when estimate is true");
   return o;
 }

@@ -117,6 +117,10 @@ struct TimeOffsetOptions {
   double sigma_s = 0.05;
   // A random walk of t_d [s/√s] for a drifting clock; 0: a constant offset.
   double random_walk_s_per_sqrt_s = 0.0;
+  // An image update changes t_d only when the state's (v, ω) differ from rest: their
+  // Mahalanobis norm above this (χ²(6) at 99 %: 16.81); otherwise t_d is a consider
+  // parameter of the update (estimator.cpp ImageConsiderVariables, ekf_update.h).
+  double min_motion_chi2 = 16.81;
 };
 
 struct SensorSwitches {

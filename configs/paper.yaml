@@ -127,6 +127,9 @@ filter:
     sigma_s: 0.05                     # prior std [s]: camera latencies of 30-100 ms (USB), AHRS a
                                       # few ms, so |t_d| < 0.1 s at 2 sigma
     random_walk_s_per_sqrt_s: 0.0     # drift of t_d [s/sqrt(s)]; 0: a constant offset
+    min_motion_chi2: 16.81            # an image update changes t_d only when the state's (v, w)
+                                      # differ from rest by this Mahalanobis norm (chi2(6) 99 %):
+                                      # standing, their noise is no information on t_d
   sensors:
     use_vision: true                # camera measurements
     use_orientation: true           # orientation sensor (InertiaCube3 in the paper)

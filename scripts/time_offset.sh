@@ -14,7 +14,7 @@ OUT=${1:?usage: scripts/time_offset.sh OUT [SEEDS] [BIN]}
 SEEDS=${2:-1-5}
 BIN=${3:-build/bin}
 SCENES="faults_clean faults_camera_late_40ms faults_camera_drift"
-CONFIGS="sensor_spec time_offset"
+CONFIGS="${CONFIGS:-sensor_spec time_offset}"
 mkdir -p "$OUT/data" "$OUT/runs"
 for seed in $(seq "${SEEDS%-*}" "${SEEDS#*-}"); do
   for scene in $SCENES; do

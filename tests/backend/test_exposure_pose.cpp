@@ -8,6 +8,7 @@
 #include <random>
 
 #include "backend/ekf_state.h"
+#include "backend/ekf_update.h"
 #include "backend/exposure_pose.h"
 #include "backend/feature_initialization.h"
 #include "backend/image_measurement.h"
@@ -165,6 +166,66 @@ TEST(ExposurePose, RayFromPixelJacobiansMatchCentralDifferences) {
             .leftCols(kFeatureRow);
     const Eigen::MatrixXd J_numeric = CentralDifferences(ray, z0, kStep);
     EXPECT_LT(RelativeError(J, J_numeric), kJacobianTolerance) << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace mimic::backend
+
+namespace mimic::backend {
+namespace {
+
+// Schmidt's consider update (ekf_update.h) against its definition: the optimal gain with the
+// consider variable's row zeroed, x+ = x + K ν and the Joseph form (I − K H) P (I − K H)ᵀ + K R Kᵀ,
+// computed densely here.
+TEST(ConsiderUpdate, IsTheJosephFormOfTheGainWithoutTheConsiderRows) {
+  InterfaceState x;
+  x.p_WI_m = Eigen::Vector3d(0.1, 0.2, -0.3);
+  std::srand(5);
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Random(L::kSize, L::kSize);
+  EkfState state(x, 0.01 * A * A.transpose() + 1e-3 * InterfaceMatrix::Identity());
+  const auto offset = state.AddTimeOffset(-0.02, 0.05 * 0.05);
+  const auto point = state.AddPointFeature(Eigen::Vector3d(0.5, 0.0, 2.0),
+                                           {{&state.p_WI(), Eigen::Matrix3d::Identity()}},
+                                           1e-2 * Eigen::Matrix3d::Identity());
+  // The time offset correlated with the pose, as the filter makes it.
+  MeasurementStack correlate;
+  correlate.Append(Eigen::Vector2d(0.1, 0.0), Eigen::Vector2d::Zero(), Eigen::Matrix2d::Identity(),
+                   {{&state.p_WI(), Eigen::MatrixXd::Random(2, 3)}, {offset.get(), Eigen::MatrixXd::Random(2, 1) * 20.0}});
+  ASSERT_EQ(Update(correlate, &state).status, EkfStatus::kOk);
+  // A measurement of p, t_d and the point (2 rows).
+  const Eigen::MatrixXd H_p = Eigen::MatrixXd::Random(2, 3), H_t = Eigen::MatrixXd::Random(2, 1) * 50.0,
+                        H_y = Eigen::MatrixXd::Random(2, 3);
+  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity();
+  const Eigen::Vector2d z(0.3, -0.2), h(0.0, 0.1);
+  MeasurementStack stack;
+  stack.Append(z, h, R, {{&state.p_WI(), H_p}, {offset.get(), H_t}, {point.get(), H_y}});
+
+  const int n = state.dim();
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(2, n);
+  H.middleCols(state.p_WI().index(), 3) = H_p;
+  H.middleCols(offset->index(), 1) = H_t;
+  H.middleCols(point->index(), 3) = H_y;
+  const Eigen::MatrixXd P = state.P();
+  const Eigen::VectorXd x0 = state.x();
+  const double t_d_before = state.Value(*offset)(0);
+  const double var_before = state.Covariance(*offset)(0, 0);
+  Eigen::MatrixXd K = P * H.transpose() * (H * P * H.transpose() + R).inverse();
+  K.row(offset->index()).setZero();
+  const Eigen::MatrixXd I_KH = Eigen::MatrixXd::Identity(n, n) - K * H;
+  const Eigen::MatrixXd P_expected = I_KH * P * I_KH.transpose() + K * R * K.transpose();
+  const Eigen::VectorXd x_expected = x0 + K * (z - h);
+
+  ASSERT_EQ(Update(stack, &state, {offset.get()}).status, EkfStatus::kOk);
+  EXPECT_EQ(state.Value(*offset)(0), t_d_before);
+  EXPECT_NEAR(state.Covariance(*offset)(0, 0), var_before, 1e-15);
+  // q_WI is renormalized after every update (with its Jacobian): compare the other rows.
+  std::vector<int> rows = {offset->index()};
+  for (int k = 0; k < 3; ++k) rows.push_back(state.p_WI().index() + k);
+  for (int k = 0; k < 3; ++k) rows.push_back(point->index() + k);
+  for (const int i : rows) {
+    EXPECT_NEAR(state.x()[i], x_expected[i], 1e-12) << "x row " << i;
+    for (const int j : rows) EXPECT_NEAR(state.P()(i, j), P_expected(i, j), 1e-12) << i << "," << j;
   }
 }
 
