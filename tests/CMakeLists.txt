@@ -28,7 +28,9 @@ foreach(source ${MIMIC_TEST_SOURCES})
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   # GCC 12 under -fsanitize=address reports libstdc++'s own std::regex / std::function members
   # as maybe-uninitialized (a false positive in its headers; the release build keeps the error).
-  if(MIMIC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND name STREQUAL "test_app_config")
+  # The tests that use std::regex (directly or through cpp-httplib):
+  if(MIMIC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND
+     name MATCHES "^(test_app_config|test_web_browser|test_web_operator)$")
     target_compile_options(${target} PRIVATE -Wno-error=maybe-uninitialized)
   endif()
   # The headless-Chromium test of the operator page carries the label `browser` instead (one
