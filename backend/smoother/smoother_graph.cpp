@@ -56,6 +56,8 @@ void Store(const Eigen::Vector3d& x, double* out) { Eigen::Map<Eigen::Vector3d>{
 SmootherGraph::SmootherGraph(const SmootherOptions& options, const core::CameraModel& camera)
     : options_(options),
       camera_(camera),
+      // δθ = (0, ψ, 0): components 0 and 2 held (SmootherOptions::alignment_yaw_only).
+      yaw_only_manifold_(3, {0, 2}),
       problem_([] {
         ceres::Problem::Options o;
         o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -149,7 +151,7 @@ void SmootherGraph::AddKeyframe(const KeyframeInput& input) {
     problem_.AddParameterBlock(alignment_rad_, 3);
     // δθ = (0, ψ, 0): a yaw correction only (SmootherOptions::alignment_yaw_only).
     if (options_.alignment_yaw_only) {
-      problem_.SetManifold(alignment_rad_, new ceres::SubsetManifold(3, {0, 2}));
+      problem_.SetManifold(alignment_rad_, &yaw_only_manifold_);
     }
     alignment_in_problem_ = true;
     // Without a start sigma the filter holds R^WO fixed; so does the smoother.

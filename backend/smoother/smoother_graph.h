@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <ceres/manifold.h>
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 #include <cstdint>
@@ -153,7 +154,10 @@ class SmootherGraph {
 
   SmootherOptions options_;
   const core::CameraModel& camera_;
+  // The problem does not own its manifolds (they are members, declared before it so they
+  // outlive it): the keyframes' rotations and the alignment's yaw-only subset.
   WorldRotationManifold rotation_manifold_;
+  ceres::SubsetManifold yaw_only_manifold_;
   ceres::Problem problem_;
   std::deque<std::unique_ptr<KeyframeNode>> keyframes_;
   std::map<int, std::unique_ptr<PointNode>> points_;
