@@ -798,10 +798,11 @@ std::optional<ImagePrediction> Estimator::PredictEntry(const MapEntry& entry,
 // seen to move, v̂ and ω̂ are their noise (and the gyro's unmodelled bias), and the linearized
 // update would take that for motion: every image "confirms" that t̂_d · ω̂ shifted nothing,
 // which pulls t̂_d toward 0 and shrinks its variance without any information on it (a bilinear
-// model linearized where both factors are uncertain), and the correlations it builds pass the
-// same pull on through the inertial updates. So a frame's image update changes t_d only when
-// its (v, ω) differ from rest by more than chance; otherwise t_d is a consider parameter of it
-// (its uncertainty in S, its estimate and variance kept).
+// model linearized where both factors are uncertain). So a frame's image update changes t_d
+// only when its (v, ω) differ from rest by more than chance; otherwise t_d is a consider
+// parameter of it (its uncertainty in S, its estimate and variance kept). The cross-covariances
+// a consider update keeps still let the inertial updates move t_d while standing, less far
+// (docs/filter.md, "Time offset, measured": still open).
 std::vector<const Variable*> Estimator::ImageConsiderVariables() const {
   if (!time_offset_) return {};
   Eigen::Matrix<double, 6, 1> u;

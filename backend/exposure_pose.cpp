@@ -40,6 +40,12 @@ ExposurePose ExposurePoseOf(const EkfState& state, const TimeOffset* time_offset
   return pose;
 }
 
+const ExposurePose& ExposureOrState(const EkfState& state, const ExposurePose* exposure,
+                                    std::optional<ExposurePose>* storage) {
+  if (exposure != nullptr) return *exposure;
+  return storage->emplace(ExposurePoseOf(state, nullptr));
+}
+
 std::vector<JacobianBlock> ExposurePoseBlocks(const EkfState& state, const ExposurePose& pose,
                                               const Eigen::MatrixXd& H_p, const Eigen::MatrixXd& H_q) {
   CHECK_EQ(H_p.cols(), 3);

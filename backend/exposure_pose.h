@@ -12,6 +12,7 @@
 // Without a time offset the exposure pose is the state's pose, with identity Jacobians.
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "backend/ekf_state.h"
@@ -33,6 +34,11 @@ struct ExposurePose {
 
 // The pose at t_c + t̂_d; `time_offset` may be null (then the state's pose).
 ExposurePose ExposurePoseOf(const EkfState& state, const TimeOffset* time_offset);
+
+// `exposure`, or when it is null the state's own pose, made in *storage. A reference, not a
+// copy: the ray particles predict hundreds of times per frame from one exposure.
+const ExposurePose& ExposureOrState(const EkfState& state, const ExposurePose* exposure,
+                                    std::optional<ExposurePose>* storage);
 
 // The Jacobian blocks, w.r.t. the state, of a measurement whose Jacobians w.r.t. the exposure
 // pose are H_p (rows x 3) and H_q (rows x 4): {p_WI: H_p, q_WI: H_q} without a time offset;

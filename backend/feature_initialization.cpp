@@ -51,7 +51,8 @@ std::shared_ptr<RayFeature> AddRayFromPixel(const core::CameraModel& camera,
                                             const Eigen::Vector2d& uv_px, double sigma_px,
                                             EkfState* state, const ExposurePose* exposure) {
   CHECK(state != nullptr);
-  const ExposurePose pose = exposure != nullptr ? *exposure : ExposurePoseOf(*state, nullptr);
+  std::optional<ExposurePose> at_state;
+  const ExposurePose& pose = ExposureOrState(*state, exposure, &at_state);
   const std::optional<RayInitialization> init =
       RayFromPixel(camera, pose.p_WI_m, pose.q_WI_wxyz, uv_px);
   if (!init) return nullptr;

@@ -40,6 +40,6 @@ std::optional<RayInitialization> RayFromPixel(const core::CameraModel& camera,
 std::shared_ptr<RayFeature> AddRayFromPixel(const core::CameraModel& camera,
                                             const Eigen::Vector2d& uv_px, double sigma_px,
                                             EkfState* state,
-    const ExposurePose* exposure = nullptr);
+                                            const ExposurePose* exposure = nullptr);
 
 }  // namespace mimic::backend

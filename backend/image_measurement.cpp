@@ -45,14 +45,6 @@ void FinishPrediction(const EkfState& state, double sigma_px, ImagePrediction* p
   prediction->S_px2 = InnovationCovariance(state, prediction->H, prediction->R_px2);
 }
 
-// The pose to predict from: `exposure`, or the state's own (made in *storage). A reference, not
-// a copy: the ray particles predict hundreds of times per frame from one exposure.
-const ExposurePose& PoseOrState(const EkfState& state, const ExposurePose* exposure,
-                                std::optional<ExposurePose>* storage) {
-  if (exposure != nullptr) return *exposure;
-  return storage->emplace(ExposurePoseOf(state, nullptr));
-}
-
 // The pose blocks (exposure_pose.h) followed by the feature's.
 std::vector<JacobianBlock> WithFeatureBlock(std::vector<JacobianBlock> pose_blocks,
                                             JacobianBlock feature_block) {
@@ -67,7 +59,7 @@ std::optional<ImagePrediction> PredictPointFeature(const EkfState& state,
                                                    const PointFeature& feature, double sigma_px,
                                                    const ExposurePose* exposure) {
   std::optional<ExposurePose> at_state;
-  const ExposurePose& pose = PoseOrState(state, exposure, &at_state);
+  const ExposurePose& pose = ExposureOrState(state, exposure, &at_state);
   const std::optional<PointProjection> proj =
       ProjectWorldPoint(camera, pose.p_WI_m, pose.q_WI_wxyz, state.Value(feature));
   if (!proj) return std::nullopt;
@@ -85,7 +77,7 @@ std::optional<ImagePrediction> PredictRayFeature(const EkfState& state,
                                                  const RayFeature& feature, double depth_m,
                                                  double sigma_px, const ExposurePose* exposure) {
   std::optional<ExposurePose> at_state;
-  const ExposurePose& pose = PoseOrState(state, exposure, &at_state);
+  const ExposurePose& pose = ExposureOrState(state, exposure, &at_state);
   const RayFeature::Vector ray = state.Value(feature);
   const std::optional<PointProjection> proj = ProjectWorldPoint(
       camera, pose.p_WI_m, pose.q_WI_wxyz, RayFeature::PointAtDepth(ray, depth_m));
@@ -105,7 +97,7 @@ std::optional<ImagePrediction> PredictInverseDepthFeature(const EkfState& state,
                                                           double sigma_px,
                                                           const ExposurePose* exposure) {
   std::optional<ExposurePose> at_state;
-  const ExposurePose& pose = PoseOrState(state, exposure, &at_state);
+  const ExposurePose& pose = ExposureOrState(state, exposure, &at_state);
   const InverseDepthFeature::Vector f = state.Value(feature);
   const double rho = InverseDepthFeature::InverseDepth(f);
   const Eigen::Vector3d x0_minus_p = InverseDepthFeature::Anchor(f) - pose.p_WI_m;

@@ -52,7 +52,8 @@ std::shared_ptr<InverseDepthFeature> AddInverseDepthFromPixel(const core::Camera
                                                               double sigma_rho_per_m, EkfState* state,
                                                               const ExposurePose* exposure) {
   CHECK(state != nullptr);
-  const ExposurePose pose = exposure != nullptr ? *exposure : ExposurePoseOf(*state, nullptr);
+  std::optional<ExposurePose> at_state;
+  const ExposurePose& pose = ExposureOrState(*state, exposure, &at_state);
   const std::optional<InverseDepthInitialization> init =
       InverseDepthFromPixel(camera, pose.p_WI_m, pose.q_WI_wxyz, uv_px, rho0_per_m);
   if (!init) return nullptr;

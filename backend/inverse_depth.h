@@ -48,7 +48,7 @@ std::shared_ptr<InverseDepthFeature> AddInverseDepthFromPixel(const core::Camera
                                                               const Eigen::Vector2d& uv_px,
                                                               double sigma_px, double rho0_per_m,
                                                               double sigma_rho_per_m, EkfState* state,
-    const ExposurePose* exposure = nullptr);
+                                                              const ExposurePose* exposure = nullptr);
 
 // Civera's linearity index of the feature seen from p_WI (see above); +inf while ρ ≤ 0.
 double LinearityIndex(const EkfState& state, const InverseDepthFeature& feature,
