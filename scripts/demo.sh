@@ -49,9 +49,14 @@ stop_sim() {
   fi
   SIM_PID=""
 }
-trap stop_sim EXIT
-trap 'stop_sim; exit 130' INT
-trap 'stop_sim; exit 143' TERM
+# On any exit: the teleoperation and the browser of step 3 too, when still running.
+stop_all() {
+  for pid in ${TELEOP_PID:-} ${BROWSER_PID:-}; do kill "$pid" 2>/dev/null || true; done
+  stop_sim
+}
+trap stop_all EXIT
+trap 'stop_all; exit 130' INT
+trap 'stop_all; exit 143' TERM
 PORT=""
 for _ in $(seq 1 100); do  # at most 10 s for "mimic_robot_sim listening on HOST:PORT"
   PORT=$(grep -o 'listening on .*:[0-9]*' "$SIM_OUT" 2>/dev/null | sed 's/.*://' || true)
@@ -74,9 +79,38 @@ RUN="$OUT/paper_robot_run"
 VIEW_DIR="$OUT/operator_view"
 rm -rf "$VIEW_DIR"
 VIEW_FLAGS=(--headless --view_out "$VIEW_DIR")
+# The operator page (docs/web.md) on a free loopback port; where Chromium is installed, a
+# headless browser opens it and keeps a screenshot (taken when the page's streams end with the
+# run) as $OUT/operator_page.png.
 "$BIN/mimic_teleop" --dataset "$OUT/paper_robot" --config configs/paper.yaml --out "$RUN" \
-  --realtime --robot "tcp://127.0.0.1:$PORT" "${VIEW_FLAGS[@]}" 2> "$OUT/teleop.log" \
-  || { echo "mimic_teleop failed (see $OUT/teleop.log)" >&2; tail -3 "$OUT/teleop.log" >&2; exit 1; }
+  --realtime --robot "tcp://127.0.0.1:$PORT" "${VIEW_FLAGS[@]}" --web 127.0.0.1:0 \
+  2> "$OUT/teleop.log" &
+TELEOP_PID=$!
+PAGE_URL=""
+for _ in $(seq 1 300); do  # at most 30 s for "operator page: http://HOST:PORT/"
+  PAGE_URL=$(grep -o 'operator page: http://[^ ]*' "$OUT/teleop.log" 2>/dev/null | sed 's/operator page: //' || true)
+  [ -n "$PAGE_URL" ] && break
+  kill -0 "$TELEOP_PID" 2>/dev/null || break
+  sleep 0.1
+done
+BROWSER_PID=""
+rm -f "$OUT/operator_page.png"
+if [ -n "$PAGE_URL" ] && command -v chromium > /dev/null; then
+  chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
+    --disable-background-networking --disable-component-update --disable-sync \
+    --user-data-dir="$(mktemp -d)" --virtual-time-budget=1000 --window-size=1600,900 \
+    --screenshot="$OUT/operator_page.png" "$PAGE_URL" > "$OUT/chromium.log" 2>&1 &
+  BROWSER_PID=$!
+fi
+wait "$TELEOP_PID" \
+  || { TELEOP_PID=""; echo "mimic_teleop failed (see $OUT/teleop.log)" >&2; tail -3 "$OUT/teleop.log" >&2; exit 1; }
+if [ -n "$BROWSER_PID" ]; then
+  for _ in $(seq 1 100); do kill -0 "$BROWSER_PID" 2>/dev/null || break; sleep 0.1; done
+  kill "$BROWSER_PID" 2>/dev/null || true
+  wait "$BROWSER_PID" 2>/dev/null || true
+fi
+TELEOP_PID=""
+BROWSER_PID=""
 grep -E "\] frame [0-9]+/" "$OUT/teleop.log" | sed 's/^.*\] /  /' | awk 'NR % 3 == 0'
 grep -E "frames in" "$OUT/teleop.log" | sed 's/^.*\] //' | fold -s -w 100
 stop_sim  # the state log is complete once the robot has shut down
@@ -113,6 +147,11 @@ echo "plot of both paths: $OUT/robot_paths.png; the estimate's: $OUT/paper_robot
 printf "operator's view (Fig. 5): %s (%s frames, %s dropped while the view was busy), %s PNG snapshots in %s/\n" \
   "$VIEW_DIR/operator.avi" "$(json_number "$S" view_frames)" "$(json_number "$S" view_dropped)" \
   "$(json_number "$S" view_snapshots)" "$VIEW_DIR"
+if [ -f "$OUT/operator_page.png" ]; then
+  echo "the operator page during the run (served at $PAGE_URL): $OUT/operator_page.png"
+else
+  echo "the operator page was served at ${PAGE_URL:-?}; no screenshot (chromium not installed?)"
+fi
 
 echo
 echo "== 5. Evaluating ORB-SLAM on TUM fr2_desk against its ground truth (evo's figures: rmse 0.008119 m)"
