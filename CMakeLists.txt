@@ -46,7 +46,7 @@ find_package(nlohmann_json 3.9 REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)  # core/yaml_tree.h: a YAML parser that bounds its depth
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
-# mimic_teleop --web's HTTP server (docs/web.md): Debian's libcpp-httplib-dev, a compiled
+# mimic_teleop --web's HTTP server (docs/operator-page.md): Debian's libcpp-httplib-dev, a compiled
 # library whose pkg-config file carries the defines its header must be read with.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)

@@ -324,7 +324,7 @@ view:
   font_scale: 0.45                  # their size (cv::putText font scale)
 
 # The operator page (mimic_teleop --web HOST:PORT [--web_token T]; tools/teleop/web_*.h,
-# docs/web.md): the live operator view (drawn with the view: section above) as MJPEG, the
+# docs/operator-page.md): the live operator view (drawn with the view: section above) as MJPEG, the
 # status as server-sent events, and the emergency stop. Its own threads: the estimator only
 # queues each frame.
 web:

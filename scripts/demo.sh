@@ -79,7 +79,7 @@ RUN="$OUT/paper_robot_run"
 VIEW_DIR="$OUT/operator_view"
 rm -rf "$VIEW_DIR"
 VIEW_FLAGS=(--headless --view_out "$VIEW_DIR")
-# The operator page (docs/web.md) on a free loopback port; where Chromium is installed, a
+# The operator page (docs/operator-page.md) on a free loopback port; where Chromium is installed, a
 # headless browser opens it and keeps a screenshot (taken when the page's streams end with the
 # run) as $OUT/operator_page.png.
 "$BIN/mimic_teleop" --dataset "$OUT/paper_robot" --config configs/paper.yaml --out "$RUN" \

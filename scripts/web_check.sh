@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The operator page against the simulated robot, measured (docs/web.md, "Measured"):
+# The operator page against the simulated robot, measured (docs/operator-page.md, "Measured"):
 #   1. mimic_robot_sim on a free port, logging its state;
 #   2. mimic_teleop --realtime on paper_robot with --robot and --web 127.0.0.1:0;
 #   3. three operator pages at once (each: the MJPEG view and the status events), one of which

@@ -1,4 +1,4 @@
-// The operator's emergency stop (mimic_teleop --web, docs/web.md) in the robot layer: the
+// The operator's emergency stop (mimic_teleop --web, docs/operator-page.md) in the robot layer: the
 // commander hands the link a stop at once and the policy withholds every move and head until
 // the release; the first move after it is a resume_after_stop; commands.csv's check accepts
 // such a record and still rejects a move sent during the stop.

@@ -1,4 +1,4 @@
-// The operator page over HTTP (docs/web.md), with cpp-httplib's client against the real
+// The operator page over HTTP (docs/operator-page.md), with cpp-httplib's client against the real
 // server on loopback: the page and its lack of external assets, the MJPEG stream (decodable
 // JPEGs of the view's size, advancing), the status events (the health fed in), the token's
 // refusals, and the emergency stop: the robot's link receives a stop at the request and no

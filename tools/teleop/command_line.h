@@ -67,7 +67,7 @@ struct TeleopOptions {
   bool headless = false;
   std::string view_out;
 
-  // The operator page (docs/web.md): --web HOST:PORT serves it (port 0: a free one, given to
+  // The operator page (docs/operator-page.md): --web HOST:PORT serves it (port 0: a free one, given to
   // on_web_ready and logged); --web_token the token its stop, resume and streams require (on a
   // non-loopback host one is generated and logged when none is given). The config's `web:`
   // section holds the rest.

@@ -52,7 +52,7 @@ DEFINE_string(live_timestamps, "arrival",
 DEFINE_double(camera_latency_s, 0.0, "arrival stamps: a frame's exposure to its arrival [s]");
 DEFINE_double(imu_latency_s, 0.0, "arrival stamps: an inertial reading to its arrival [s]");
 DEFINE_string(robot, "", "tcp://HOST:PORT of a robot speaking the robot protocol; empty: none");
-DEFINE_string(web, "", "HOST:PORT: serve the operator page with its emergency stop (docs/web.md); empty: none");
+DEFINE_string(web, "", "HOST:PORT: serve the operator page with its emergency stop (docs/operator-page.md); empty: none");
 DEFINE_string(web_token, "", "with --web: the token the page's stop, resume and streams require");
 DEFINE_bool(view, false, "the operator's view in a window");
 DEFINE_bool(headless, false, "the operator's view as files in --view_out");

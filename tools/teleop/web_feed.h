@@ -1,5 +1,5 @@
 #pragma once
-// The operator page's side of the pipeline (docs/web.md): the loop hands each camera frame
+// The operator page's side of the pipeline (docs/operator-page.md): the loop hands each camera frame
 // over (Submit, which only queues: at most web.frame_queue_capacity frames wait, a newer one
 // drops the oldest, counted); the feed's own thread draws the operator view (the paper's Fig. 5,
 // OperatorViewRenderer), encodes it as JPEG at most web.stream_max_fps times a second, and

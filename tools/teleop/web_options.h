@@ -1,5 +1,5 @@
 #pragma once
-// The operator page's options (mimic_teleop --web HOST:PORT; docs/web.md): the config's `web:`
+// The operator page's options (mimic_teleop --web HOST:PORT; docs/operator-page.md): the config's `web:`
 // section (configs/paper.yaml documents every key) and what the command line sets (the address
 // and the token).
 

@@ -1,5 +1,5 @@
 #pragma once
-// The operator page (docs/web.md): one HTML document with its style and script inline, no
+// The operator page (docs/operator-page.md): one HTML document with its style and script inline, no
 // external asset (it must work on a robot's network without the internet). It shows the live
 // operator view (an MJPEG stream of the Fig. 5 canvas: the camera with features and ellipses,
 // and the map from above with the trajectory and the robot), the health, the robot, the recent

@@ -1,5 +1,5 @@
 #pragma once
-// The operator page's HTTP server (docs/web.md), on cpp-httplib (Debian's libcpp-httplib-dev):
+// The operator page's HTTP server (docs/operator-page.md), on cpp-httplib (Debian's libcpp-httplib-dev):
 //   GET  /             the page (tools/teleop/web_page.h), open to anyone who can connect
 //   GET  /stream.mjpg  the live operator view, multipart/x-mixed-replace JPEGs    (token)
 //   GET  /events       the status as server-sent events, every web.status_period_s (token)

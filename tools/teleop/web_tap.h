@@ -1,5 +1,5 @@
 #pragma once
-// The operator page as a stage of the pipeline (mimic_teleop --web HOST:PORT; docs/web.md):
+// The operator page as a stage of the pipeline (mimic_teleop --web HOST:PORT; docs/operator-page.md):
 // hands each camera frame to a WebFeed (its own thread draws and encodes) and serves the page
 // with a WebServer (its own threads), whose emergency stop goes to the RobotCommander. On the
 // loop's thread this only copies the frame's report and queues it: the page never slows the
