@@ -105,6 +105,11 @@ Estimator::Estimator(const FilterOptions& filter, const frontend::FrontendOption
   if (filter_.sensors.use_accelerometer) {
     filter_.process.sigma_jerk_mps3 = filter_.process.sigma_jerk_with_accelerometer_mps3;
   }
+  // Long enough for any offset the prior allows (4σ beyond its mean).
+  const TimeOffsetOptions& td = filter_.time_offset;
+  if (td.estimate && td.rotation_from_gyro) {
+    gyro_window_.emplace(std::abs(td.initial_s) + 4.0 * td.sigma_s + td.gyro_min_window_s);
+  }
 }
 
 Estimator::~Estimator() = default;
@@ -196,6 +201,7 @@ void Estimator::AddInertial(const core::InertialSample& sample) {
   // The world-frame acceleration needs R^WO R^OS: nothing to do before both are known.
   if (!latest_orientation_) return;
   q_OS_now_.AddRate(sample.t_ns, sample.w_S_radps);
+  if (gyro_window_) gyro_window_->Add(sample.t_ns, InterfaceRateFromGyro(q_IS_, sample.w_S_radps));
   const bool use_accel = filter_.sensors.use_accelerometer;
   const bool use_gyro = filter_.sensors.use_gyroscope;
   if (!state_ || !aligned_ || !(use_accel || use_gyro)) return;
@@ -800,19 +806,45 @@ std::optional<ImagePrediction> Estimator::PredictEntry(const MapEntry& entry,
 // which pulls t̂_d toward 0 and shrinks its variance without any information on it (a bilinear
 // model linearized where both factors are uncertain). So a frame's image update changes t_d
 // only when its (v, ω) differ from rest by more than chance; otherwise t_d is a consider
-// parameter of it (its uncertainty in S, its estimate and variance kept). The cross-covariances
-// a consider update keeps still let the inertial updates move t_d while standing, less far
-// (docs/filter.md, "Time offset, measured": still open).
+// parameter of it (its uncertainty in S, its estimate and variance kept). With
+// rotation_from_gyro, ω is the gyro's mean over the last gyro_min_window_s (noise σ_ω/√n): the
+// state's ω̂ is one gyro sample's noise off, so motion passed for rest until about 0.15 rad/s,
+// and meanwhile the orientation absorbed the offset's lag, t_d then short of it by a third
+// (docs/filter.md, "Time offset, measured").
 std::vector<const Variable*> Estimator::ImageConsiderVariables() const {
   if (!time_offset_) return {};
   Eigen::Matrix<double, 6, 1> u;
   u << state_->Value(state_->v_W()), state_->Value(state_->w_W());
   const Eigen::MatrixXd P_u = state_->JointCovariance({&state_->v_W(), &state_->w_W()});
-  if (u.dot(P_u.ldlt().solve(u)) > filter_.time_offset.min_motion_chi2) return {};
+  double chi2 = u.dot(P_u.ldlt().solve(u));
+  if (gyro_window_) {
+    // ω from the gyro's mean over the last window: its noise is σ_ω/√n, not the state's.
+    int n = 0;
+    const core::Timestamp_ns span_ns = core::SecondsToNanoseconds(filter_.time_offset.gyro_min_window_s);
+    const std::optional<Eigen::Vector3d> w_I = gyro_window_->MeanRate(t_state_ns_ - span_ns, t_state_ns_, &n);
+    if (w_I) {
+      const Eigen::Vector3d v = state_->Value(state_->v_W());
+      const double sigma_w = filter_.measurement.sigma_gyro_radps;
+      chi2 = v.dot(state_->Covariance(state_->v_W(), state_->v_W()).ldlt().solve(v)) +
+             n * w_I->squaredNorm() / (sigma_w * sigma_w);
+    }
+  }
+  if (chi2 > filter_.time_offset.min_motion_chi2) return {};
   return {time_offset_.get()};
 }
 
-ExposurePose Estimator::Exposure() const { return ExposurePoseOf(*state_, time_offset_.get()); }
+ExposurePose Estimator::Exposure() const {
+  if (!time_offset_ || !gyro_window_) return ExposurePoseOf(*state_, time_offset_.get());
+  // The gyro's mean over [exposure, stamp] (or [stamp, exposure]), at least gyro_min_window_s
+  // long, ending at the stamp when the exposure lies ahead of the samples received.
+  const double t_d_s = state_->Value(*time_offset_)(0);
+  const core::Timestamp_ns span_ns = core::SecondsToNanoseconds(
+      std::max(std::abs(t_d_s), filter_.time_offset.gyro_min_window_s));
+  const core::Timestamp_ns t0_ns = t_d_s < 0.0 ? t_state_ns_ - span_ns : t_state_ns_;
+  const std::optional<Eigen::Vector3d> w_I = gyro_window_->MeanRate(t0_ns, t0_ns + span_ns);
+  if (!w_I) return ExposurePoseOf(*state_, time_offset_.get());
+  return ExposurePoseOf(*state_, time_offset_.get(), &*w_I);
+}
 
 std::optional<Eigen::Vector3d> Estimator::PointEstimate(const MapEntry& entry) const {
   if (entry.point) return state_->Value(*entry.point);

@@ -41,6 +41,7 @@
 
 #include "backend/bootstrap_check.h"
 #include "backend/ekf_state.h"
+#include "backend/gyro_window.h"
 #include "backend/filter_options.h"
 #include "backend/frame_result.h"
 #include "backend/interface_state.h"
@@ -213,6 +214,8 @@ class Estimator {
   std::optional<core::OrientationSample> latest_orientation_;
   // R^OS at the latest inertial sample (the latest reading carried forward by the gyro).
   OrientationTracker q_OS_now_;
+  // The gyro's recent rates in I, for the exposure pose (filter.time_offset.rotation_from_gyro).
+  std::optional<GyroWindow> gyro_window_;
   // The alignment R^WO (Align): set at all once aligned_; still averaging until
   // alignment_end_ns_ (the mean of the readings' alignments, core/rotation_mean.h).
   bool aligned_ = false;

@@ -12,7 +12,8 @@ using L = InterfaceLayout;
 constexpr int kPoseRows = 7;  // p' (3) then q' (4)
 }  // namespace
 
-ExposurePose ExposurePoseOf(const EkfState& state, const TimeOffset* time_offset) {
+ExposurePose ExposurePoseOf(const EkfState& state, const TimeOffset* time_offset,
+                            const Eigen::Vector3d* w_I_gyro_radps) {
   ExposurePose pose;
   pose.p_WI_m = state.Value(state.p_WI());
   pose.q_WI_wxyz = state.Value(state.q_WI());
@@ -37,6 +38,16 @@ ExposurePose ExposurePoseOf(const EkfState& state, const TimeOffset* time_offset
   pose.dpose_dt_d.head<3>() = v + delta_s * a + 0.5 * delta_s * delta_s * w.cross(a);
   pose.dpose_dt_d.tail<4>() = core::QuatRightMatrix(core::QuatFromWxyz(q)) *
                               core::dQuatFromRotationVector_dTheta(w * delta_s) * w;
+  if (w_I_gyro_radps != nullptr) {
+    const Eigen::Vector3d& w_I = *w_I_gyro_radps;
+    const Eigen::Quaterniond q_WI = core::QuatFromWxyz(q);
+    const Eigen::Quaterniond dq = core::QuatFromRotationVector(w_I * delta_s);
+    pose.q_WI_wxyz = core::QuatToWxyz((q_WI * dq).normalized());
+    pose.dpose_dx_I.bottomRows<4>().setZero();
+    pose.dpose_dx_I.bottomRows<4>().middleCols<4>(L::kOrientation) = core::QuatRightMatrix(dq);
+    pose.dpose_dt_d.tail<4>() =
+        core::QuatLeftMatrix(q_WI) * core::dQuatFromRotationVector_dTheta(w_I * delta_s) * w_I;
+  }
   return pose;
 }
 

@@ -32,8 +32,14 @@ struct ExposurePose {
   Eigen::Matrix<double, 7, 1> dpose_dt_d = Eigen::Matrix<double, 7, 1>::Zero();
 };
 
-// The pose at t_c + t̂_d; `time_offset` may be null (then the state's pose).
-ExposurePose ExposurePoseOf(const EkfState& state, const TimeOffset* time_offset);
+// The pose at t_c + t̂_d; `time_offset` may be null (then the state's pose). With
+// `w_I_gyro_radps` (the gyro's mean rate between exposure and stamp, gyro_window.h) the
+// rotation over δ is the gyro's, q' = q ⊗ q(ω̄^I δ), instead of the state's ω̂:
+//   ∂q'/∂q = QuatRightMatrix(q(ω̄^I δ)),   ∂q'/∂t_d = QuatLeftMatrix(q) ∂q(θ)/∂θ|_{θ=ω̄δ} ω̄^I,
+// and q' no longer depends on ω̂ (the gyro's noise over the interval is left out of R: its
+// effect, σ_ω/√n · |δ|, is well below a pixel).
+ExposurePose ExposurePoseOf(const EkfState& state, const TimeOffset* time_offset,
+                            const Eigen::Vector3d* w_I_gyro_radps = nullptr);
 
 // `exposure`, or when it is null the state's own pose, made in *storage. A reference, not a
 // copy: the ray particles predict hundreds of times per frame from one exposure.

@@ -184,6 +184,8 @@ TimeOffsetOptions LoadTimeOffset(const core::ConfigNode& node) {
   o.random_walk_s_per_sqrt_s =
       node.GetDouble("random_walk_s_per_sqrt_s", o.random_walk_s_per_sqrt_s, Sigma());
   o.min_motion_chi2 = node.GetDouble("min_motion_chi2", o.min_motion_chi2, Range::AtLeast(0.0));
+  o.rotation_from_gyro = node.GetBool("rotation_from_gyro", o.rotation_from_gyro);
+  o.gyro_min_window_s = node.GetDouble("gyro_min_window_s", o.gyro_min_window_s, Range::Positive());
   if (o.estimate && !(o.sigma_s > 0.0)) node.Fail("sigma_s", "must be positive when estimate is true");
   return o;
 }

@@ -117,10 +117,16 @@ struct TimeOffsetOptions {
   double sigma_s = 0.05;
   // A random walk of t_d [s/√s] for a drifting clock; 0: a constant offset.
   double random_walk_s_per_sqrt_s = 0.0;
-  // An image update changes t_d only when the state's (v, ω) differ from rest: their
-  // Mahalanobis norm above this (χ²(6) at 99 %: 16.81); otherwise t_d is a consider
-  // parameter of the update (estimator.cpp ImageConsiderVariables, ekf_update.h).
+  // An image update changes t_d only when (v, ω) differ from rest: their Mahalanobis norm
+  // above this (χ²(6) at 99 %: 16.81; v the state's, ω the gyro's mean over gyro_min_window_s
+  // with rotation_from_gyro, else the state's); otherwise t_d is a consider parameter of the
+  // update (estimator.cpp ImageConsiderVariables, ekf_update.h).
   double min_motion_chi2 = 16.81;
+  // The rotation between exposure and stamp from the gyro's mean rate over that interval
+  // (backend/gyro_window.h) instead of the state's ω̂; needs imu0's gyro.
+  bool rotation_from_gyro = true;
+  // The interval is at least this long [s] (a few gyro samples when t̂_d is near 0).
+  double gyro_min_window_s = 0.02;
 };
 
 struct SensorSwitches {

@@ -127,9 +127,15 @@ filter:
     sigma_s: 0.05                     # prior std [s]: camera latencies of 30-100 ms (USB), AHRS a
                                       # few ms, so |t_d| < 0.1 s at 2 sigma
     random_walk_s_per_sqrt_s: 0.0     # drift of t_d [s/sqrt(s)]; 0: a constant offset
-    min_motion_chi2: 16.81            # an image update changes t_d only when the state's (v, w)
-                                      # differ from rest by this Mahalanobis norm (chi2(6) 99 %):
-                                      # standing, their noise is no information on t_d
+    min_motion_chi2: 16.81            # an image update changes t_d only when (v, w) differ from
+                                      # rest by this Mahalanobis norm (chi2(6) 99 %; v the state's,
+                                      # w the gyro's mean over gyro_min_window_s when
+                                      # rotation_from_gyro): standing, their noise is no
+                                      # information on t_d
+    rotation_from_gyro: true          # the rotation between exposure and stamp from the gyro's
+                                      # mean rate over that interval, not the state's w (whose
+                                      # noise is one gyro sample's); needs imu0's gyro
+    gyro_min_window_s: 0.02           # that interval is at least this long [s]
   sensors:
     use_vision: true                # camera measurements
     use_orientation: true           # orientation sensor (InertiaCube3 in the paper)

@@ -141,6 +141,48 @@ TEST(ExposurePose, PointPredictionJacobiansMatchCentralDifferences) {
   RecordProperty("worst_relative_error", std::to_string(worst));
 }
 
+// With the gyro's mean rate over the interval (filter.time_offset.rotation_from_gyro) the
+// rotation over δ is the gyro's, applied in I, and q' depends on q and t_d, not on ω̂.
+TEST(ExposurePose, GyroRotationIsTheMeasuredRateAppliedInTheInterfaceFrame) {
+  InterfaceState x;
+  x.q_WI = core::QuatFromRotationVector(Eigen::Vector3d(0.1, 0.4, -0.2));
+  x.w_W_radps = Eigen::Vector3d(0.0, 1.2, 0.3);  // not used for the rotation
+  EkfState state(x, 1e-4 * InterfaceMatrix::Identity());
+  const double t_d_s = -0.04;
+  const auto offset = state.AddTimeOffset(t_d_s, 1e-4);
+  const Eigen::Vector3d w_I_gyro(0.5, -0.3, 0.8);
+  const ExposurePose exposure = ExposurePoseOf(state, offset.get(), &w_I_gyro);
+  const Eigen::Quaterniond q_expected = x.q_WI * core::QuatFromRotationVector(t_d_s * w_I_gyro);
+  EXPECT_LT(core::QuatFromWxyz(exposure.q_WI_wxyz).angularDistance(q_expected), 1e-12);
+  EXPECT_EQ(exposure.dpose_dx_I.bottomRows<4>().middleCols<3>(L::kAngularVelocity).norm(), 0.0);
+}
+
+TEST(ExposurePose, GyroRotationJacobiansMatchCentralDifferences) {
+  const auto camera = test::EurocCamera();
+  std::mt19937 rng(12);
+  double worst = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const Eigen::VectorXd z0 = RandomSceneVector(*camera, &rng);
+    const Eigen::Vector3d w_I_gyro = Uniform3(&rng, 2.0);
+    const Scene s = MakeScene(z0);
+    const ExposurePose exposure = ExposurePoseOf(*s.state, s.time_offset.get(), &w_I_gyro);
+    const auto prediction = PredictPointFeature(*s.state, *camera, *s.point, kSigmaPixel_px, &exposure);
+    if (!prediction) continue;  // the gyro's rotation may turn the point out of view
+    const Eigen::MatrixXd H = DenseJacobian(*s.state, prediction->H);
+    const auto uv = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
+      const Scene p = MakeScene(z);
+      const ExposurePose e = ExposurePoseOf(*p.state, p.time_offset.get(), &w_I_gyro);
+      return PredictPointFeature(*p.state, *camera, *p.point, kSigmaPixel_px, &e)->uv_px;
+    };
+    const Eigen::MatrixXd H_numeric = CentralDifferences(uv, z0, kStep);
+    const double error = RelativeError(H, H_numeric);
+    worst = std::max(worst, error);
+    EXPECT_LT(error, kJacobianTolerance) << "trial " << trial << "\nanalytic\n" << H
+                                         << "\nnumeric\n" << H_numeric;
+  }
+  RecordProperty("worst_relative_error", std::to_string(worst));
+}
+
 // A new ray from the exposure pose: its mean and its correlation blocks with the state.
 TEST(ExposurePose, RayFromPixelJacobiansMatchCentralDifferences) {
   const auto camera = test::EurocCamera();
