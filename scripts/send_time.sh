@@ -37,7 +37,7 @@ for mode in predicted frame_pose; do
   kill -TERM "$SIM"; wait "$SIM" || true; SIM=""
   echo "== $mode"
   "$BIN/mimic_robot_path" --state_csv "$OUT/state_$mode.csv" --run "$OUT/run_$mode" --dataset "$DATA" |
-    grep "true path"
+    grep -E "true path|same moment"
   # The ground truth (200 Hz, sorted) and the sent moves: the truth at (stamp + delay), the
   # first sample at or after it.
   awk -F, -v delay_ns="$(awk -v d="$DELAY_S" 'BEGIN { printf "%.0f", d * 1e9 }')" '

@@ -35,6 +35,7 @@
 #include "tests/tools/teleop_test_datasets.h"
 #include "tools/common/app_config.h"
 #include "tools/robot_path/path_report.h"
+#include "tools/robot_path/timed_comparison.h"
 #include "tools/robot_sim/robot_server.h"
 #include "tools/robot_sim/sim_options.h"
 #include "tools/robot_sim/state_log.h"
@@ -60,6 +61,10 @@ constexpr double kWalkWait_s = 10.0;
 constexpr double kStopWithin_s = 0.5;
 // paper_robot's acceptance: the robot ends this close to where it started (Fig. 10).
 constexpr double kEndNearStart_m = 0.2;
+// The robot starts to move this soon after the frame of the first move sent: the frame is
+// released at its time, estimated in ms, the command crosses loopback, and the robot logs its
+// state every 50 ms (configs/robot_sim.yaml), with room for a loaded machine's scheduling.
+constexpr double kFirstMoveWithin_s = 0.25;
 
 std::unique_ptr<RobotServer> StartServer(int port, const std::string& state_csv = "") {
   auto server = std::make_unique<RobotServer>(
@@ -222,6 +227,38 @@ TEST(TeleopRobot, PaperRobotTheRobotFollowsTheThreeMotionsAndEndsNearItsStart) {
   std::cout << "[ measured ] user's path to the robot's: mean " << d.mean_m << " m, max " << d.max_m
             << " m\n";
   EXPECT_THAT(robot::CheckCommands(run.commands, config.robot), ::testing::IsEmpty());
+
+  // The clocks (summary.json's realtime_steady_minus_sensor_ns maps the dataset's time to the
+  // robot's steady-clock log): the robot starts to move after the dataset time of the first
+  // move sent, within a command's trip plus a state period (kFirstMoveWithin_s).
+  const auto steady_minus_sensor_ns =
+      static_cast<core::Timestamp_ns>(test::SummaryNumber(run, "realtime_steady_minus_sensor_ns"));
+  const auto first_move = std::find_if(run.commands.begin(), run.commands.end(), [](const robot::CommandDecision& c) {
+    return c.sent && c.command.kind == robot::CommandKind::kMove;
+  });
+  ASSERT_NE(first_move, run.commands.end());
+  const auto states = robot_sim::ReadStateLog(state_csv);
+  const auto first_moving = std::find_if(states.begin(), states.end(), [](const auto& row) { return row.moving; });
+  ASSERT_NE(first_moving, states.end());
+  const double start_after_s =
+      core::NanosecondsToSeconds(first_moving->t_ns - steady_minus_sensor_ns - first_move->t_ns);
+  std::cout << "[ measured ] the robot moves " << start_after_s << " s after the first move's frame\n";
+  EXPECT_GE(start_after_s, 0.0);
+  EXPECT_LT(start_after_s, kFirstMoveWithin_s);
+  // In time: the robot drives the user's path seconds late (the policy's steps and rates), and
+  // at that lag close to it.
+  robot_path::TimedPath2 robot_timed;
+  for (const auto& row : states) robot_timed.push_back({row.t_ns - steady_minus_sensor_ns, row.p_WE_m});
+  robot_path::TimedPath2 user_timed;
+  for (const auto& sample : dataset.ground_truth) {
+    user_timed.push_back({sample.pose.t_ns, robot::MoveTargetOf(sample.pose.p_RB)});
+  }
+  const robot_path::TimedComparison timed = robot_path::CompareInTime(robot_timed, user_timed);
+  std::cout << "[ measured ] robot against the user at the same moment: mean " << timed.mean_m << " m; lag "
+            << timed.lag_s << " s (mean " << timed.mean_at_lag_m << " m at it)\n";
+  EXPECT_GT(timed.lag_s, 0.0);
+  EXPECT_LT(timed.lag_s, robot_path::LagSearchOptions{}.max_lag_s);
+  EXPECT_LT(timed.mean_at_lag_m, tolerance_m);
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <sstream>
 
+#include "core/error.h"
 #include "core/text_table.h"
 
 namespace mimic::tools {
@@ -35,6 +38,18 @@ void WriteJsonFile(const std::string& path, Json document) {
                                    Json::error_handler_t::replace)
                   << '\n';
   writer.Commit();
+}
+
+Json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) core::ThrowFileError(path, "cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return Json::parse(text.str());
+  } catch (const Json::parse_error& e) {
+    core::ThrowFileError(path, std::string("not JSON: ") + e.what());
+  }
 }
 
 }  // namespace mimic::tools

@@ -17,4 +17,8 @@ using Json = nlohmann::ordered_json;
 // infinities, which JSON cannot hold, as null; invalid UTF-8 in a string as U+FFFD.
 void WriteJsonFile(const std::string& path, Json document);
 
+// Parses the JSON file at `path`; throws core::Error naming the file (and the byte where the
+// text stops being JSON).
+Json ReadJsonFile(const std::string& path);
+
 }  // namespace mimic::tools

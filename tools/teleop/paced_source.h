@@ -43,6 +43,10 @@ class PacedSource final : public core::SensorSource {
   core::Timestamp_ns SensorNow(core::Timestamp_ns steady_ns) const {
     return first_sample_ns_ + (steady_ns - start_steady_ns_);
   }
+  // steady = dataset time + this, as paced (0 before the first sample is released).
+  core::Timestamp_ns steady_minus_sensor_ns() const {
+    return start_steady_ns_ == 0 ? 0 : start_steady_ns_ - first_sample_ns_;
+  }
 
   // Largest delay of a release behind its due time [ns] (the consumer was busy, or, with a
   // camera delay, a frame ahead of it held it).

@@ -152,7 +152,11 @@ RunFolder TeleopPipeline::Finish(const TeleopOutcome& outcome, RunFolder run) {
   summary.orientation_source = input_->orientation_source();
   summary.live_description = input_->description();
   summary.start_pose_from_pnp = estimator_->start_pose_from_pnp();
-  if (input_->paced()) summary.realtime_max_lateness_ms = 1e-6 * input_->max_lateness_ns();
+  if (input_->paced()) {
+    summary.realtime_max_lateness_ms = 1e-6 * input_->max_lateness_ns();
+    summary.realtime_steady_minus_sensor_ns =
+        static_cast<double>(input_->paced()->steady_minus_sensor_ns());
+  }
   summary.live = input_->LiveStats();
   summary.recorded_sequence_gaps = input_->recorded_sequence_gaps();
   if (recorder_) {

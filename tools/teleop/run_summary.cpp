@@ -206,6 +206,9 @@ void BuildRunSummary(const TeleopConfig& config, const TeleopOutcome& outcome,
   AddFrameNumbers(outcome, *run, &n);
   AddBootstrapSummary(outcome, run);
   if (inputs.realtime_max_lateness_ms) n.emplace_back("realtime_max_lateness_ms", *inputs.realtime_max_lateness_ms);
+  if (inputs.realtime_steady_minus_sensor_ns) {
+    n.emplace_back("realtime_steady_minus_sensor_ns", *inputs.realtime_steady_minus_sensor_ns);
+  }
   if (inputs.smoother) AddSmootherNumbers(inputs, outcome, run);
   AddLiveNumbers(inputs.live, &n);
   if (inputs.view) AddViewNumbers(*inputs.view, &n);

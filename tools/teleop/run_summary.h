@@ -24,6 +24,9 @@ struct SummaryInputs {
   std::string live_description;    // the live sources (empty for a dataset)
   bool start_pose_from_pnp = false;
   std::optional<double> realtime_max_lateness_ms;  // --realtime
+  // --realtime: the steady clock minus the dataset's clock as paced [ns], so that a robot's
+  // steady-clock log (mimic_robot_sim --state_csv) can be compared with the dataset's truth.
+  std::optional<double> realtime_steady_minus_sensor_ns;
   // --smoother: the smoother's and its feed's counts.
   std::optional<backend::smoother::BackgroundSmootherStats> smoother;
   SmootherTapStats smoother_feed;
