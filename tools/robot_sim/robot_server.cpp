@@ -27,6 +27,16 @@ constexpr int kLogEveryNthNack = 50;
 
 }  // namespace
 
+const char* StopCauseName(StopCause cause) {
+  switch (cause) {
+    case StopCause::kCommand: return "command";
+    case StopCause::kHeartbeat: return "heartbeat";
+    case StopCause::kDisconnect: return "disconnect";
+    case StopCause::kShutdown: return "shutdown";
+  }
+  return "unknown";
+}
+
 RobotServer::RobotServer(const RobotSimOptions& options, const robot::RobotAddress& listen,
                          std::unique_ptr<StateLog> state_log,
                          std::shared_ptr<const robot::Clock> clock)
@@ -120,7 +130,7 @@ void RobotServer::Run() {
     }
     FreeClosed();
   }
-  StopRobot();
+  StopRobot(StopCause::kShutdown);
   if (client_) {
     Flush(*client_);
     client_.reset();
@@ -133,6 +143,7 @@ void RobotServer::Run() {
 
 void RobotServer::Simulate(Timestamp_ns now_ns) {
   int steps = 0;
+  robot::RobotModelState stepped;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     while (next_step_ns_ <= now_ns && steps < kMaxCatchUpSteps) {
@@ -140,7 +151,9 @@ void RobotServer::Simulate(Timestamp_ns now_ns) {
       next_step_ns_ += step_ns_;
       ++steps;
     }
+    stepped = model_.state();
   }
+  if (steps > 0 && observer_) observer_->OnStep(stepped, now_ns);
   if (next_step_ns_ <= now_ns) {
     LOG(WARNING) << "mimic_robot_sim: the simulation fell behind by "
                  << core::FormatExact(core::NanosecondsToSeconds(now_ns - next_step_ns_))
@@ -149,9 +162,15 @@ void RobotServer::Simulate(Timestamp_ns now_ns) {
   }
 }
 
-void RobotServer::StopRobot() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  model_.Stop();
+void RobotServer::StopRobot(StopCause cause, std::int64_t* counter) {
+  robot::RobotModelState stopped;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    model_.Stop();
+    if (counter) ++*counter;
+    stopped = model_.state();
+  }
+  if (observer_) observer_->OnStop(cause, stopped);
 }
 
 void RobotServer::Accept(Timestamp_ns now_ns) {
@@ -190,9 +209,7 @@ void RobotServer::Drop(Connection& c, const std::string& why) {
             << why << (is_client ? "; stopping the robot" : "");
   if (is_client) {
     retired_.push_back(std::move(client_));
-    std::lock_guard<std::mutex> lock(mutex_);
-    model_.Stop();
-    ++stats_.disconnect_stops;
+    StopRobot(StopCause::kDisconnect, &stats_.disconnect_stops);
     return;
   }
   for (auto& p : pending_) {
@@ -322,14 +339,21 @@ void RobotServer::AnswerHello(Connection& c, const robot::ClientMessage& m) {
 }
 
 void RobotServer::Execute(const robot::RobotCommand& c) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  switch (c.kind) {
-    case robot::CommandKind::kMove:
-      model_.MoveTo(Eigen::Vector2d(c.x_m, c.y_m), c.max_speed_mps);
-      break;
-    case robot::CommandKind::kHead: model_.SetHead(c.pan_rad, c.tilt_rad); break;
-    case robot::CommandKind::kStop: model_.Stop(); break;
+  if (c.kind == robot::CommandKind::kStop) {
+    StopRobot(StopCause::kCommand);
+    return;
   }
+  robot::RobotModelState taken;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (c.kind == robot::CommandKind::kMove) {
+      model_.MoveTo(Eigen::Vector2d(c.x_m, c.y_m), c.max_speed_mps);
+    } else {
+      model_.SetHead(c.pan_rad, c.tilt_rad);
+    }
+    taken = model_.state();
+  }
+  if (observer_) observer_->OnCommand(c, taken);
 }
 
 void RobotServer::Answer(Connection& c, const std::string& line) {
@@ -372,11 +396,7 @@ void RobotServer::CheckWatchdog(Timestamp_ns now_ns) {
   const Timestamp_ns silent_ns = now_ns - client_->last_valid_ns;
   if (silent_ns <= heartbeat_timeout_ns_) return;
   client_->watchdog_stopped = true;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    model_.Stop();
-    ++stats_.heartbeat_stops;
-  }
+  StopRobot(StopCause::kHeartbeat, &stats_.heartbeat_stops);
   LOG(WARNING) << "mimic_robot_sim: nothing valid from " << client_->peer << " for "
                << core::FormatExact(core::NanosecondsToSeconds(silent_ns))
                << " s; stopping the robot";

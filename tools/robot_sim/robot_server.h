@@ -17,6 +17,9 @@
 //   except after a hello of an unsupported protocol or version.
 // - The simulation advances in fixed steps of step_s on the steady clock; a state message goes
 //   to the client, and a row to the state log, every state_period_s.
+// - An optional RobotServerObserver sees what the robot was told and did: mimic_ros_bridge
+//   (docs/ros.md) is this server with an observer that publishes it to ROS, so both robot ends
+//   share one protocol server, one watchdog and one controller.
 
 #include <atomic>
 #include <memory>
@@ -54,6 +57,28 @@ struct ServerStats {
   std::int64_t max_pending_bytes = 0;
 };
 
+// Why the robot stopped (docs/robot-protocol.md, "Stopping").
+enum class StopCause {
+  kCommand,     // the client sent a stop
+  kHeartbeat,   // nothing valid from the client for heartbeat_timeout_s
+  kDisconnect,  // the client's connection closed, failed or was replaced
+  kShutdown,    // the server is stopping
+};
+const char* StopCauseName(StopCause cause);  // "command", "heartbeat", "disconnect", "shutdown"
+
+// Called on the server's thread, outside its lock, after the model took the command or the
+// stop; must return quickly (the server's loop, and so its watchdog, waits for it).
+class RobotServerObserver {
+ public:
+  virtual ~RobotServerObserver() = default;
+  // A valid move or head command, after the model took it (`state`: the model then).
+  virtual void OnCommand(const robot::RobotCommand& command,
+                         const robot::RobotModelState& state) = 0;
+  virtual void OnStop(StopCause cause, const robot::RobotModelState& state) = 0;
+  // After the simulation stepped (at most once per loop, every step_s or so).
+  virtual void OnStep(const robot::RobotModelState& state, core::Timestamp_ns now_ns) = 0;
+};
+
 class RobotServer {
  public:
   // `state_log` may be null (no state log). `clock`: what the simulation steps, the state period
@@ -64,6 +89,9 @@ class RobotServer {
   ~RobotServer();  // Stop()
   RobotServer(const RobotServer&) = delete;
   RobotServer& operator=(const RobotServer&) = delete;
+
+  // Before Start(); `observer` (may be null) must outlive the server.
+  void SetObserver(RobotServerObserver* observer) { observer_ = observer; }
 
   // Binds, listens and starts the thread. Throws core::Error naming the address on failure.
   void Start();
@@ -111,11 +139,13 @@ class RobotServer {
   void FreeClosed();
   std::vector<Connection*> PendingConnections() const;
   void PublishState(core::Timestamp_ns now_ns);
-  void StopRobot();
+  // Stops the model, counts it in `*counter` (may be null) and tells the observer.
+  void StopRobot(StopCause cause, std::int64_t* counter = nullptr);
 
   const std::shared_ptr<const robot::Clock> clock_;
   const RobotSimOptions options_;
   const robot::RobotAddress listen_address_;
+  RobotServerObserver* observer_ = nullptr;
   const core::Timestamp_ns step_ns_;
   const core::Timestamp_ns state_period_ns_;
   const core::Timestamp_ns heartbeat_timeout_ns_;
