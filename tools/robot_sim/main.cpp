@@ -11,18 +11,14 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
-#include <atomic>
-#include <chrono>
-#include <csignal>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 #include "core/error.h"
-#include "robot/clock.h"
 #include "robot/link_options.h"
 #include "tools/common/exit_codes.h"
 #include "tools/common/flags.h"
+#include "tools/common/stop_signal.h"
 #include "tools/robot_sim/robot_server.h"
 #include "tools/robot_sim/sim_options.h"
 
@@ -33,26 +29,6 @@ DEFINE_string(config, "",
               "defaults, which are that file's values");
 DEFINE_string(state_csv, "", "write the robot's state to this CSV file, one row per state period");
 DEFINE_double(duration_s, 0.0, "stop after this many seconds; 0 = run until SIGINT or SIGTERM");
-
-namespace {
-
-// Set by the signal handler, read by the main loop (a lock-free atomic is signal-safe).
-std::atomic<bool> g_stop_requested{false};
-
-void OnSignal(int /*signal*/) { g_stop_requested.store(true); }
-
-void InstallSignalHandlers() {
-  struct sigaction action {};
-  action.sa_handler = OnSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
-// How often the main thread looks at the stop flag and the clock.
-constexpr auto kMainLoopPeriod = std::chrono::milliseconds(20);
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace mimic;
@@ -92,7 +68,7 @@ int main(int argc, char** argv) {
     return tools::kExitBadInput;
   }
 
-  InstallSignalHandlers();
+  tools::InstallStopSignalHandlers();
   tools::robot_sim::RobotServer server(options, listen, std::move(state_log));
   try {
     server.Start();
@@ -103,12 +79,7 @@ int main(int argc, char** argv) {
   }
   std::cout << "mimic_robot_sim listening on " << listen.host << ":" << server.port() << std::endl;
 
-  const core::Timestamp_ns start_ns = robot::SteadyNow_ns();
-  const core::Timestamp_ns duration_ns = core::SecondsToNanoseconds(FLAGS_duration_s);
-  while (!g_stop_requested.load()) {
-    if (duration_ns > 0 && robot::SteadyNow_ns() - start_ns >= duration_ns) break;
-    std::this_thread::sleep_for(kMainLoopPeriod);
-  }
+  tools::WaitForStop(FLAGS_duration_s);
   server.Stop();
   const tools::robot_sim::ServerStats stats = server.Stats();
   LOG(INFO) << "mimic_robot_sim: " << stats.connections << " connections, " << stats.acks

@@ -19,7 +19,6 @@
 #include <glog/logging.h>
 #include <signal.h>
 
-#include <atomic>
 #include <cstring>
 #include <exception>
 #include <iostream>
@@ -29,6 +28,7 @@
 #include "core/error.h"
 #include "tools/common/exit_codes.h"
 #include "tools/common/flags.h"
+#include "tools/common/stop_signal.h"
 #include "tools/teleop/command_line.h"
 #include "tools/teleop/live_source.h"
 #include "tools/teleop/pipeline.h"
@@ -119,29 +119,8 @@ std::optional<int> ReadCommandLine(int argc, char** argv, teleop::TeleopOptions*
   return mimic::tools::kExitBadInput;
 }
 
-// Set by the signal handler, read by the loop (lock-free atomics are async-signal-safe).
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_signal{0};
-static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
-
 // The shell's convention for "ended by signal N".
 constexpr int kExitSignalBase = 128;
-
-void OnSignal(int signal) {
-  g_signal.store(signal);
-  g_stop.store(true);
-}
-
-void InstallSignalHandlers() {
-  struct sigaction action;
-  std::memset(&action, 0, sizeof(action));
-  action.sa_handler = OnSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-  // A robot that goes away must not kill the client with SIGPIPE (the link reconnects).
-  signal(SIGPIPE, SIG_IGN);
-}
 
 }  // namespace
 
@@ -159,11 +138,13 @@ int main(int argc, char** argv) {
     std::cerr << "--out: " << e.what() << "\n";
     return kExitBadInput;
   }
-  InstallSignalHandlers();
+  mimic::tools::InstallStopSignalHandlers();
+  // A robot that goes away must not kill the client with SIGPIPE (the link reconnects).
+  signal(SIGPIPE, SIG_IGN);
   teleop::TeleopOutcome outcome;
   mimic::tools::RunFolder run;
   try {
-    run = teleop::RunTeleop(options, &g_stop, /*observer=*/{}, &outcome);
+    run = teleop::RunTeleop(options, mimic::tools::StopFlag(), /*observer=*/{}, &outcome);
   } catch (const mimic::core::Error& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
@@ -176,9 +157,10 @@ int main(int argc, char** argv) {
   }
   LOG(INFO) << teleop::OutcomeLine(outcome, run) << " -> " << options.out_dir;
   if (outcome.ended == teleop::LoopEnd::kStopRequested) {
-    LOG(INFO) << "stopped by signal " << g_signal.load() << " (" << strsignal(g_signal.load())
+    const int signal_number = mimic::tools::StopSignal();
+    LOG(INFO) << "stopped by signal " << signal_number << " (" << strsignal(signal_number)
               << "): robot stopped, run folder written";
-    return kExitSignalBase + g_signal.load();
+    return kExitSignalBase + signal_number;
   }
   return outcome.unhealthy_frames > 0 || outcome.starved_streams > 0 ? kExitFailure : kExitOk;
 }
