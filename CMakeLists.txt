@@ -36,6 +36,16 @@ if(MIMIC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The ROS 1 bridge (docs/ros.md): mimic_ros_bridge and mimic_teleop --ros. Off by default, so
+# neither the core nor the default build needs ROS; ON requires roscpp and the message packages
+# (MIMIC_WITH_ROS=1 bash scripts/setup.sh installs them). catkin's CMake scripts, which the ROS
+# packages' configs run, define BUILD_SHARED_LIBS ON when it is undefined: keep mimic's
+# libraries static, as without ROS.
+option(MIMIC_WITH_ROS "Build the ROS 1 bridge (ros/, tools/ros_bridge)" OFF)
+if(MIMIC_WITH_ROS AND NOT DEFINED BUILD_SHARED_LIBS)
+  set(BUILD_SHARED_LIBS OFF CACHE BOOL "Build shared libraries")
+endif()
+
 # Every dependency comes from a Debian package (scripts/setup.sh); nothing is downloaded here.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio highgui)
@@ -59,6 +69,9 @@ add_subdirectory(frontend)
 add_subdirectory(backend)
 add_subdirectory(robot)
 add_subdirectory(tools)
+if(MIMIC_WITH_ROS)
+  add_subdirectory(ros)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

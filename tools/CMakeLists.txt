@@ -9,6 +9,8 @@ target_link_libraries(mimic_tools_common PUBLIC mimic::core mimic::frontend mimi
 
 set(MIMIC_TOOL_LIBRARIES "")
 file(GLOB MIMIC_TOOL_MAINS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/main.cpp)
+# mimic_ros_bridge needs ROS: ros/CMakeLists.txt builds it, with -DMIMIC_WITH_ROS=ON only.
+list(FILTER MIMIC_TOOL_MAINS EXCLUDE REGEX "/ros_bridge/main\\.cpp$")
 foreach(main ${MIMIC_TOOL_MAINS})
   get_filename_component(dir ${main} DIRECTORY)
   get_filename_component(name ${dir} NAME)
