@@ -11,6 +11,7 @@
 //                [--robot tcp://HOST:PORT] [--view | --headless --view_out DIR]
 //                [--web HOST:PORT [--web_token TOKEN]]
 //                [--record DIR] [--no-inertial] [--no-vision] [--progress_every N]
+//                [--ros configs/ros.yaml]   (built with -DMIMIC_WITH_ROS=ON; docs/ros.md)
 // Exit status 0 on success, 1 when some frame's filter state failed its health check, 2 on bad
 // input (naming the flag or file), 128 + the signal's number after SIGINT (130) or SIGTERM
 // (143): the robot is stopped and the run folder of what was processed is written first.
@@ -22,6 +23,7 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -34,6 +36,11 @@
 #include "tools/teleop/pipeline.h"
 #include "tools/teleop/run_output.h"
 #include "tools/teleop/run_summary.h"
+#ifdef MIMIC_WITH_ROS
+#include "ros/estimate_publisher.h"
+#include "ros/ros_node.h"
+#include "ros/ros_options.h"
+#endif
 
 // docs/teleop.md, "Flags", says more about each.
 DEFINE_string(dataset, "", "dataset folder (ASL/EuRoC layout with mav0/, or a folder of images)");
@@ -61,6 +68,9 @@ DEFINE_string(view_out, "", "with --headless: the folder of the view's video and
 DEFINE_bool(no_inertial, false, "orientation sensor, accelerometer and gyroscope off (vision only)");
 DEFINE_bool(no_vision, false, "camera measurements off (inertial only)");
 DEFINE_bool(smoother, false, "the sliding-window smoother and its consistency monitor beside the filter");
+DEFINE_string(ros, "",
+              "publish the estimate to ROS 1 with this file's ros_estimate: section "
+              "(configs/ros.yaml; docs/ros.md); needs a build with -DMIMIC_WITH_ROS=ON");
 DEFINE_int32(progress_every, mimic::tools::TeleopLoopOptions().progress_every_frames,
              "a progress line every N camera frames (0: none)");
 
@@ -122,6 +132,59 @@ std::optional<int> ReadCommandLine(int argc, char** argv, teleop::TeleopOptions*
 // The shell's convention for "ended by signal N".
 constexpr int kExitSignalBase = 128;
 
+// mimic_teleop --ros: the estimate to ROS (docs/ros.md), an observer of every frame; absent
+// without --ros. Refused (core::Error naming --ros) in a build without ROS.
+class EstimateToRos {
+ public:
+  explicit EstimateToRos(const std::string& config_file) {
+    if (config_file.empty()) return;
+#ifdef MIMIC_WITH_ROS
+    try {
+      options_ = mimic::ros_bridge::LoadRosEstimateConfig(config_file);
+    } catch (const mimic::core::Error& e) {
+      throw mimic::core::Error(std::string("--ros: ") + e.what());
+    }
+    mimic::ros_bridge::StartRosNode(options_.node, "--ros");
+    node_ = std::make_unique<ros::NodeHandle>();
+    publisher_ = std::make_unique<mimic::ros_bridge::RosEstimatePublisher>(options_, *node_);
+#else
+    throw mimic::core::Error(
+        "--ros: this mimic_teleop was built without ROS (cmake -DMIMIC_WITH_ROS=ON; docs/ros.md)");
+#endif
+  }
+  ~EstimateToRos() { Close(); }
+
+  teleop::FrameObserver observer() {
+#ifdef MIMIC_WITH_ROS
+    if (publisher_) return [this](teleop::FrameView& view) { publisher_->OnFrame(view); };
+#endif
+    return {};
+  }
+
+  // Publishes what is queued and leaves ROS. Idempotent.
+  void Close() {
+#ifdef MIMIC_WITH_ROS
+    if (!publisher_) return;
+    publisher_->Close();
+    const mimic::ros_bridge::EstimatePublisherStats s = publisher_->stats();
+    LOG(INFO) << "--ros: " << s.poses_published << " poses, " << s.paths_published << " paths, "
+              << s.maps_published << " maps, " << s.diagnostics_published
+              << " diagnostics published; " << s.frames_dropped << " frames dropped, "
+              << s.frames_without_state << " without a state";
+    publisher_.reset();
+    node_.reset();
+    mimic::ros_bridge::StopRosNode(options_.node);
+#endif
+  }
+
+ private:
+#ifdef MIMIC_WITH_ROS
+  mimic::ros_bridge::RosEstimateOptions options_;
+  std::unique_ptr<ros::NodeHandle> node_;
+  std::unique_ptr<mimic::ros_bridge::RosEstimatePublisher> publisher_;
+#endif
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -138,17 +201,25 @@ int main(int argc, char** argv) {
     std::cerr << "--out: " << e.what() << "\n";
     return kExitBadInput;
   }
+  std::unique_ptr<EstimateToRos> to_ros;
+  try {
+    to_ros = std::make_unique<EstimateToRos>(FLAGS_ros);
+  } catch (const mimic::core::Error& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
   mimic::tools::InstallStopSignalHandlers();
   // A robot that goes away must not kill the client with SIGPIPE (the link reconnects).
   signal(SIGPIPE, SIG_IGN);
   teleop::TeleopOutcome outcome;
   mimic::tools::RunFolder run;
   try {
-    run = teleop::RunTeleop(options, mimic::tools::StopFlag(), /*observer=*/{}, &outcome);
+    run = teleop::RunTeleop(options, mimic::tools::StopFlag(), to_ros->observer(), &outcome);
   } catch (const mimic::core::Error& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
   }
+  to_ros->Close();
   try {
     teleop::WriteRunFolderAtomically(options.out_dir, run);
   } catch (const std::exception& e) {
