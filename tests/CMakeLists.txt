@@ -46,6 +46,11 @@ foreach(source ${MIMIC_TEST_SOURCES})
     DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The ROS bridge's test (tests/ros/CMakeLists.txt): only where the bridge is built.
+if(MIMIC_WITH_ROS)
+  add_subdirectory(ros)
+endif()
+
 # Each tests/<module>/bench_*.cpp is a Google Benchmark executable in build/bench/. They are
 # not part of ctest: speed targets are measured by running them (docs/ records the figures).
 file(GLOB MIMIC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/bench_*.cpp)

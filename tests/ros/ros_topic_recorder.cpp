@@ -1,0 +1,168 @@
+// The ROS bridge test's subscriber (tests/ros/ros_bridge_test.sh, docs/ros.md): records what
+// mimic_ros_bridge and mimic_teleop --ros publish into CSV files in --out, each row stamped
+// with the wall clock at receipt (CLOCK_REALTIME, as `date +%s%N`), until SIGINT or SIGTERM.
+// Writes --out/ready once the bridge's publishers (cmd_vel, the head) are connected, so that the
+// test starts mimic_teleop only when nothing can be missed (mimic_teleop --ros itself waits for
+// this recorder: ros_estimate.wait_for_subscriber_s). Rows are written line by line, so the
+// test can watch twist.csv during a run.
+//
+//   ros_topic_recorder --out DIR --head joint_trajectory|joint_state
+
+#include <actionlib_msgs/GoalID.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <signal.h>
+#include <tf2_msgs/TFMessage.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop.store(true); }
+
+long long WallNs() { return static_cast<long long>(ros::WallTime::now().toNSec()); }
+long long StampNs(const ros::Time& t) { return static_cast<long long>(t.toNSec()); }
+
+FILE* Open(const std::string& dir, const char* name, const char* header) {
+  FILE* f = std::fopen((dir + "/" + name).c_str(), "w");
+  if (!f) {
+    std::perror(name);
+    std::exit(2);
+  }
+  setvbuf(f, nullptr, _IOLBF, 0);
+  std::fprintf(f, "%s\n", header);
+  return f;
+}
+
+std::string Arg(int argc, char** argv, const std::string& name, const std::string& fallback) {
+  for (int i = 1; i + 1 < argc; ++i)
+    if (name == argv[i]) return argv[i + 1];
+  return fallback;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "mimic_test_recorder", ros::init_options::NoSigintHandler);
+  const std::string out = Arg(argc, argv, "--out", "");
+  const std::string head_type = Arg(argc, argv, "--head", "joint_trajectory");
+  if (out.empty()) {
+    std::fprintf(stderr, "usage: ros_topic_recorder --out DIR --head TYPE\n");
+    return 2;
+  }
+  struct sigaction action;
+  std::memset(&action, 0, sizeof(action));
+  action.sa_handler = OnSignal;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  FILE* twist = Open(out, "twist.csv", "#wall_ns,linear_x,linear_y,linear_z,angular_x,angular_y,angular_z");
+  FILE* goal = Open(out, "goal.csv", "#wall_ns,frame,x,y,z,qx,qy,qz,qw");
+  FILE* cancel = Open(out, "cancel.csv", "#wall_ns,id");
+  FILE* head = Open(out, "head.csv", "#wall_ns,joint0,joint1,position0,position1,time_from_start_s");
+  FILE* pose = Open(out, "pose.csv", "#stamp_ns,frame,x,y,z,qx,qy,qz,qw");
+  FILE* tf = Open(out, "tf.csv", "#stamp_ns,parent,child,x,y,z,qx,qy,qz,qw");
+  FILE* path = Open(out, "path.csv", "#stamp_ns,frame,poses");
+  FILE* map = Open(out, "map.csv", "#stamp_ns,frame,points,fields");
+  FILE* diag = Open(out, "diagnostics.csv", "#stamp_ns,name,level,message");
+
+  ros::NodeHandle node;
+  constexpr int kQueue = 100000;  // nothing may be dropped on this side
+  std::vector<ros::Subscriber> bridge_subs;
+  bridge_subs.push_back(node.subscribe<geometry_msgs::Twist>(
+      "cmd_vel", kQueue, [&](const geometry_msgs::Twist::ConstPtr& m) {
+        std::fprintf(twist, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", WallNs(), m->linear.x,
+                     m->linear.y, m->linear.z, m->angular.x, m->angular.y, m->angular.z);
+      }));
+  ros::Subscriber goal_sub = node.subscribe<geometry_msgs::PoseStamped>(
+      "move_base_simple/goal", kQueue, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
+        const auto& p = m->pose;
+        std::fprintf(goal, "%lld,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", WallNs(),
+                     m->header.frame_id.c_str(), p.position.x, p.position.y, p.position.z,
+                     p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w);
+      });
+  ros::Subscriber cancel_sub = node.subscribe<actionlib_msgs::GoalID>(
+      "move_base/cancel", kQueue, [&](const actionlib_msgs::GoalID::ConstPtr& m) {
+        std::fprintf(cancel, "%lld,%s\n", WallNs(), m->id.c_str());
+      });
+  if (head_type == "joint_state") {
+    bridge_subs.push_back(node.subscribe<sensor_msgs::JointState>(
+        "head_controller/command", kQueue, [&](const sensor_msgs::JointState::ConstPtr& m) {
+          std::fprintf(head, "%lld,%s,%s,%.17g,%.17g,\n", WallNs(), m->name.at(0).c_str(),
+                       m->name.at(1).c_str(), m->position.at(0), m->position.at(1));
+        }));
+  } else {
+    bridge_subs.push_back(node.subscribe<trajectory_msgs::JointTrajectory>(
+        "head_controller/command", kQueue,
+        [&](const trajectory_msgs::JointTrajectory::ConstPtr& m) {
+          const auto& point = m->points.at(0);
+          std::fprintf(head, "%lld,%s,%s,%.17g,%.17g,%.17g\n", WallNs(),
+                       m->joint_names.at(0).c_str(), m->joint_names.at(1).c_str(),
+                       point.positions.at(0), point.positions.at(1),
+                       point.time_from_start.toSec());
+        }));
+  }
+  ros::Subscriber pose_sub = node.subscribe<geometry_msgs::PoseStamped>(
+      "mimic/pose", kQueue, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
+        const auto& p = m->pose;
+        std::fprintf(pose, "%lld,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                     StampNs(m->header.stamp), m->header.frame_id.c_str(), p.position.x,
+                     p.position.y, p.position.z, p.orientation.x, p.orientation.y,
+                     p.orientation.z, p.orientation.w);
+      });
+  ros::Subscriber tf_sub = node.subscribe<tf2_msgs::TFMessage>(
+      "/tf", kQueue, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+        for (const auto& t : m->transforms) {
+          const auto& q = t.transform.rotation;
+          const auto& v = t.transform.translation;
+          std::fprintf(tf, "%lld,%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                       StampNs(t.header.stamp), t.header.frame_id.c_str(),
+                       t.child_frame_id.c_str(), v.x, v.y, v.z, q.x, q.y, q.z, q.w);
+        }
+      });
+  ros::Subscriber path_sub = node.subscribe<nav_msgs::Path>(
+      "mimic/path", kQueue, [&](const nav_msgs::Path::ConstPtr& m) {
+        std::fprintf(path, "%lld,%s,%zu\n", StampNs(m->header.stamp),
+                     m->header.frame_id.c_str(), m->poses.size());
+      });
+  ros::Subscriber map_sub = node.subscribe<sensor_msgs::PointCloud2>(
+      "mimic/map", kQueue, [&](const sensor_msgs::PointCloud2::ConstPtr& m) {
+        std::fprintf(map, "%lld,%s,%u,%zu\n", StampNs(m->header.stamp),
+                     m->header.frame_id.c_str(), m->width * m->height, m->fields.size());
+      });
+  ros::Subscriber diag_sub = node.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", kQueue, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+        for (const auto& s : m->status)
+          std::fprintf(diag, "%lld,%s,%d,%s\n", StampNs(m->header.stamp), s.name.c_str(),
+                       static_cast<int>(s.level), s.message.c_str());
+      });
+
+  bool ready = false;
+  while (!g_stop.load() && ros::ok()) {
+    ros::spinOnce();
+    if (!ready) {
+      bool connected = true;
+      for (const auto& s : bridge_subs) connected = connected && s.getNumPublishers() > 0;
+      if (connected) {
+        std::fclose(Open(out, "ready", "connected"));
+        ready = true;
+      }
+    }
+    ros::WallDuration(0.001).sleep();
+  }
+  ros::spinOnce();
+  for (FILE* f : {twist, goal, cancel, head, pose, tf, path, map, diag}) std::fclose(f);
+  ros::shutdown();
+  return 0;
+}
