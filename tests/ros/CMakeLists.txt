@@ -11,3 +11,10 @@ add_test(NAME ros.bridge
     $<TARGET_FILE:ros_topic_recorder> ${CMAKE_BINARY_DIR}/ros_bridge_test
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(ros.bridge PROPERTIES LABELS ros TIMEOUT 300)
+
+# The pure parts: the frame change and the options.
+add_executable(ros_units_test ros_units_test.cpp)
+target_link_libraries(ros_units_test PRIVATE mimic_ros mimic_test_support GTest::gtest_main)
+set_target_properties(ros_units_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(ros_units_test TEST_PREFIX "ros." PROPERTIES LABELS ros
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
