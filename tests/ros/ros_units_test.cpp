@@ -5,12 +5,11 @@
 
 #include <cmath>
 #include <fstream>
-#include <functional>
 #include <string>
 
-#include "core/error.h"
 #include "ros/frames.h"
 #include "ros/ros_options.h"
+#include "tests/error_of.h"
 #include "tests/test_data.h"
 
 namespace mimic::ros_bridge {
@@ -61,15 +60,6 @@ std::string WriteConfig(const test::ScopedTempDir& dir, const std::string& text)
   return path;
 }
 
-std::string ErrorOf(const std::function<void()>& load) {
-  try {
-    load();
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(RosOptions, TheShippedConfigHoldsTheCodesDefaults) {
   const RosBridgeOptions bridge = LoadRosBridgeConfig("configs/ros.yaml");
   const RosBridgeOptions bridge_default;
@@ -93,7 +83,7 @@ TEST(RosOptions, BadValuesAreRefusedNamingTheKey) {
   test::ScopedTempDir dir("ros_options");
   const auto bridge_error = [&](const std::string& text) {
     const std::string path = WriteConfig(dir, text);
-    return ErrorOf([&] { LoadRosBridgeConfig(path); });
+    return test::ErrorOf([&] { LoadRosBridgeConfig(path); });
   };
   EXPECT_NE(bridge_error("ros_bridge:\n  base_command: fly\n").find("base_command"),
             std::string::npos);
@@ -107,7 +97,7 @@ TEST(RosOptions, BadValuesAreRefusedNamingTheKey) {
   EXPECT_EQ(bridge_error("ros_estimate:\n  queue_capacity: 5\n"), "");
   const std::string path =
       WriteConfig(dir, "ros_estimate:\n  world_frame: a\n  interface_frame: a\n");
-  EXPECT_NE(ErrorOf([&] { LoadRosEstimateConfig(path); }).find("interface_frame"),
+  EXPECT_NE(test::ErrorOf([&] { LoadRosEstimateConfig(path); }).find("interface_frame"),
             std::string::npos);
 }
 
