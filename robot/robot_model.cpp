@@ -120,6 +120,12 @@ void RobotModel::Stop() {
   state_.tilt_target_rad = state_.tilt_rad;
 }
 
+void RobotModel::SetPose(const Eigen::Vector2d& p_WE_m, double yaw_rad) {
+  if (!p_WE_m.allFinite() || !std::isfinite(yaw_rad)) return;
+  state_.p_WE_m = p_WE_m;
+  state_.yaw_rad = WrapAngle_rad(yaw_rad);
+}
+
 void RobotModel::Step(double dt_s) {
   StepBase(dt_s);
   StepHead(dt_s);

@@ -79,6 +79,9 @@ class RobotModel {
   void SetHead(double pan_rad, double tilt_rad);
   // Drops the target and brakes; the head holds where it is.
   void Stop();
+  // Replaces the base's pose (a measured one: mimic_ros_bridge's odometry, docs/ros.md); the
+  // velocities, the target and the mode stay. Non-finite values are ignored.
+  void SetPose(const Eigen::Vector2d& p_WE_m, double yaw_rad);
 
   // Advances the simulation by dt_s (the simulator uses a fixed step).
   void Step(double dt_s);

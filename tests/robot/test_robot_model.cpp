@@ -74,6 +74,25 @@ TEST(RobotModel, ReachesATargetAheadAndComesToRest) {
   EXPECT_EQ(model.state().mode, BaseMode::kIdle);
 }
 
+// A measured pose (mimic_ros_bridge's odometry) replaces the model's; the model then drives
+// from there. A base that slipped back 0.5 m along its way still reaches the target.
+TEST(RobotModel, AMeasuredPoseReplacesTheDeadReckonedOneAndTheTargetIsStillReached) {
+  RobotModel model{RobotModelOptions()};
+  model.MoveTo(Eigen::Vector2d(2.0, 0.0), 0.3);
+  RunChecked(&model, 20.0, [](const RobotModelState& s) { return s.p_WE_m.x() > 1.0; });
+  const RobotModelState before = model.state();
+  model.SetPose(Eigen::Vector2d(before.p_WE_m.x() - 0.5, 0.0), 2.0 * kPi);  // yaw wraps to 0
+  EXPECT_EQ(model.state().p_WE_m.x(), before.p_WE_m.x() - 0.5);
+  EXPECT_NEAR(model.state().yaw_rad, 0.0, kEps);
+  EXPECT_EQ(model.state().v_mps, before.v_mps);  // the velocities and the target stay
+  EXPECT_TRUE(model.state().has_target);
+  model.SetPose(Eigen::Vector2d(std::nan(""), 0.0), 0.0);  // not finite: ignored
+  EXPECT_EQ(model.state().p_WE_m.x(), before.p_WE_m.x() - 0.5);
+  RunChecked(&model, 20.0, AtRest);
+  EXPECT_LE((model.state().p_WE_m - Eigen::Vector2d(2.0, 0.0)).norm(),
+            model.options().arrival_tolerance_m);
+}
+
 TEST(RobotModel, ALateralTargetMakesItTurnOnTheSpotFirst) {
   RobotModel model{RobotModelOptions()};
   model.MoveTo(Eigen::Vector2d(0.0, 1.0), 0.3);  // straight to the left: cannot slide there

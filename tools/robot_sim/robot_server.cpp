@@ -75,6 +75,11 @@ robot::RobotModelState RobotServer::ModelState() const {
   return model_.state();
 }
 
+void RobotServer::CorrectPose(const Eigen::Vector2d& p_WE_m, double yaw_rad) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  model_.SetPose(p_WE_m, yaw_rad);
+}
+
 ServerStats RobotServer::Stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;

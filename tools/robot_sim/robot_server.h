@@ -100,6 +100,9 @@ class RobotServer {
   void Stop();
 
   robot::RobotModelState ModelState() const;
+  // The robot's measured pose replaces the model's (odometry, any thread); see
+  // RobotModel::SetPose.
+  void CorrectPose(const Eigen::Vector2d& p_WE_m, double yaw_rad);
   ServerStats Stats() const;
 
  private:
