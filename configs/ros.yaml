@@ -20,6 +20,9 @@ ros_bridge:
   cancel_topic: move_base/cancel       # goal mode: actionlib_msgs/GoalID (cancel all) on a stop
   odom_frame: odom                     # the goals' frame: WE
   twist_period_s: 0.05                 # a Twist this often while the base has a target (20 Hz)
+  odom_topic: ""                       # nav_msgs/Odometry of the base in odom_frame: each one
+                                       # replaces the controller's pose; "": dead reckoning (the
+                                       # controller integrates what it commanded)
   head_command: joint_trajectory       # joint_trajectory: trajectory_msgs/JointTrajectory (one
                                        # point); joint_state: sensor_msgs/JointState
   head_topic: head_controller/command  # the head's command topic

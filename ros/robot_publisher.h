@@ -9,8 +9,9 @@
 //   (stopped, or arrived) the Twist is zero: braking is the base's own job.
 // - Base, goal mode: each move target goes out once as a geometry_msgs/PoseStamped goal in the
 //   odom frame, facing along the way from where the robot is.
-// - The robot's pose behind both is dead-reckoned: the model integrates the velocities it
-//   commanded. There is no odometry input (docs/ros.md says why and what is left).
+// - The robot's pose behind both is the model's: dead-reckoned (it integrates the velocities it
+//   commanded), and replaced by each odometry message when ros_bridge.odom_topic is set
+//   (ros/odometry_input.h).
 // - Head: each head target goes out once as trajectory_msgs/JointTrajectory (one point, reached
 //   at the head's rate limit) or sensor_msgs/JointState, on the configured joint names.
 // - Every stop (the client's stop, its heartbeat silence, its disconnection, the bridge's

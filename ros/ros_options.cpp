@@ -40,6 +40,7 @@ RosBridgeOptions LoadRosBridgeOptions(const core::ConfigNode& node) {
   o.goal_topic = Name(node, "goal_topic", o.goal_topic);
   o.cancel_topic = Name(node, "cancel_topic", o.cancel_topic);
   o.odom_frame = Name(node, "odom_frame", o.odom_frame);
+  o.odom_topic = node.GetString("odom_topic", o.odom_topic);
   o.twist_period_s = node.GetDouble("twist_period_s", o.twist_period_s, Range::Between(0.001, 0.5));
   o.head_command =
       node.GetString("head_command", "joint_trajectory", {"joint_trajectory", "joint_state"}) ==

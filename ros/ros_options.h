@@ -41,6 +41,9 @@ struct RosBridgeOptions {
   // The robot frame WE as ROS names it (REP-105: the robot's start, x forward, z up).
   std::string odom_frame = "odom";
   double twist_period_s = 0.05;  // a Twist this often while the base has a target (20 Hz)
+  // nav_msgs/Odometry of the base, in odom_frame; each message replaces the controller's pose.
+  // Empty: dead reckoning (the controller integrates the velocities it commanded).
+  std::string odom_topic;
   HeadCommand head_command = HeadCommand::kJointTrajectory;
   std::string head_topic = "head_controller/command";
   std::string pan_joint = "head_pan_joint";

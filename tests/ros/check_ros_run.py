@@ -3,14 +3,16 @@
 docs/ros.md). The expectations come from the run folder (commands.csv, trajectory.tum;
 docs/run-folder.md) and the documented conventions, not from the bridge's own output:
 
-  commands --run RUN --rec REC --base goal|twist --head joint_trajectory|joint_state
+  commands --run RUN --rec REC --base goal|twist --head joint_trajectory|joint_state [--odom]
       head commands: one per sent head row of commands.csv, in order, with its values
       (pan, tilt_sign * tilt; tilt_sign -1 by configs/ros.yaml); joint names as configured;
       goal mode: one PoseStamped goal per sent move row, in order, its (x, y) in `odom`, and a
       zero Twist and a goal cancel for each sent stop (no other Twist);
       twist mode: every Twist finite, planar, 0 <= v <= the sent moves' max_speed_mps and
       |omega| <= the robot's max turn rate; at least one zero Twist per sent stop; the Twists,
-      dead-reckoned over their receipt times, end at the last sent move's target.
+      dead-reckoned over their receipt times, end at the last sent move's target, or with
+      --odom the fake base (the recorder, executing them with slip, its odometry fed back to
+      the bridge) ends there.
   poses --run RUN --rec REC --teleop_log LOG
       every PoseStamped and TF map -> mimic_interface equals the trajectory.tum line of its
       stamp under the frame change x_ROS = z_W, y_ROS = x_W, z_ROS = y_W (the interface's body
@@ -127,8 +129,16 @@ def check_commands(args):
     print(f"  twist: {len(tw)} Twists ({len(zeros)} zero) for {len(moves)} moves, "
           f"{len(stops)} stops; dead-reckoned end ({x:.3f}, {y:.3f}) m, last target "
           f"({tx:.3f}, {ty:.3f}) m: {miss:.3f} m off")
+    if args.odom:
+        odom = rows(args.rec + "/odom.csv")
+        if not odom:
+            fail("no odometry from the fake base")
+        bx, by = float(odom[-1][1]), float(odom[-1][2])
+        miss = math.hypot(bx - tx, by - ty)
+        print(f"  odometry: the slipping base ends at ({bx:.3f}, {by:.3f}) m: {miss:.3f} m off "
+              f"the last target ({len(odom)} odometry messages)")
     if miss > 0.15:
-        fail(f"the Twists end {miss:.3f} m from the last move target")
+        fail(f"the base ends {miss:.3f} m from the last move target")
 
 
 def quat_mul(a, b):  # (x, y, z, w) Hamilton
@@ -235,6 +245,7 @@ def main():
     parser.add_argument("--rec", required=True)
     parser.add_argument("--base")
     parser.add_argument("--head")
+    parser.add_argument("--odom", action="store_true")
     parser.add_argument("--teleop_log")
     parser.add_argument("--action_ns", type=int)
     parser.add_argument("--within_s", type=float)

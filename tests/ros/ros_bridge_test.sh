@@ -9,8 +9,9 @@
 #    check_ros_run.py checks goals and head commands against commands.csv (count and values),
 #    a zero Twist (and a goal cancel) for every stop, and the poses and TF against
 #    trajectory.tum under the documented frame change;
-# 4. run "twist": Twist on cmd_vel, JointState head, --realtime: the head against commands.csv,
-#    the Twists within the limits and, dead-reckoned, ending at the last move target;
+# 4. run "twist": Twist on cmd_vel, JointState head, --realtime, and odometry from a fake base
+#    (the recorder) that executes the Twists at 0.8 of their speed: the head against
+#    commands.csv, the Twists within the limits, the base ending at the last move target;
 # 5. run "kill": --realtime, mimic_teleop killed (SIGKILL) while the base drives: the delay to
 #    the zero Twist (the connection's loss), and nothing but zero after it;
 # 6. run "freeze": --realtime, mimic_teleop frozen (SIGSTOP) while the base drives: the zero
@@ -96,20 +97,25 @@ expect_bad_config "mimic_teleop --ros" pose_topik "$BIN/mimic_teleop" --config c
   --overwrite > "$OUT/simulate.log" 2>&1 || fail "mimic_simulate (see $OUT/simulate.log)"
 
 # One run: run NAME BASE HEAD TELEOP_FLAGS... ; with ACTION=kill|freeze set, mimic_teleop is
-# killed or frozen once the base drives, and the moment goes to NAME/action_ns.
+# killed or frozen once the base drives, and the moment goes to NAME/action_ns; with SLIP set,
+# the recorder is a base slipping by that factor, whose odometry the bridge uses.
 run() {
   local name="$1" base="$2" head="$3"
   shift 3
   local dir="$OUT/$name"
   mkdir -p "$dir/rec"
+  local odom_topic='""'
+  [ -n "${SLIP:-}" ] && odom_topic=odom
   cat > "$dir/ros.yaml" <<YAML
 ros_bridge:
   base_command: $base
   head_command: $head
+  odom_topic: $odom_topic
 ros_estimate:
   wait_for_subscriber_s: 10.0
 YAML
-  "$RECORDER" --out "$dir/rec" --head "$head" > "$dir/recorder.log" 2>&1 &
+  "$RECORDER" --out "$dir/rec" --head "$head" --fake_base_slip "${SLIP:-0}" \
+    > "$dir/recorder.log" 2>&1 &
   local recorder_pid=$!
   PIDS+=("$recorder_pid")
   "$BIN/mimic_ros_bridge" --listen 127.0.0.1:0 --config "$dir/ros.yaml" \
@@ -157,8 +163,9 @@ run goal goal joint_trajectory
 check commands --run "$OUT/goal/run" --rec "$OUT/goal/rec" --base goal --head joint_trajectory
 check poses --run "$OUT/goal/run" --rec "$OUT/goal/rec" --teleop_log "$OUT/goal/teleop.log"
 
-run twist twist joint_state --realtime
-check commands --run "$OUT/twist/run" --rec "$OUT/twist/rec" --base twist --head joint_state
+SLIP=0.8 run twist twist joint_state --realtime
+check commands --run "$OUT/twist/run" --rec "$OUT/twist/rec" --base twist --head joint_state \
+  --odom
 
 ACTION=kill run kill twist joint_trajectory --realtime
 check stop --rec "$OUT/kill/rec" --action_ns "$(cat "$OUT/kill/action_ns")" --within_s 0.1 \

@@ -6,12 +6,17 @@
 // this recorder: ros_estimate.wait_for_subscriber_s). Rows are written line by line, so the
 // test can watch twist.csv during a run.
 //
-//   ros_topic_recorder --out DIR --head joint_trajectory|joint_state
+// With --fake_base_slip S (0 < S) it is also a base: it executes the Twists on cmd_vel at S times
+// their speed and turn rate (a base that slips, S < 1) and publishes its pose as
+// nav_msgs/Odometry on `odom` (frame odom) every 20 ms, recorded in odom.csv.
+//
+//   ros_topic_recorder --out DIR --head joint_trajectory|joint_state [--fake_base_slip S]
 
 #include <actionlib_msgs/GoalID.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -21,6 +26,7 @@
 #include <trajectory_msgs/JointTrajectory.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -57,6 +63,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "mimic_test_recorder", ros::init_options::NoSigintHandler);
   const std::string out = Arg(argc, argv, "--out", "");
   const std::string head_type = Arg(argc, argv, "--head", "joint_trajectory");
+  const double slip = std::stod(Arg(argc, argv, "--fake_base_slip", "0"));
   if (out.empty()) {
     std::fprintf(stderr, "usage: ros_topic_recorder --out DIR --head TYPE\n");
     return 2;
@@ -76,6 +83,11 @@ int main(int argc, char** argv) {
   FILE* path = Open(out, "path.csv", "#stamp_ns,frame,poses");
   FILE* map = Open(out, "map.csv", "#stamp_ns,frame,points,fields");
   FILE* diag = Open(out, "diagnostics.csv", "#stamp_ns,name,level,message");
+  FILE* odom = Open(out, "odom.csv", "#wall_ns,x,y,yaw");
+
+  // The fake base: the latest Twist, held until the next one.
+  double base_v = 0.0, base_omega = 0.0, base_x = 0.0, base_y = 0.0, base_yaw = 0.0;
+  long long base_last_ns = WallNs();
 
   ros::NodeHandle node;
   constexpr int kQueue = 100000;  // nothing may be dropped on this side
@@ -84,6 +96,8 @@ int main(int argc, char** argv) {
       "cmd_vel", kQueue, [&](const geometry_msgs::Twist::ConstPtr& m) {
         std::fprintf(twist, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", WallNs(), m->linear.x,
                      m->linear.y, m->linear.z, m->angular.x, m->angular.y, m->angular.z);
+        base_v = m->linear.x;
+        base_omega = m->angular.z;
       }));
   ros::Subscriber goal_sub = node.subscribe<geometry_msgs::PoseStamped>(
       "move_base_simple/goal", kQueue, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
@@ -148,12 +162,37 @@ int main(int argc, char** argv) {
                        static_cast<int>(s.level), s.message.c_str());
       });
 
+  ros::Publisher odom_pub;
+  if (slip > 0.0) odom_pub = node.advertise<nav_msgs::Odometry>("odom", 100);
+  constexpr long long kOdomPeriodNs = 20000000;
+  const auto step_base = [&] {
+    const long long now_ns = WallNs();
+    if (now_ns - base_last_ns < kOdomPeriodNs) return;
+    const double dt_s = (now_ns - base_last_ns) * 1e-9;
+    base_last_ns = now_ns;
+    base_x += slip * base_v * std::cos(base_yaw) * dt_s;
+    base_y += slip * base_v * std::sin(base_yaw) * dt_s;
+    base_yaw += slip * base_omega * dt_s;
+    nav_msgs::Odometry o;
+    o.header.stamp = ros::Time::now();
+    o.header.frame_id = "odom";
+    o.child_frame_id = "base_link";
+    o.pose.pose.position.x = base_x;
+    o.pose.pose.position.y = base_y;
+    o.pose.pose.orientation.z = std::sin(base_yaw / 2.0);
+    o.pose.pose.orientation.w = std::cos(base_yaw / 2.0);
+    odom_pub.publish(o);
+    std::fprintf(odom, "%lld,%.17g,%.17g,%.17g\n", now_ns, base_x, base_y, base_yaw);
+  };
+
   bool ready = false;
   while (!g_stop.load() && ros::ok()) {
     ros::spinOnce();
+    if (slip > 0.0) step_base();
     if (!ready) {
       bool connected = true;
       for (const auto& s : bridge_subs) connected = connected && s.getNumPublishers() > 0;
+      if (slip > 0.0) connected = connected && odom_pub.getNumSubscribers() > 0;
       if (connected) {
         std::fclose(Open(out, "ready", "connected"));
         ready = true;
@@ -162,7 +201,7 @@ int main(int argc, char** argv) {
     ros::WallDuration(0.001).sleep();
   }
   ros::spinOnce();
-  for (FILE* f : {twist, goal, cancel, head, pose, tf, path, map, diag}) std::fclose(f);
+  for (FILE* f : {twist, goal, cancel, head, pose, tf, path, map, diag, odom}) std::fclose(f);
   ros::shutdown();
   return 0;
 }

@@ -67,6 +67,7 @@ TEST(RosOptions, TheShippedConfigHoldsTheCodesDefaults) {
   EXPECT_EQ(bridge.base_command, bridge_default.base_command);
   EXPECT_EQ(bridge.cmd_vel_topic, bridge_default.cmd_vel_topic);
   EXPECT_EQ(bridge.twist_period_s, bridge_default.twist_period_s);
+  EXPECT_EQ(bridge.odom_topic, bridge_default.odom_topic);
   EXPECT_EQ(bridge.head_command, bridge_default.head_command);
   EXPECT_EQ(bridge.tilt_sign, bridge_default.tilt_sign);
   EXPECT_EQ(bridge.node.publisher_queue_size, bridge_default.node.publisher_queue_size);

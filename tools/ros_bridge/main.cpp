@@ -1,7 +1,8 @@
 // mimic_ros_bridge: the robot end of the robot protocol (docs/robot-protocol.md) for a ROS 1
 // robot (docs/ros.md). mimic_teleop --robot connects to it as to mimic_robot_sim; the commands
 // go out as ROS messages (ros/robot_publisher.h): the base as geometry_msgs/Twist on cmd_vel
-// (turn, then drive) or PoseStamped goals, the head as JointTrajectory or JointState. The
+// (turn, then drive; steering by the base's odometry when odom_topic is set, else dead
+// reckoning) or PoseStamped goals, the head as JointTrajectory or JointState. The
 // protocol server's watchdog is the simulator's: a zero Twist on a stop, after heartbeat_timeout_s
 // without a valid message, when the client's connection goes (mimic_teleop killed), and at exit.
 //
@@ -18,10 +19,13 @@
 #include <ros/ros.h>
 
 #include <iostream>
+#include <cstdint>
 #include <memory>
+#include <string>
 
 #include "core/error.h"
 #include "robot/link_options.h"
+#include "ros/odometry_input.h"
 #include "ros/robot_publisher.h"
 #include "ros/ros_node.h"
 #include "ros/ros_options.h"
@@ -98,6 +102,13 @@ int main(int argc, char** argv) {
                                           node);
   tools::robot_sim::RobotServer server(setup.robot, setup.listen, /*state_log=*/nullptr);
   server.SetObserver(&publisher);
+  std::unique_ptr<ros_bridge::OdometryInput> odometry;  // none: dead reckoning
+  if (!setup.bridge.odom_topic.empty()) {
+    odometry = std::make_unique<ros_bridge::OdometryInput>(
+        setup.bridge, node, [&server](const Eigen::Vector2d& p_WE_m, double yaw_rad) {
+          server.CorrectPose(p_WE_m, yaw_rad);
+        });
+  }
   try {
     server.Start();
   } catch (const core::Error& e) {
@@ -109,6 +120,9 @@ int main(int argc, char** argv) {
             << std::endl;
 
   tools::WaitForStop(FLAGS_duration_s);
+  const std::int64_t odometry_used = odometry ? odometry->used() : -1;
+  const std::int64_t odometry_ignored = odometry ? odometry->ignored() : 0;
+  odometry.reset();
   server.Stop();  // the shutdown stop: a zero Twist
   ros_bridge::StopRosNode(setup.bridge.node);
   const tools::robot_sim::ServerStats server_stats = server.Stats();
@@ -117,6 +131,9 @@ int main(int argc, char** argv) {
             << " acks, " << server_stats.nacks << " nacks, " << server_stats.heartbeat_stops
             << " heartbeat stops, " << server_stats.disconnect_stops << " disconnect stops; "
             << stats.twists << " Twists (" << stats.zero_twists << " zero), " << stats.goals
-            << " goals, " << stats.heads << " head commands";
+            << " goals, " << stats.heads << " head commands; odometry "
+            << (odometry_used < 0 ? std::string("off (dead reckoning)")
+                                  : std::to_string(odometry_used) + " used, " +
+                                        std::to_string(odometry_ignored) + " ignored");
   return tools::kExitOk;
 }
