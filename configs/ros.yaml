@@ -40,6 +40,9 @@ ros_estimate:
   world_frame: map                     # REP-105 world-fixed frame: W rotated to z up
   interface_frame: mimic_interface     # TF world_frame -> this: the interface, REP-103 axes
                                        # (x forward = z^I, y left = x^I, z up = y^I)
+  robot_frame: odom                    # static TF world_frame -> this: the robot's start WE
+                                       # (robot.p_W_WE_m of the teleop config); the bridge's
+                                       # odom_frame
   pose_topic: mimic/pose               # geometry_msgs/PoseStamped, every frame with a state
   path_topic: mimic/path               # nav_msgs/Path
   map_topic: mimic/map                 # sensor_msgs/PointCloud2 (x, y, z float32)

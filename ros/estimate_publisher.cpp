@@ -53,6 +53,7 @@ RosEstimatePublisher::RosEstimatePublisher(const RosEstimateOptions& options,
   map_ = node.advertise<sensor_msgs::PointCloud2>(options_.map_topic, q);
   diagnostics_ = node.advertise<diagnostic_msgs::DiagnosticArray>(options_.diagnostics_topic, q);
   tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+  static_tf_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
   WaitForSubscriber();
   thread_ = std::thread([this] { Run(); });
 }
@@ -102,6 +103,19 @@ void RosEstimatePublisher::OnFrame(const tools::teleop::FrameView& view) {
     ++stats_.frames_queued;
   }
   wake_.notify_one();
+}
+
+void RosEstimatePublisher::PublishRobotFrame(const Eigen::Vector3d& p_W_WE_m) {
+  const Eigen::Vector3d p_ROS_WE_m = RobotOriginInRos(p_W_WE_m);
+  geometry_msgs::TransformStamped transform;
+  transform.header.stamp = ros::Time::now();
+  transform.header.frame_id = options_.world_frame;
+  transform.child_frame_id = options_.robot_frame;
+  transform.transform.translation.x = p_ROS_WE_m.x();
+  transform.transform.translation.y = p_ROS_WE_m.y();
+  transform.transform.translation.z = p_ROS_WE_m.z();
+  transform.transform.rotation.w = 1.0;  // WE has the ROS world frame's axes
+  static_tf_->sendTransform(transform);
 }
 
 void RosEstimatePublisher::Close() {

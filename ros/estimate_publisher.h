@@ -13,6 +13,7 @@
 
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <condition_variable>
@@ -55,6 +56,9 @@ class RosEstimatePublisher {
 
   // The loop's thread: copies and queues; never waits for ROS.
   void OnFrame(const tools::teleop::FrameView& view);
+  // The static transform world_frame -> robot_frame, for the robot's start p_W_WE (the config's
+  // robot.p_W_WE_m). Latched: later subscribers get it too.
+  void PublishRobotFrame(const Eigen::Vector3d& p_W_WE_m);
   // Publishes what is queued, then ends the thread. Idempotent.
   void Close();
 
@@ -87,6 +91,7 @@ class RosEstimatePublisher {
   ros::Publisher map_;
   ros::Publisher diagnostics_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf_;
 
   mutable std::mutex mutex_;  // guards queue_, closing_, stats_
   std::condition_variable wake_;

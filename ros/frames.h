@@ -40,6 +40,13 @@ inline RosPose InterfacePoseInRos(const Eigen::Vector3d& p_WI_m, const Eigen::Qu
   return pose;
 }
 
+// The robot's frame WE in the ROS world frame. WE (x forward = z^W, y left = x^W, z up = y^W)
+// has the ROS world frame's axes, so the rotation is the identity; its origin is p_W_WE
+// rotated (docs/robot.md, "Frames": the robot starts 1.5 m to the user's right, on the floor).
+inline Eigen::Vector3d RobotOriginInRos(const Eigen::Vector3d& p_W_WE_m) {
+  return R_ROS_W() * p_W_WE_m;
+}
+
 // A map point y^W in the ROS world frame.
 inline Eigen::Vector3d PointInRos(const Eigen::Vector3d& p_W_m) { return R_ROS_W() * p_W_m; }
 

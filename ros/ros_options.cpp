@@ -61,6 +61,9 @@ RosEstimateOptions LoadRosEstimateOptions(const core::ConfigNode& node) {
   o.world_frame = Name(node, "world_frame", o.world_frame);
   o.interface_frame = Name(node, "interface_frame", o.interface_frame);
   if (o.world_frame == o.interface_frame) node.Fail("interface_frame", "must differ from world_frame");
+  o.robot_frame = Name(node, "robot_frame", o.robot_frame);
+  if (o.robot_frame == o.world_frame || o.robot_frame == o.interface_frame)
+    node.Fail("robot_frame", "must differ from world_frame and interface_frame");
   o.pose_topic = Name(node, "pose_topic", o.pose_topic);
   o.path_topic = Name(node, "path_topic", o.path_topic);
   o.map_topic = Name(node, "map_topic", o.map_topic);

@@ -59,6 +59,10 @@ struct RosEstimateOptions {
   std::string world_frame = "map";
   // The interface I with REP-103 axes (x forward = z^I, y left = x^I, z up = y^I).
   std::string interface_frame = "mimic_interface";
+  // The robot's frame WE (REP-105 odom: its start), published once as a static transform
+  // world_frame -> robot_frame from the config's robot.p_W_WE_m; must match the bridge's
+  // ros_bridge.odom_frame.
+  std::string robot_frame = "odom";
   std::string pose_topic = "mimic/pose";
   std::string path_topic = "mimic/path";
   std::string map_topic = "mimic/map";

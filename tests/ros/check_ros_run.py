@@ -16,7 +16,9 @@ docs/run-folder.md) and the documented conventions, not from the bridge's own ou
   poses --run RUN --rec REC --teleop_log LOG
       every PoseStamped and TF map -> mimic_interface equals the trajectory.tum line of its
       stamp under the frame change x_ROS = z_W, y_ROS = x_W, z_ROS = y_W (the interface's body
-      the same); one per trajectory line with a state; map, path and diagnostics published.
+      the same); one per trajectory line with a state; map, path and diagnostics published;
+      the static TF map -> odom at R_ROS_W p_W_WE (configs/paper.yaml robot.p_W_WE_m), no
+      rotation.
   stop --rec REC --action_ns T --within_s S [--at_least_s A] --what TEXT
       the base drove before T; the first zero Twist after T comes within S (and not before A);
       no non-zero Twist after it.
@@ -27,6 +29,7 @@ import csv
 import math
 import sys
 
+P_W_WE_M = (-1.5, -1.5, 0.0)  # configs/paper.yaml robot.p_W_WE_m
 MAX_TURN_RATE_RADPS = 1.0  # configs/robot_sim.yaml base.max_turn_rate_radps
 TILT_SIGN = -1.0           # configs/ros.yaml ros_bridge.tilt_sign (default)
 PAN_JOINT, TILT_JOINT = "head_pan_joint", "head_tilt_joint"
@@ -203,6 +206,12 @@ def check_poses(args):
     if len(poses) != expected or len(tfs) != expected:
         fail(f"{len(poses)} poses and {len(tfs)} TFs, trajectory.tum has {len(want)} lines "
              f"({without_state} without a state)")
+    robot = [r for r in rows(args.rec + "/tf.csv") if r[2] == "odom"]
+    want_robot = rotate(Q_ROS_W, P_W_WE_M)
+    if len(robot) != 1 or robot[0][1] != "map" or \
+       max(abs(float(a) - b) for a, b in zip(robot[0][3:6], want_robot)) > 1e-12 or \
+       [float(x) for x in robot[0][6:10]] != [0.0, 0.0, 0.0, 1.0]:
+        fail(f"static TF map -> odom: {robot}, expected translation {want_robot}, no rotation")
     maps = rows(args.rec + "/map.csv")
     paths = rows(args.rec + "/path.csv")
     diagnostics = rows(args.rec + "/diagnostics.csv")
@@ -215,7 +224,8 @@ def check_poses(args):
     print(f"  poses: {len(poses)} PoseStamped and {len(tfs)} TF = {len(want)} trajectory.tum "
           f"lines - {without_state} without a state, equal under the frame change; "
           f"{len(maps)} map clouds (last {maps[-1][2]} points), {len(paths)} paths (last "
-          f"{paths[-1][2]} poses), {len(diagnostics)} diagnostics")
+          f"{paths[-1][2]} poses), {len(diagnostics)} diagnostics; static TF map -> odom at "
+          f"({robot[0][3]}, {robot[0][4]}, {robot[0][5]}) m")
 
 
 def check_stop(args):

@@ -135,16 +135,19 @@ int main(int argc, char** argv) {
                      p.position.y, p.position.z, p.orientation.x, p.orientation.y,
                      p.orientation.z, p.orientation.w);
       });
-  ros::Subscriber tf_sub = node.subscribe<tf2_msgs::TFMessage>(
-      "/tf", kQueue, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
-        for (const auto& t : m->transforms) {
-          const auto& q = t.transform.rotation;
-          const auto& v = t.transform.translation;
-          std::fprintf(tf, "%lld,%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                       StampNs(t.header.stamp), t.header.frame_id.c_str(),
-                       t.child_frame_id.c_str(), v.x, v.y, v.z, q.x, q.y, q.z, q.w);
-        }
-      });
+  // /tf and the static transforms (latched) /tf_static, in one file.
+  const auto record_tf = [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+    for (const auto& t : m->transforms) {
+      const auto& q = t.transform.rotation;
+      const auto& v = t.transform.translation;
+      std::fprintf(tf, "%lld,%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+                   StampNs(t.header.stamp), t.header.frame_id.c_str(), t.child_frame_id.c_str(),
+                   v.x, v.y, v.z, q.x, q.y, q.z, q.w);
+    }
+  };
+  ros::Subscriber tf_sub = node.subscribe<tf2_msgs::TFMessage>("/tf", kQueue, record_tf);
+  ros::Subscriber tf_static_sub =
+      node.subscribe<tf2_msgs::TFMessage>("/tf_static", kQueue, record_tf);
   ros::Subscriber path_sub = node.subscribe<nav_msgs::Path>(
       "mimic/path", kQueue, [&](const nav_msgs::Path::ConstPtr& m) {
         std::fprintf(path, "%lld,%s,%zu\n", StampNs(m->header.stamp),

@@ -50,6 +50,13 @@ TEST(RosFrames, TheUserTurningLeftIsAPositiveYawAboutZUp) {
   EXPECT_NEAR(forward.x(), std::cos(angle_rad), kTol);
 }
 
+TEST(RosFrames, TheRobotStartsToTheUsersRightOnTheFloor) {
+  // docs/robot.md: p_W_WE = (-1.5, -1.5, 0), 1.5 m to the user's right (-x^W), 1.5 m below
+  // the shoulder (-y^W): in ROS 1.5 m to the right (-y) and 1.5 m down (-z).
+  EXPECT_TRUE(RobotOriginInRos(Eigen::Vector3d(-1.5, -1.5, 0.0))
+                  .isApprox(Eigen::Vector3d(0.0, -1.5, -1.5), kTol));
+}
+
 TEST(RosFrames, MapPointsUseTheSameRotation) {
   EXPECT_TRUE(PointInRos(Eigen::Vector3d(1, 2, 3)).isApprox(Eigen::Vector3d(3, 1, 2), kTol));
 }

@@ -154,6 +154,13 @@ class EstimateToRos {
   }
   ~EstimateToRos() { Close(); }
 
+  // The robot's frame in ROS, once the config is resolved (static TF world -> robot frame).
+  void PublishRobotFrame([[maybe_unused]] const Eigen::Vector3d& p_W_WE_m) {
+#ifdef MIMIC_WITH_ROS
+    if (publisher_) publisher_->PublishRobotFrame(p_W_WE_m);
+#endif
+  }
+
   teleop::FrameObserver observer() {
 #ifdef MIMIC_WITH_ROS
     if (publisher_) return [this](teleop::FrameView& view) { publisher_->OnFrame(view); };
@@ -214,7 +221,9 @@ int main(int argc, char** argv) {
   teleop::TeleopOutcome outcome;
   mimic::tools::RunFolder run;
   try {
-    run = teleop::RunTeleop(options, mimic::tools::StopFlag(), to_ros->observer(), &outcome);
+    teleop::TeleopPipeline pipeline(teleop::ResolveTeleopConfig(options), mimic::tools::StopFlag());
+    to_ros->PublishRobotFrame(pipeline.config().app.robot.p_W_WE_m);
+    run = pipeline.Run(to_ros->observer(), &outcome);
   } catch (const mimic::core::Error& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
