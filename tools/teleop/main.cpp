@@ -11,6 +11,7 @@
 //                [--robot tcp://HOST:PORT] [--view | --headless --view_out DIR]
 //                [--web HOST:PORT [--web_token TOKEN]]
 //                [--record DIR] [--no-inertial] [--no-vision] [--progress_every N]
+//                [--ros configs/ros.yaml]   (built with -DMIMIC_WITH_ROS=ON; docs/ros.md)
 // Exit status 0 on success, 1 when some frame's filter state failed its health check, 2 on bad
 // input (naming the flag or file), 128 + the signal's number after SIGINT (130) or SIGTERM
 // (143): the robot is stopped and the run folder of what was processed is written first.
@@ -19,21 +20,27 @@
 #include <glog/logging.h>
 #include <signal.h>
 
-#include <atomic>
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "core/error.h"
 #include "tools/common/exit_codes.h"
 #include "tools/common/flags.h"
+#include "tools/common/stop_signal.h"
 #include "tools/teleop/command_line.h"
 #include "tools/teleop/live_source.h"
 #include "tools/teleop/pipeline.h"
 #include "tools/teleop/run_output.h"
 #include "tools/teleop/run_summary.h"
+#ifdef MIMIC_WITH_ROS
+#include "ros/estimate_publisher.h"
+#include "ros/ros_node.h"
+#include "ros/ros_options.h"
+#endif
 
 // docs/teleop.md, "Flags", says more about each.
 DEFINE_string(dataset, "", "dataset folder (ASL/EuRoC layout with mav0/, or a folder of images)");
@@ -61,6 +68,9 @@ DEFINE_string(view_out, "", "with --headless: the folder of the view's video and
 DEFINE_bool(no_inertial, false, "orientation sensor, accelerometer and gyroscope off (vision only)");
 DEFINE_bool(no_vision, false, "camera measurements off (inertial only)");
 DEFINE_bool(smoother, false, "the sliding-window smoother and its consistency monitor beside the filter");
+DEFINE_string(ros, "",
+              "publish the estimate to ROS 1 with this file's ros_estimate: section "
+              "(configs/ros.yaml; docs/ros.md); needs a build with -DMIMIC_WITH_ROS=ON");
 DEFINE_int32(progress_every, mimic::tools::TeleopLoopOptions().progress_every_frames,
              "a progress line every N camera frames (0: none)");
 
@@ -119,29 +129,68 @@ std::optional<int> ReadCommandLine(int argc, char** argv, teleop::TeleopOptions*
   return mimic::tools::kExitBadInput;
 }
 
-// Set by the signal handler, read by the loop (lock-free atomics are async-signal-safe).
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_signal{0};
-static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
-
 // The shell's convention for "ended by signal N".
 constexpr int kExitSignalBase = 128;
 
-void OnSignal(int signal) {
-  g_signal.store(signal);
-  g_stop.store(true);
-}
+// mimic_teleop --ros: the estimate to ROS (docs/ros.md), an observer of every frame; absent
+// without --ros. Refused (core::Error naming --ros) in a build without ROS.
+class EstimateToRos {
+ public:
+  explicit EstimateToRos(const std::string& config_file) {
+    if (config_file.empty()) return;
+#ifdef MIMIC_WITH_ROS
+    try {
+      options_ = mimic::ros_bridge::LoadRosEstimateConfig(config_file);
+    } catch (const mimic::core::Error& e) {
+      throw mimic::core::Error(std::string("--ros: ") + e.what());
+    }
+    mimic::ros_bridge::StartRosNode(options_.node, "--ros");
+    node_ = std::make_unique<ros::NodeHandle>();
+    publisher_ = std::make_unique<mimic::ros_bridge::RosEstimatePublisher>(options_, *node_);
+#else
+    throw mimic::core::Error(
+        "--ros: this mimic_teleop was built without ROS (cmake -DMIMIC_WITH_ROS=ON; docs/ros.md)");
+#endif
+  }
+  ~EstimateToRos() { Close(); }
 
-void InstallSignalHandlers() {
-  struct sigaction action;
-  std::memset(&action, 0, sizeof(action));
-  action.sa_handler = OnSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-  // A robot that goes away must not kill the client with SIGPIPE (the link reconnects).
-  signal(SIGPIPE, SIG_IGN);
-}
+  // The robot's frame in ROS, once the config is resolved (static TF world -> robot frame).
+  void PublishRobotFrame([[maybe_unused]] const Eigen::Vector3d& p_W_WE_m) {
+#ifdef MIMIC_WITH_ROS
+    if (publisher_) publisher_->PublishRobotFrame(p_W_WE_m);
+#endif
+  }
+
+  teleop::FrameObserver observer() {
+#ifdef MIMIC_WITH_ROS
+    if (publisher_) return [this](teleop::FrameView& view) { publisher_->OnFrame(view); };
+#endif
+    return {};
+  }
+
+  // Publishes what is queued and leaves ROS. Idempotent.
+  void Close() {
+#ifdef MIMIC_WITH_ROS
+    if (!publisher_) return;
+    publisher_->Close();
+    const mimic::ros_bridge::EstimatePublisherStats s = publisher_->stats();
+    LOG(INFO) << "--ros: " << s.poses_published << " poses, " << s.paths_published << " paths, "
+              << s.maps_published << " maps, " << s.diagnostics_published
+              << " diagnostics published; " << s.frames_dropped << " frames dropped, "
+              << s.frames_without_state << " without a state";
+    publisher_.reset();
+    node_.reset();
+    mimic::ros_bridge::StopRosNode(options_.node);
+#endif
+  }
+
+ private:
+#ifdef MIMIC_WITH_ROS
+  mimic::ros_bridge::RosEstimateOptions options_;
+  std::unique_ptr<ros::NodeHandle> node_;
+  std::unique_ptr<mimic::ros_bridge::RosEstimatePublisher> publisher_;
+#endif
+};
 
 }  // namespace
 
@@ -159,15 +208,27 @@ int main(int argc, char** argv) {
     std::cerr << "--out: " << e.what() << "\n";
     return kExitBadInput;
   }
-  InstallSignalHandlers();
-  teleop::TeleopOutcome outcome;
-  mimic::tools::RunFolder run;
+  std::unique_ptr<EstimateToRos> to_ros;
   try {
-    run = teleop::RunTeleop(options, &g_stop, /*observer=*/{}, &outcome);
+    to_ros = std::make_unique<EstimateToRos>(FLAGS_ros);
   } catch (const mimic::core::Error& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
   }
+  mimic::tools::InstallStopSignalHandlers();
+  // A robot that goes away must not kill the client with SIGPIPE (the link reconnects).
+  signal(SIGPIPE, SIG_IGN);
+  teleop::TeleopOutcome outcome;
+  mimic::tools::RunFolder run;
+  try {
+    teleop::TeleopPipeline pipeline(teleop::ResolveTeleopConfig(options), mimic::tools::StopFlag());
+    to_ros->PublishRobotFrame(pipeline.config().app.robot.p_W_WE_m);
+    run = pipeline.Run(to_ros->observer(), &outcome);
+  } catch (const mimic::core::Error& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  to_ros->Close();
   try {
     teleop::WriteRunFolderAtomically(options.out_dir, run);
   } catch (const std::exception& e) {
@@ -176,9 +237,10 @@ int main(int argc, char** argv) {
   }
   LOG(INFO) << teleop::OutcomeLine(outcome, run) << " -> " << options.out_dir;
   if (outcome.ended == teleop::LoopEnd::kStopRequested) {
-    LOG(INFO) << "stopped by signal " << g_signal.load() << " (" << strsignal(g_signal.load())
+    const int signal_number = mimic::tools::StopSignal();
+    LOG(INFO) << "stopped by signal " << signal_number << " (" << strsignal(signal_number)
               << "): robot stopped, run folder written";
-    return kExitSignalBase + g_signal.load();
+    return kExitSignalBase + signal_number;
   }
   return outcome.unhealthy_frames > 0 || outcome.starved_streams > 0 ? kExitFailure : kExitOk;
 }
