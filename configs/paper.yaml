@@ -243,6 +243,10 @@ robot:
                                     # right, on the floor (x^WE || z^W, y^WE || x^W)
   max_target_abs_m: 10.0            # the workspace: a move target beyond |x^WE| or |y^WE| of
                                     # this is a diverged estimate; the robot is stopped instead
+  resume_after_fault_s: 1.0         # after the estimate failed (tracking lost, unhealthy,
+                                    # inconsistent, non-finite, outside the workspace) the robot
+                                    # moves again only after this long of tracking [s]; not in
+                                    # the paper (docs/robot.md "Resuming after a fault")
   link:                             # the TCP link to the robot (docs/robot-protocol.md)
     address: "tcp://127.0.0.1:7420" # where the robot listens (mimic_robot_sim's default)
     connect_timeout_s: 0.5          # abandon a connection attempt after this long

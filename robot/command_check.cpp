@@ -30,7 +30,8 @@ class Checker {
       : options_(options),
         limits_(PolicyCommandLimits(options)),
         move_period_ns_(core::SecondsToNanoseconds(options.move_period_s)),
-        head_period_ns_(core::SecondsToNanoseconds(options.head_period_s)) {}
+        head_period_ns_(core::SecondsToNanoseconds(options.head_period_s)),
+        resume_after_fault_ns_(core::SecondsToNanoseconds(options.resume_after_fault_s)) {}
 
   void Row(int row, const CommandDecision& d) {
     row_ = row;
@@ -117,6 +118,39 @@ class Checker {
     if (in_fault_) Violation("a second stop in the same fault");
     in_fault_ = true;
     resume_pending_ = true;
+    StartResumeHold(d);
+  }
+
+  // An estimator fault starts the resume hold (StartsResumeHold), and every fault row restarts
+  // its clock.
+  void StartResumeHold(const CommandDecision& d) {
+    if (StartsResumeHold(d.reason, d.health)) resume_hold_ = true;
+    tracking_since_ns_.reset();
+  }
+
+  // After an estimator fault, the rows until the estimate has been tracking for
+  // resume_after_fault_s are resume_hold (suppressed) and only they are. True when the row
+  // was held.
+  bool ResumeHoldRow(const CommandDecision& d) {
+    if (resume_hold_) {
+      if (d.health != EstimateHealth::kTracking) {
+        tracking_since_ns_.reset();
+      } else if (!tracking_since_ns_) {
+        tracking_since_ns_ = d.t_ns;
+      }
+      if (!ResumeHoldLasts(d.t_ns, tracking_since_ns_, resume_after_fault_ns_)) resume_hold_ = false;
+    }
+    if (!resume_hold_) {
+      if (d.reason == DecisionReason::kResumeHold)
+        Violation("resume_hold without a fault before it, or after resume_after_fault_s of tracking");
+      return false;
+    }
+    if (d.reason != DecisionReason::kResumeHold || d.sent) {
+      Violation("a " + CommandKindName(d.command.kind) + " " + (d.sent ? "sent" : "suppressed as " +
+                DecisionReasonName(d.reason)) + " before the estimate had been tracking for resume_after_fault_s " +
+                FormatExact(options_.resume_after_fault_s) + " after a fault (resume_hold)");
+    }
+    return true;
   }
 
   // Rows whose reason is a fault: nothing sent, and a stop must have begun the fault. True when
@@ -127,6 +161,7 @@ class Checker {
       return true;
     }
     if (!IsFaultReason(d.reason)) return false;
+    StartResumeHold(d);
     if (d.sent)
       Violation("a " + CommandKindName(d.command.kind) + " sent during " +
                 DecisionReasonName(d.reason));
@@ -148,12 +183,14 @@ class Checker {
     if (d.reason != DecisionReason::kBootstrapHold) return false;
     if (d.sent) Violation("a " + CommandKindName(d.command.kind) + " sent during bootstrap_hold");
     in_fault_ = false;
+    tracking_since_ns_.reset();
     return true;
   }
 
   void Move(const CommandDecision& d) {
     if (FaultRow(d) || HoldRow(d)) return;
     in_fault_ = false;
+    if (ResumeHoldRow(d)) return;
     const bool rate_ok = RateAllows(last_move_sent_ns_, move_period_ns_);
     const Eigen::Vector2d target(d.command.x_m, d.command.y_m);
     const ThresholdCrossed crossed =
@@ -232,6 +269,7 @@ class Checker {
   void Head(const CommandDecision& d) {
     if (FaultRow(d) || HoldRow(d)) return;
     in_fault_ = false;
+    if (ResumeHoldRow(d)) return;
     const bool rate_ok = RateAllows(last_head_sent_ns_, head_period_ns_);
     if (d.has_values) {
       const std::string invalid = ValidateCommand(d.command, limits_);
@@ -260,6 +298,7 @@ class Checker {
   const CommandLimits limits_;
   const Timestamp_ns move_period_ns_;
   const Timestamp_ns head_period_ns_;
+  const Timestamp_ns resume_after_fault_ns_;
 
   int row_ = 0;
   Timestamp_ns t_ns_ = 0;
@@ -269,6 +308,8 @@ class Checker {
   Eigen::Vector2d last_target_WE_m_ = Eigen::Vector2d::Zero();
   bool in_fault_ = false;
   bool resume_pending_ = false;
+  bool resume_hold_ = false;  // after an estimator fault, until tracking for resume_after_fault_s
+  std::optional<Timestamp_ns> tracking_since_ns_;
   std::optional<double> last_move_speed_mps_;
   bool shut_down_ = false;
   std::vector<std::string> violations_;

@@ -16,7 +16,10 @@
 // - a suppressed decision's reason is true: rate_limit only inside the period, below_threshold
 //   only when neither threshold was crossed and the period had elapsed;
 // - a fault sends exactly one stop before its suppressed rows, nothing is sent during it, and
-//   nothing at all after the shutdown stop.
+//   nothing at all after the shutdown stop;
+// - after an estimator fault (StartsResumeHold) every move and head is resume_hold, suppressed,
+//   until the health has been tracking for resume_after_fault_s without a break, and
+//   resume_hold appears nowhere else.
 
 #include <string>
 #include <vector>

@@ -57,6 +57,7 @@ constexpr EnumName<DecisionReason> kReasonNames[] = {
     {DecisionReason::kLinkRejected, "link_rejected"},
     {DecisionReason::kWaitingForKnownFeatures, "waiting_for_known_features"},
     {DecisionReason::kBootstrapHold, "bootstrap_hold"},
+    {DecisionReason::kResumeHold, "resume_hold"},
     {DecisionReason::kOperatorStop, "operator_stop"},
 };
 
@@ -121,6 +122,31 @@ bool IsStopReason(DecisionReason reason) {
   }
 }
 
+namespace {
+
+bool IsEstimateFault(DecisionReason fault) {
+  switch (fault) {
+    case DecisionReason::kTrackingLost:
+    case DecisionReason::kFilterUnhealthy:
+    case DecisionReason::kInconsistent:
+    case DecisionReason::kNonFinitePose:
+    case DecisionReason::kOutsideWorkspace: return true;
+    default: return false;
+  }
+}
+
+}  // namespace
+
+bool StartsResumeHold(DecisionReason fault, EstimateHealth health) {
+  const std::optional<DecisionReason> verdict = HealthFault(health);
+  return IsEstimateFault(fault) || (verdict && IsEstimateFault(*verdict));
+}
+
+bool ResumeHoldLasts(core::Timestamp_ns t_ns, const std::optional<core::Timestamp_ns>& tracking_since_ns,
+                     core::Timestamp_ns resume_after_fault_ns) {
+  return !tracking_since_ns || t_ns - *tracking_since_ns < resume_after_fault_ns;
+}
+
 std::optional<DecisionReason> HealthFault(EstimateHealth health) {
   // No default: a new verdict must be placed here, on one side or the other.
   switch (health) {
@@ -172,7 +198,8 @@ bool SlowDownDue(const std::optional<double>& last_move_speed_mps, double speed_
 CommandPolicy::CommandPolicy(const PolicyOptions& options)
     : options_(options),
       move_period_ns_(core::SecondsToNanoseconds(options.move_period_s)),
-      head_period_ns_(core::SecondsToNanoseconds(options.head_period_s)) {}
+      head_period_ns_(core::SecondsToNanoseconds(options.head_period_s)),
+      resume_after_fault_ns_(core::SecondsToNanoseconds(options.resume_after_fault_s)) {}
 
 std::vector<CommandDecision> CommandPolicy::Decide(const PoseInput& pose) {
   std::vector<CommandDecision> decisions;
@@ -228,6 +255,8 @@ void CommandPolicy::DecideRules(const PoseInput& pose, std::vector<CommandDecisi
       in_fault_ = true;
       resume_pending_ = true;
     }
+    if (StartsResumeHold(*fault, pose.health)) resume_hold_ = true;
+    tracking_since_ns_.reset();
     decisions->push_back(Suppressed(t, CommandKind::kMove, *fault));
     decisions->push_back(Suppressed(t, CommandKind::kHead, *fault));
     return;
@@ -238,7 +267,23 @@ void CommandPolicy::DecideRules(const PoseInput& pose, std::vector<CommandDecisi
     // estimator has verified it (a withdrawal then only stops a robot that stood still).
     decisions->push_back(Suppressed(t, CommandKind::kMove, DecisionReason::kBootstrapHold));
     decisions->push_back(Suppressed(t, CommandKind::kHead, DecisionReason::kBootstrapHold));
+    tracking_since_ns_.reset();
     return;
+  }
+  if (resume_hold_) {
+    // Back from a fault: the estimate must first keep tracking (not merely doubtful) for
+    // resume_after_fault_s without a break.
+    if (pose.health != EstimateHealth::kTracking) {
+      tracking_since_ns_.reset();
+    } else if (!tracking_since_ns_) {
+      tracking_since_ns_ = t;
+    }
+    if (ResumeHoldLasts(t, tracking_since_ns_, resume_after_fault_ns_)) {
+      decisions->push_back(Suppressed(t, CommandKind::kMove, DecisionReason::kResumeHold));
+      decisions->push_back(Suppressed(t, CommandKind::kHead, DecisionReason::kResumeHold));
+      return;
+    }
+    resume_hold_ = false;
   }
   decisions->push_back(DecideMove(t, target_WE_m, pose.health));
   decisions->push_back(DecideHead(t, pose.q_WI));

@@ -73,6 +73,7 @@ enum class DecisionReason {
   kLinkRejected,    // the policy sent it, the link refused it (policy and robot limits
                     // disagree: a configuration error, which the check reports)
   kBootstrapHold,   // the bootstrap is not verified yet (health verifying_bootstrap)
+  kResumeHold,      // after an estimator fault, not yet tracking for resume_after_fault_s
 };
 
 std::string DecisionReasonName(DecisionReason reason);  // "moved_longitudinal", ...
@@ -87,6 +88,16 @@ bool IsStopReason(DecisionReason reason);
 // or one on probation (verifying_bootstrap, which holds moves and heads without a stop). The policy and the check of
 // commands.csv both judge the verdict by it.
 std::optional<DecisionReason> HealthFault(EstimateHealth health);
+// True when a decision under `fault` and `health` starts the wait for resume_after_fault_s of
+// tracking: a fault of the estimate (tracking lost, filter unhealthy, inconsistent, non-finite
+// pose, outside the workspace), also while the operator's stop covers it; not the operator's
+// stop alone (a person's decision, lifted by a person), not the wait for the known features
+// (the bootstrap's probation follows it) and not the shutdown.
+bool StartsResumeHold(DecisionReason fault, EstimateHealth health);
+// Whether the resume hold still holds at `t_ns` for an estimate tracking since
+// `tracking_since_ns` (none: not tracking now). Shared by the policy and the check.
+bool ResumeHoldLasts(core::Timestamp_ns t_ns, const std::optional<core::Timestamp_ns>& tracking_since_ns,
+                     core::Timestamp_ns resume_after_fault_ns);
 // The speed every move carries under `health`: max_speed_mps, times doubtful_speed_scale while
 // the estimate is doubtful (a wrong target then costs less distance before it is corrected).
 double MoveSpeed_mps(EstimateHealth health, const PolicyOptions& options);
@@ -168,6 +179,11 @@ class CommandPolicy {
   EstimateHealth last_health_ = EstimateHealth::kTracking;  // of the last pose decided on
   bool in_fault_ = false;        // a stop has been sent and no usable pose has arrived since
   bool resume_pending_ = false;  // a stop has been sent and no move since
+  // Held after an estimator fault (ResumeHoldsFor) until tracking for resume_after_fault_s;
+  // tracking_since_ns_: since when the estimate has been tracking without a break.
+  bool resume_hold_ = false;
+  std::optional<core::Timestamp_ns> tracking_since_ns_;
+  core::Timestamp_ns resume_after_fault_ns_;
   std::optional<double> last_move_speed_mps_;  // of the last move sent
   bool shut_down_ = false;
 };

@@ -36,6 +36,8 @@ PolicyOptions LoadPolicyOptions(const core::ConfigNode& node) {
   if (o.tilt_min_rad >= o.tilt_max_rad) node.Fail("tilt_max_rad", "must exceed tilt_min_rad");
   o.p_W_WE_m = node.GetVector("p_W_WE_m", o.p_W_WE_m);
   o.max_target_abs_m = node.GetDouble("max_target_abs_m", o.max_target_abs_m, Range::Positive());
+  o.resume_after_fault_s =
+      node.GetDouble("resume_after_fault_s", o.resume_after_fault_s, Range::AtLeast(0.0));
   if (node.Has("link")) o.link = LoadLinkOptions(node.Section("link"));
   return o;
 }

@@ -35,6 +35,11 @@ struct PolicyOptions {
   // The workspace: a move target beyond this along x^WE or y^WE is not a user walking but a
   // diverged estimate, so the policy stops the robot instead (docs/robot.md).
   double max_target_abs_m = 10.0;
+  // After the estimate failed (tracking lost, filter unhealthy, inconsistent, a non-finite pose
+  // or one outside the workspace), the robot moves again only once the estimate has been
+  // tracking, neither doubtful nor on probation, for this long [s]: a pose just recovered may
+  // still be a wrong one (docs/robot.md, "Resuming after a fault"). 0: at once.
+  double resume_after_fault_s = 1.0;
   // The network link to the robot (`robot: link:` in the config).
   LinkOptions link;
 };

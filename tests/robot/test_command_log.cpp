@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 
 #include "core/error.h"
 #include "robot/command_check.h"
@@ -120,18 +121,30 @@ TEST_F(CommandLogTest, EveryCommandInCommandsCsvObeysThePolicy) {
     EXPECT_EQ(sent[stop], 1) << stop;
   }
   // Moves under doubt went at 0.3 x 0.5 m/s (paper.yaml's max_speed_mps, doubtful_speed_scale),
-  // the others at 0.3; among the slowed ones, the resume after the inconsistent stop.
+  // the others at 0.3. After the inconsistent spell (36-36.5 s) the doubt that follows it to
+  // 38 s holds the robot (resume_hold): it resumes only after resume_after_fault_s (1 s) of
+  // tracking, at 39 s, at full speed.
   int slowed = 0;
-  bool resumed_slowly = false;
+  std::optional<core::Timestamp_ns> resumed_after_inconsistent_ns;
   for (const CommandDecision& c : d) {
     if (c.command.kind != CommandKind::kMove || !c.sent) continue;
     const bool doubtful = c.health == EstimateHealth::kDoubtful;
     EXPECT_DOUBLE_EQ(c.command.max_speed_mps, doubtful ? 0.15 : 0.3) << c.t_ns;
     slowed += doubtful;
-    resumed_slowly |= doubtful && c.reason == DecisionReason::kResumeAfterStop;
+    EXPECT_FALSE(doubtful && c.reason == DecisionReason::kResumeAfterStop) << "resumed under doubt";
+    if (c.reason == DecisionReason::kResumeAfterStop && c.t_ns > core::SecondsToNanoseconds(36.0) &&
+        !resumed_after_inconsistent_ns) {
+      resumed_after_inconsistent_ns = c.t_ns;
+    }
   }
   EXPECT_GE(slowed, 3);
-  EXPECT_TRUE(resumed_slowly);
+  ASSERT_TRUE(resumed_after_inconsistent_ns.has_value());
+  EXPECT_GE(*resumed_after_inconsistent_ns, core::SecondsToNanoseconds(38.0 + options_.resume_after_fault_s));
+  EXPECT_LT(*resumed_after_inconsistent_ns, core::SecondsToNanoseconds(38.0 + options_.resume_after_fault_s + 0.1));
+  // Each of the five estimator faults (lost, unhealthy, non-finite, outside the workspace,
+  // inconsistent) was followed by 1 s of resume_hold (30 frames, move and head), the
+  // inconsistent one by the doubt's 1.5 s too.
+  EXPECT_GE(suppressed["resume_hold"], 2 * 5 * 30);
   EXPECT_GE(suppressed["rate_limit"], 100);
   EXPECT_GE(suppressed["below_threshold"], 100);
   EXPECT_EQ(suppressed["time_backwards"], 2);
@@ -452,6 +465,31 @@ TEST_F(BrokenCommandsTest, ResumingWithoutTheResumeRule) {
                 }
               }),
               AnyHas("must have reason resume_after_stop"));
+}
+
+TEST_F(BrokenCommandsTest, AMoveSentDuringTheResumeHold) {
+  // A policy that resumed at the first tracking pose after the loss.
+  EXPECT_THAT(ViolationsAfter([](std::vector<CommandDecision>& d) {
+                for (CommandDecision& c : d) {
+                  if (c.command.kind == CommandKind::kMove && c.reason == DecisionReason::kResumeHold) {
+                    c.sent = true;
+                    c.has_values = true;
+                    c.reason = DecisionReason::kResumeAfterStop;
+                    c.command = RobotCommand::MoveTo(2.5, 0.0, 0.3);
+                    break;
+                  }
+                }
+              }),
+              AnyHas("sent before the estimate had been tracking for resume_after_fault_s"));
+}
+
+TEST_F(BrokenCommandsTest, AResumeHoldWithoutAFault) {
+  EXPECT_THAT(ViolationsAfter([](std::vector<CommandDecision>& d) {
+                const std::size_t i = Nth(d, CommandKind::kMove, false, 0);  // below_threshold at t 0
+                d[i].reason = DecisionReason::kResumeHold;
+                d[i].has_values = false;
+              }),
+              AnyHas("resume_hold without a fault before it"));
 }
 
 TEST_F(BrokenCommandsTest, SomethingSentAfterShutdown) {

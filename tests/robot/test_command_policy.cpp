@@ -92,15 +92,30 @@ class PolicyTest : public ::testing::Test {
         EXPECT_EQ(d.reason, reason);
       }
     }
-    // Back: the robot halted short of its 0.5 m target, so the next move is sent even though
-    // the user is only 0.05 m from that target (the threshold is 0.2 m).
-    const CommandDecision resumed = Move(3.0, At(0, 0.55));
+    // Back: after a fault of the estimate, held until it has been tracking for
+    // resume_after_fault_s (1 s) ...; the wait for the known features has no hold (the
+    // bootstrap's probation follows it).
+    const double back_s = 3.0;
+    const double hold_s = StartsResumeHold(reason, bad) ? options_.resume_after_fault_s : 0.0;
+    for (double t_s = back_s; t_s < back_s + hold_s - 1e-9; t_s += 1.0 / kFrameRate_hz) {
+      const std::vector<CommandDecision> held =
+          policy_.Decide(Pose(core::SecondsToNanoseconds(t_s), At(0, 0.55), Looking(0.5, 0)));
+      ASSERT_EQ(held.size(), 2u);
+      for (const CommandDecision& d : held) {
+        EXPECT_FALSE(d.sent) << t_s;
+        EXPECT_FALSE(d.has_values);
+        EXPECT_EQ(d.reason, DecisionReason::kResumeHold) << t_s;
+      }
+    }
+    // ... then the robot, which halted short of its 0.5 m target, gets the next move even
+    // though the user is only 0.05 m from that target (the threshold is 0.2 m).
+    const CommandDecision resumed = Move(back_s + hold_s, At(0, 0.55));
     EXPECT_TRUE(resumed.sent);
     EXPECT_EQ(resumed.reason, DecisionReason::kResumeAfterStop);
     EXPECT_EQ(resumed.command.x_m, 0.55);
     EXPECT_EQ(resumed.command.max_speed_mps, 0.3);
     // Then the thresholds apply again.
-    EXPECT_EQ(Move(5.0, At(0, 0.6)).reason, DecisionReason::kBelowThreshold);
+    EXPECT_EQ(Move(6.0, At(0, 0.6)).reason, DecisionReason::kBelowThreshold);
   }
 
   PolicyOptions options_;
@@ -324,17 +339,51 @@ TEST_F(PolicyTest, AnInconsistentFilterStopsAtOnceAndSendsNothingUntilHealthRetu
                                              DecisionReason::kInconsistent);
 }
 
-TEST_F(PolicyTest, ResumingFromInconsistentIntoDoubtGoesAtTheScaledSpeed) {
+TEST_F(PolicyTest, AfterAnInconsistentFilterADoubtHoldsTheRobotAndABreakRestartsTheClock) {
   ASSERT_TRUE(Move(0.0, At(0, 0.5)).sent);
   ASSERT_EQ(policy_.Decide(Pose(core::SecondsToNanoseconds(0.5), At(0, 0.6), Looking(0, 0),
                                 EstimateHealth::kInconsistent))[0]
                 .reason,
             DecisionReason::kInconsistent);
-  // The monitor still doubts, no longer condemns: the robot resumes, slowly (0.3 x 0.5).
-  const CommandDecision resumed = Move(2.0, At(0, 0.6), EstimateHealth::kDoubtful);
+  // The monitor still doubts, no longer condemns: not yet confirmed, so still held.
+  EXPECT_EQ(Move(2.0, At(0, 0.6), EstimateHealth::kDoubtful).reason, DecisionReason::kResumeHold);
+  // Tracking from 3 s, a doubt at 3.6 s breaks it: the second counts from 3.7 s.
+  EXPECT_EQ(Move(3.0, At(0, 0.6)).reason, DecisionReason::kResumeHold);
+  EXPECT_EQ(Move(3.6, At(0, 0.6), EstimateHealth::kDoubtful).reason, DecisionReason::kResumeHold);
+  EXPECT_EQ(Move(3.7, At(0, 0.6)).reason, DecisionReason::kResumeHold);
+  EXPECT_EQ(Move(4.6, At(0, 0.6)).reason, DecisionReason::kResumeHold);
+  const CommandDecision resumed = Move(4.7, At(0, 0.6));
   ASSERT_TRUE(resumed.sent);
   EXPECT_EQ(resumed.reason, DecisionReason::kResumeAfterStop);
-  EXPECT_DOUBLE_EQ(resumed.command.max_speed_mps, 0.15);
+  EXPECT_DOUBLE_EQ(resumed.command.max_speed_mps, 0.3);
+}
+
+TEST(PolicyResume, WithoutAHoldTheRobotResumesAtTheFirstTrackingPose) {
+  PolicyOptions options;
+  options.resume_after_fault_s = 0.0;
+  CommandPolicy policy(options);
+  const auto move = [&](double t_s, EstimateHealth health) {
+    return *Find(policy.Decide(Pose(core::SecondsToNanoseconds(t_s), At(0, 0.5), Looking(0, 0), health)),
+                 CommandKind::kMove);
+  };
+  EXPECT_EQ(move(0.0, EstimateHealth::kTrackingLost).reason, DecisionReason::kTrackingLost);
+  const CommandDecision resumed = move(0.1, EstimateHealth::kTracking);
+  EXPECT_TRUE(resumed.sent);
+  EXPECT_EQ(resumed.reason, DecisionReason::kResumeAfterStop);
+}
+
+TEST(PolicyResume, OnlyTheEstimatesFaultsHold) {
+  for (const DecisionReason r : {DecisionReason::kTrackingLost, DecisionReason::kFilterUnhealthy,
+                                 DecisionReason::kInconsistent, DecisionReason::kNonFinitePose,
+                                 DecisionReason::kOutsideWorkspace}) {
+    EXPECT_TRUE(StartsResumeHold(r, EstimateHealth::kTracking)) << DecisionReasonName(r);
+  }
+  EXPECT_FALSE(StartsResumeHold(DecisionReason::kOperatorStop, EstimateHealth::kTracking));
+  EXPECT_FALSE(StartsResumeHold(DecisionReason::kWaitingForKnownFeatures,
+                                EstimateHealth::kWaitingForKnownFeatures));
+  EXPECT_FALSE(StartsResumeHold(DecisionReason::kShutdown, EstimateHealth::kTracking));
+  // The operator's stop over a lost estimate: the loss still holds the resume.
+  EXPECT_TRUE(StartsResumeHold(DecisionReason::kOperatorStop, EstimateHealth::kTrackingLost));
 }
 
 TEST_F(PolicyTest, WaitingForTheKnownFeaturesStopsTheRobot) {

@@ -111,7 +111,10 @@ TEST_F(OperatorStopTest, AStopDuringAFaultOverridesItsReasonWithoutASecondStop) 
   EXPECT_TRUE(commander_.ReleaseOperatorStop());
   Frames(60, 70, EstimateHealth::kTrackingLost);  // still lost: its own reason again
   EXPECT_EQ(record_.back().reason, DecisionReason::kTrackingLost);
-  Frames(70, 71);
+  // Tracking again: held for resume_after_fault_s (1 s, 30 frames), then the resume.
+  Frames(70, 100);
+  EXPECT_EQ(record_.back().reason, DecisionReason::kResumeHold);
+  Frames(100, 101);
   EXPECT_EQ(commander_.last_decisions().front().reason, DecisionReason::kResumeAfterStop);
   EXPECT_TRUE(CheckCommands(record_, options_).empty());
 }
