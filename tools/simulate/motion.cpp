@@ -10,22 +10,6 @@ constexpr double kTwoPi = 2.0 * M_PI;
 // Sway and roll repeat once per stride, two steps.
 constexpr double kStrideOverStepFrequency = 0.5;
 
-using Member = double WaypointOptions::*;
-
-SmoothPath PathOf(const std::vector<WaypointOptions>& waypoints, Member member) {
-  std::vector<double> t, values;
-  std::vector<bool> stop;
-  for (const WaypointOptions& w : waypoints) {
-    t.push_back(w.t_s);
-    values.push_back(w.*member);
-    stop.push_back(w.stop);
-  }
-  const std::vector<double> velocities = KnotVelocities(t, values, stop);
-  std::vector<SmoothPath::Knot> knots;
-  for (size_t i = 0; i < t.size(); ++i) knots.push_back({t[i], values[i], velocities[i]});
-  return SmoothPath(knots);
-}
-
 // A * e(t) * sin(k t) and its first two derivatives, from the envelope e and its derivatives.
 struct Oscillation {
   double value = 0.0, d1 = 0.0, d2 = 0.0;
@@ -47,12 +31,12 @@ Eigen::Matrix3d RotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::Un
 
 MotionModel::MotionModel(const MotionOptions& options)
     : options_(options),
-      x_(PathOf(options.waypoints, &WaypointOptions::x_m)),
-      y_(PathOf(options.waypoints, &WaypointOptions::y_m)),
-      z_(PathOf(options.waypoints, &WaypointOptions::z_m)),
-      yaw_(PathOf(options.waypoints, &WaypointOptions::yaw_rad)),
-      pitch_(PathOf(options.waypoints, &WaypointOptions::pitch_rad)),
-      roll_(PathOf(options.waypoints, &WaypointOptions::roll_rad)) {}
+      x_(PathThroughWaypoints(options.waypoints, &WaypointOptions::x_m)),
+      y_(PathThroughWaypoints(options.waypoints, &WaypointOptions::y_m)),
+      z_(PathThroughWaypoints(options.waypoints, &WaypointOptions::z_m)),
+      yaw_(PathThroughWaypoints(options.waypoints, &WaypointOptions::yaw_rad)),
+      pitch_(PathThroughWaypoints(options.waypoints, &WaypointOptions::pitch_rad)),
+      roll_(PathThroughWaypoints(options.waypoints, &WaypointOptions::roll_rad)) {}
 
 PathSample MotionModel::Envelope(const PathSample& x, const PathSample& z) const {
   // u = s^2 = x'^2 + z'^2 and g(u) = u / (u + u0):

@@ -21,15 +21,6 @@ constexpr double kHalf = 0.5;
 // only rejects a hit at the origin itself).
 constexpr double kMinHitT = 1e-9;
 
-// The two axes spanning a face perpendicular to `axis`.
-int AxisU(int axis) { return axis == kX ? kZ : kX; }
-int AxisV(int axis) { return axis == kY ? kZ : kY; }
-
-float Shade(const LightingOptions& lighting, const Eigen::Vector3d& normal_W) {
-  return static_cast<float>(lighting.ambient +
-                            lighting.diffuse * std::max(0.0, normal_W.dot(lighting.direction_W)));
-}
-
 // Fraction of a linear ramp of width `softness` that lies on the inside, for a point at signed
 // distance `inside_distance` (> 0 inside) from an edge.
 float RampCover(double inside_distance, double softness) {
@@ -38,6 +29,14 @@ float RampCover(double inside_distance, double softness) {
 }
 
 }  // namespace
+
+int FaceAxisU(int axis) { return axis == kX ? kZ : kX; }
+int FaceAxisV(int axis) { return axis == kY ? kZ : kY; }
+
+float SurfaceShade(const LightingOptions& lighting, const Eigen::Vector3d& normal_W) {
+  return static_cast<float>(lighting.ambient +
+                            lighting.diffuse * std::max(0.0, normal_W.dot(lighting.direction_W)));
+}
 
 Scene::Scene(const SceneOptions& options, std::uint64_t seed) : options_(options) {
   const RoomOptions& room = options_.room;
@@ -49,7 +48,7 @@ Scene::Scene(const SceneOptions& options, std::uint64_t seed) : options_(options
     for (const bool max_side : {false, true}) {
       Eigen::Vector3d normal = Eigen::Vector3d::Zero();
       normal[axis] = max_side ? -1.0 : 1.0;  // into the room
-      const int u = AxisU(axis), v = AxisV(axis);
+      const int u = FaceAxisU(axis), v = FaceAxisV(axis);
       AddFace(kRoomFaceNames[axis][max_side ? 1 : 0], normal, u, v, room.min_W_m[u],
               room.min_W_m[v], size[u], size[v], /*textured=*/true, 0.0f, seed);
     }
@@ -60,7 +59,7 @@ Scene::Scene(const SceneOptions& options, std::uint64_t seed) : options_(options
   Surface screen_surface;
   screen_surface.name = "screen";
   screen_surface.normal_W = -Eigen::Vector3d::UnitZ();
-  screen_surface.shade = Shade(options_.lighting, screen_surface.normal_W);
+  screen_surface.shade = SurfaceShade(options_.lighting, screen_surface.normal_W);
   surfaces_.push_back(std::move(screen_surface));
   screen_half_w_m_ = kHalf * screen.width_m;
   screen_half_h_m_ = kHalf * screen.height_m;
@@ -81,7 +80,7 @@ Scene::Scene(const SceneOptions& options, std::uint64_t seed) : options_(options
       for (const bool max_side : {false, true}) {
         Eigen::Vector3d normal_L = Eigen::Vector3d::Zero();
         normal_L[axis] = max_side ? 1.0 : -1.0;  // out of the box
-        const int u = AxisU(axis), v = AxisV(axis);
+        const int u = FaceAxisU(axis), v = FaceAxisV(axis);
         AddFace(b.name + "." + kSideNames[max_side ? 1 : 0] + kAxisNames[axis],
                 box.R_LW.transpose() * normal_L, u, v, -box.half_m[u], -box.half_m[v],
                 2.0 * box.half_m[u], 2.0 * box.half_m[v], b.textured, static_cast<float>(b.grey),
@@ -103,7 +102,7 @@ void Scene::AddFace(const std::string& name, const Eigen::Vector3d& normal_W, in
   s.axis_v = axis_v;
   s.origin_u_m = origin_u_m;
   s.origin_v_m = origin_v_m;
-  s.shade = Shade(options_.lighting, normal_W);
+  s.shade = SurfaceShade(options_.lighting, normal_W);
   if (textured) {
     Rng rng(StreamSeed(seed, RandomStream::kTexture, surfaces_.size()));
     s.texture = GenerateTexture(size_u_m, size_v_m, options_.texture, &rng);

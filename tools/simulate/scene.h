@@ -23,6 +23,16 @@ struct RayHit {
   Eigen::Vector3d p_W_m = Eigen::Vector3d::Zero();
 };
 
+// The two axes spanning a face perpendicular to `axis` (0 x, 1 y, 2 z): its texture coordinates
+// are (p[FaceAxisU(axis)], p[FaceAxisV(axis)]) from the face's corner, for the room's, the boxes'
+// and the occluder's faces alike.
+int FaceAxisU(int axis);
+int FaceAxisV(int axis);
+
+// The fixed diffuse lighting factor of a planar surface with unit normal n (into free space):
+// ambient + diffuse * max(0, n . direction).
+float SurfaceShade(const LightingOptions& lighting, const Eigen::Vector3d& normal_W);
+
 class Scene {
  public:
   // Builds the geometry and paints every textured surface from its own random stream of
@@ -43,9 +53,11 @@ class Scene {
   // R_WI * (x_I[i], y_I[i], z_I[i]) (the pixel rays of a camera at pose (R_WI, origin_W)), in
   // single precision and in packets the compiler vectorizes (scene_trace.cpp); the same
   // geometry as CastRay and Radiance to float rounding. The origin must be inside the room
-  // (CHECKed).
+  // (CHECKed). With `t_hit`, each ray's hit distance t (along the unnormalized direction, as
+  // RayHit::t) is stored there too, for compositing a moving occluder (occluder.h).
   void TraceRadiance(const Eigen::Matrix3d& R_WI, const Eigen::Vector3d& origin_W, const float* x_I,
-                     const float* y_I, const float* z_I, int n, float* radiance) const;
+                     const float* y_I, const float* z_I, int n, float* radiance,
+                     float* t_hit = nullptr) const;
 
   int num_surfaces() const { return static_cast<int>(surfaces_.size()); }
   // "room.floor", "room.ceiling", "room.wall_left" (+x), "room.wall_right" (-x),

@@ -56,7 +56,7 @@ struct FrameBox {
 }  // namespace
 
 void Scene::TraceRadiance(const Eigen::Matrix3d& R_WI, const Eigen::Vector3d& origin_W, const float* x_I,
-                          const float* y_I, const float* z_I, int n, float* radiance) const {
+                          const float* y_I, const float* z_I, int n, float* radiance, float* t_hit) const {
   CHECK(InsideRoom(origin_W)) << "the camera is outside the room at " << origin_W.transpose();
   const Eigen::Matrix3f R = R_WI.cast<float>();
   const Eigen::Vector3f o = origin_W.cast<float>();
@@ -158,6 +158,7 @@ void Scene::TraceRadiance(const Eigen::Matrix3d& R_WI, const Eigen::Vector3d& or
       }
       radiance[start + i] = surfaces_[s].shade * albedo;
     }
+    if (t_hit != nullptr) std::memcpy(t_hit + start, ts, sizeof(float) * m);
   }
 }
 

@@ -101,4 +101,12 @@ std::vector<double> KnotVelocities(const std::vector<double>& t_s, const std::ve
   return v;
 }
 
+SmoothPath PathThroughKnots(const std::vector<double>& t_s, const std::vector<double>& values,
+                            const std::vector<bool>& stop) {
+  const std::vector<double> velocities = KnotVelocities(t_s, values, stop);
+  std::vector<SmoothPath::Knot> knots;
+  for (size_t i = 0; i < t_s.size(); ++i) knots.push_back({t_s[i], values[i], velocities[i]});
+  return SmoothPath(knots);
+}
+
 }  // namespace mimic::tools::simulate

@@ -55,4 +55,23 @@ class SmoothPath {
 std::vector<double> KnotVelocities(const std::vector<double>& t_s, const std::vector<double>& values,
                                    const std::vector<bool>& stop);
 
+// The path through values at times (strictly increasing), stopping where `stop` is set, with
+// the knot velocities of KnotVelocities.
+SmoothPath PathThroughKnots(const std::vector<double>& t_s, const std::vector<double>& values,
+                            const std::vector<bool>& stop);
+
+// One channel (`member`) of timed waypoints, any struct with t_s and stop (the user's, the
+// occluder's).
+template <typename Waypoint>
+SmoothPath PathThroughWaypoints(const std::vector<Waypoint>& waypoints, double Waypoint::*member) {
+  std::vector<double> t_s, values;
+  std::vector<bool> stop;
+  for (const Waypoint& w : waypoints) {
+    t_s.push_back(w.t_s);
+    values.push_back(w.*member);
+    stop.push_back(w.stop);
+  }
+  return PathThroughKnots(t_s, values, stop);
+}
+
 }  // namespace mimic::tools::simulate
