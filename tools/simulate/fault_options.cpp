@@ -28,13 +28,17 @@ constexpr char kFocalScaleKey[] = "camera_focal_scale";
 constexpr char kStampOffsetKey[] = "camera_stamp_offset_s";
 constexpr char kStampDriftKey[] = "camera_stamp_drift_s_per_s";
 constexpr char kMountErrorKey[] = "orientation_mount_error_deg";
+constexpr char kOccluderKey[] = "occluder";
+constexpr char kDropoutsKey[] = "dropouts";
 
 }  // namespace
 
-bool FaultOptions::Any() const {
+bool FaultOptions::AnyCalibration() const {
   return camera_focal_scale != 1.0 || !orientation_mount_error_S_rad.isZero(0.0) ||
          camera_stamp_offset_s != 0.0 || camera_stamp_drift_s_per_s != 0.0;
 }
+
+bool FaultOptions::AnyScene() const { return occluder.enabled() || image.Any() || dropouts.Any(); }
 
 FaultOptions LoadFaultOptions(const ConfigNode& node) {
   FaultOptions f;
@@ -58,6 +62,9 @@ FaultOptions LoadFaultOptions(const ConfigNode& node) {
                                            core::Range::Between(0.0, kMaxStampOffset_s));
   f.camera_stamp_drift_s_per_s = node.GetDouble(kStampDriftKey, f.camera_stamp_drift_s_per_s,
                                                 core::Range::Between(0.0, kMaxStampDrift));
+  if (node.Has(kOccluderKey)) f.occluder = LoadOccluderOptions(node.Section(kOccluderKey));
+  f.image = LoadImageFaultOptions(node);
+  if (node.Has(kDropoutsKey)) f.dropouts = LoadDropoutOptions(node.Section(kDropoutsKey));
   return f;
 }
 
@@ -91,6 +98,37 @@ std::string DescribeFaults(const FaultOptions& faults) {
   out << kFocalScaleKey << " " << faults.camera_focal_scale << ", " << kMountErrorKey << " [" << error_deg.x()
       << ", " << error_deg.y() << ", " << error_deg.z() << "], " << kStampOffsetKey << " "
       << faults.camera_stamp_offset_s << ", " << kStampDriftKey << " " << faults.camera_stamp_drift_s_per_s;
+  return out.str();
+}
+
+std::string DescribeSceneFaults(const FaultOptions& faults) {
+  std::ostringstream out;
+  const char* separator = "";
+  if (faults.occluder.enabled()) {
+    out << "occluder (" << faults.occluder.waypoints.size() << " waypoints, " << faults.occluder.first_s() << "-"
+        << faults.occluder.last_s() << " s)";
+    separator = ", ";
+  }
+  const LightChangeOptions& light = faults.image.light_change;
+  if (light.enabled()) {
+    out << separator << "light_change to " << light.level << " at " << light.start_s << "-" << light.end_s() << " s";
+    separator = ", ";
+  }
+  const ExposureStepOptions& step = faults.image.exposure_step;
+  if (step.enabled()) {
+    out << separator << "exposure_step gain " << step.gain << " from " << step.t_s << " s";
+    separator = ", ";
+  }
+  const LensCoverOptions& cover = faults.image.lens_cover;
+  if (cover.enabled()) {
+    out << separator << "lens_cover " << cover.start_s << "-" << cover.end_s() << " s";
+    separator = ", ";
+  }
+  const DropoutOptions& d = faults.dropouts;
+  if (d.Any()) {
+    out << separator << "dropouts (" << d.camera_gaps.size() << " camera, " << d.imu_gaps.size() << " imu0, "
+        << d.orientation_gaps.size() << " orient0 gaps; camera_drop_fraction " << d.camera_drop_fraction << ")";
+  }
   return out.str();
 }
 

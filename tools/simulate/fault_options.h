@@ -1,6 +1,10 @@
 #pragma once
-// Deliberate calibration faults, read from the scenario's optional `faults:` section
-// (docs/simulator.md). The scene is rendered and the sensors are sampled as they physically
+// Deliberate faults, read from the scenario's optional `faults:` section (docs/simulator.md):
+// calibration faults (below) and fault scenes — a moving occluder (occluder_options.h), a
+// light change, a camera gain step and a covered lens (image_faults.h), and dropped data
+// (dropouts.h), each in its own subsection and module.
+//
+// Calibration faults: the scene is rendered and the sensors are sampled as they physically
 // are, but the dataset records the nominal (wrong) calibration, so that a filter reading the
 // dataset runs with an error that is not in its config: the input for testing the smoother's
 // consistency monitor (issue #7).
@@ -25,6 +29,9 @@
 #include "core/camera_calibration.h"
 #include "core/config.h"
 #include "core/time.h"
+#include "tools/simulate/dropouts.h"
+#include "tools/simulate/image_faults.h"
+#include "tools/simulate/occluder_options.h"
 #include "tools/simulate/sensor_options.h"
 
 namespace mimic::tools::simulate {
@@ -38,8 +45,16 @@ struct FaultOptions {
   double camera_stamp_offset_s = 0.0;
   double camera_stamp_drift_s_per_s = 0.0;
 
-  // True when any fault is injected (the defaults inject none).
-  bool Any() const;
+  // The fault scenes (`occluder`, `light_change`, `exposure_step`, `lens_cover`, `dropouts`).
+  OccluderOptions occluder;
+  ImageFaultOptions image;
+  DropoutOptions dropouts;
+
+  // True when a calibration fault is injected, a fault scene is, or either (the defaults
+  // inject none).
+  bool AnyCalibration() const;
+  bool AnyScene() const;
+  bool Any() const { return AnyCalibration() || AnyScene(); }
 };
 
 // Reads the `faults:` section; throws core::Error naming the file and key for an unknown key,
@@ -60,5 +75,9 @@ core::Timestamp_ns RecordedCameraStamp_ns(core::Timestamp_ns t_ns, const FaultOp
 
 // One line for the log, e.g. "camera_focal_scale 1.05, orientation_mount_error_deg [0, 0, 3]".
 std::string DescribeFaults(const FaultOptions& faults);
+
+// One line for the log naming the fault scenes that are on, e.g. "occluder (2 waypoints,
+// 5-10 s), light_change to 0.4 at 5 s".
+std::string DescribeSceneFaults(const FaultOptions& faults);
 
 }  // namespace mimic::tools::simulate

@@ -72,9 +72,12 @@ int Run() {
             << ") into " << FLAGS_out;
   // The dataset has no metadata file to hold the injected faults, and its sensor.yaml files
   // record the nominal calibration on purpose, so the log is where a human sees them.
-  if (scenario.faults.Any()) {
+  if (scenario.faults.AnyCalibration()) {
     LOG(WARNING) << "injecting calibration faults (the dataset records the nominal calibration): "
                  << sim::DescribeFaults(scenario.faults);
+  }
+  if (scenario.faults.AnyScene()) {
+    LOG(WARNING) << "rendering fault scenes: " << sim::DescribeSceneFaults(scenario.faults);
   }
   const sim::SimulationSummary s =
       scenario.drawn ? sim::SimulateWithScenarioFile(scenario, seed, FLAGS_out, FLAGS_overwrite,
@@ -87,6 +90,12 @@ int Run() {
             << s.orientation_samples << " orient0, " << s.ground_truth_samples
             << " ground-truth samples; " << s.render_seconds << " s rendering, " << s.total_seconds
             << " s in all";
+  if (scenario.faults.dropouts.Any()) {
+    LOG(INFO) << "dropped " << s.frames_dropped_in_gaps << " frames in gaps and " << s.frames_dropped_at_random
+              << " at random, " << s.inertial_samples_dropped << " imu0 and " << s.orientation_samples_dropped
+              << " orient0 samples";
+  }
+  if (s.occluder_samples > 0) LOG(INFO) << "wrote " << s.occluder_samples << " occluder ground-truth rows";
   return mimic::tools::kExitOk;
 }
 

@@ -7,8 +7,8 @@
 // differ between implementations. Together with a fixed order of draws this makes the same
 // scenario and seed give byte-identical datasets.
 //
-// Each consumer (a surface's texture, a frame's pixel noise, the IMU, the orientation sensor)
-// draws from its own stream, seeded by StreamSeed(seed, stream, index), so that changing how
+// Each consumer (a surface's texture, a frame's pixel noise, the IMU, the orientation sensor,
+// the injected faults' draws) draws from its own stream, seeded by StreamSeed(seed, stream, index), so that changing how
 // many numbers one consumer draws never changes another's, and frames can be rendered in any
 // order.
 
@@ -24,6 +24,8 @@ enum class RandomStream : std::uint64_t {
   kInertial = 3,     // index: 0
   kOrientation = 4,  // index: 0
   kRandomScenario = 5,  // a drawn scenario (random_scenario.h); index: RandomScenarioPart
+  kFrameDrops = 6,      // faults.dropouts' random frame drops; index: camera frame
+  kOccluderTexture = 7,  // faults.occluder's faces; index: face (occluder.h)
 };
 
 // A well-mixed seed for (seed, stream, index), via SplitMix64 (Steele et al. 2014), so that

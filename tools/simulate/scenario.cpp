@@ -6,6 +6,7 @@
 
 #include "core/camera.h"
 #include "core/error.h"
+#include "tools/simulate/fault_checks.h"
 #include "tools/simulate/motion.h"
 #include "tools/simulate/random_scenario.h"
 #include "tools/simulate/sample_times.h"
@@ -140,6 +141,7 @@ Scenario LoadScenario(const std::string& path, std::int64_t draw_seed) {
   const MotionModel motion(s.motion);
   CheckInsideRoom(root, s, motion);
   CheckMarkerEvents(root, s, motion);
+  CheckFaultsInRun(root, s, motion, kRoomCheckRate_hz, kMinWallClearance_m);
   return s;
 }
 

@@ -177,11 +177,64 @@ void WriteMarkers(std::ostream& out, const MarkerOptions& m) {
   }
 }
 
+void WriteGaps(std::ostream& out, const char* key, const std::vector<TimeGapOptions>& gaps) {
+  if (gaps.empty()) return;
+  out << "    " << key << ":\n";
+  for (const TimeGapOptions& g : gaps) {
+    out << "      - {start_s: " << Num(g.start_s) << ", duration_s: " << Num(g.duration_s) << "}\n";
+  }
+}
+
+// The fault scenes: only the sections that are on, so that a file without them stays so.
+void WriteSceneFaults(std::ostream& out, const FaultOptions& f) {
+  if (f.occluder.enabled()) {
+    out << "  occluder:\n"
+        << "    size_m: " << Vec(f.occluder.size_m) << "\n"
+        << "    waypoints:\n";
+    for (const OccluderWaypointOptions& w : f.occluder.waypoints) {
+      out << "      - {t_s: " << Num(w.t_s) << ", x_m: " << Num(w.x_m) << ", z_m: " << Num(w.z_m)
+          << ", yaw_deg: " << Deg(w.yaw_rad) << ", stop: " << (w.stop ? "true" : "false") << "}\n";
+    }
+  }
+  const LightChangeOptions& l = f.image.light_change;
+  if (l.enabled()) {
+    out << "  light_change:\n"
+        << "    start_s: " << Num(l.start_s) << "\n"
+        << "    ramp_s: " << Num(l.ramp_s) << "\n"
+        << "    hold_s: " << Num(l.hold_s) << "\n"
+        << "    level: " << Num(l.level) << "\n";
+  }
+  const ExposureStepOptions& e = f.image.exposure_step;
+  if (e.enabled()) {
+    out << "  exposure_step:\n"
+        << "    t_s: " << Num(e.t_s) << "\n"
+        << "    gain: " << Num(e.gain) << "\n";
+  }
+  const LensCoverOptions& c = f.image.lens_cover;
+  if (c.enabled()) {
+    out << "  lens_cover:\n"
+        << "    start_s: " << Num(c.start_s) << "\n"
+        << "    duration_s: " << Num(c.duration_s) << "\n"
+        << "    transmission: " << Num(c.transmission) << "\n";
+  }
+  const DropoutOptions& d = f.dropouts;
+  if (d.Any()) {
+    out << "  dropouts:\n";
+    WriteGaps(out, "camera_gaps", d.camera_gaps);
+    WriteGaps(out, "imu_gaps", d.imu_gaps);
+    WriteGaps(out, "orientation_gaps", d.orientation_gaps);
+    out << "    camera_drop_fraction: " << Num(d.camera_drop_fraction) << "\n";
+  }
+}
+
 void WriteFaults(std::ostream& out, const FaultOptions& f) {
   if (!f.Any()) return;
   out << "faults:\n"
       << "  camera_focal_scale: " << Num(f.camera_focal_scale) << "\n"
-      << "  orientation_mount_error_deg: " << Vec(f.orientation_mount_error_S_rad / kRadiansPerDegree) << "\n";
+      << "  orientation_mount_error_deg: " << Vec(f.orientation_mount_error_S_rad / kRadiansPerDegree) << "\n"
+      << "  camera_stamp_offset_s: " << Num(f.camera_stamp_offset_s) << "\n"
+      << "  camera_stamp_drift_s_per_s: " << Num(f.camera_stamp_drift_s_per_s) << "\n";
+  WriteSceneFaults(out, f);
 }
 
 }  // namespace

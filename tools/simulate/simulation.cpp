@@ -3,19 +3,17 @@
 #include <glog/logging.h>
 
 #include <chrono>
-#include <memory>
 
-#include "core/camera.h"
 #include "core/dataset_writer.h"
 #include "tools/simulate/ground_truth.h"
 #include "tools/simulate/inertial_sensor.h"
 #include "tools/simulate/motion.h"
+#include "tools/simulate/occluder_truth.h"
 #include "tools/simulate/orientation_sensor.h"
 #include "tools/simulate/random.h"
-#include "tools/simulate/renderer.h"
 #include "tools/simulate/sample_times.h"
 #include "tools/simulate/scenario_writer.h"
-#include "tools/simulate/scene.h"
+#include "tools/simulate/scenario_camera.h"
 #include "tools/simulate/staged_folder.h"
 
 namespace mimic::tools::simulate {
@@ -37,11 +35,9 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
                                         const std::string& dir) {
   const Clock::time_point start = Clock::now();
   SimulationSummary summary;
-  const std::unique_ptr<core::CameraModel> camera = core::MakeCamera(scenario.camera);
-  const MotionModel motion(scenario.motion);
-  const Scene scene(scenario.scene, seed);
-  const Renderer renderer(scene, *camera, scenario.render);
-  const PoseFunction pose_at = [&motion](double t_s) { return motion.PoseAt(t_s); };
+  const ScenarioCamera camera(scenario, seed);
+  const MotionModel& motion = camera.motion();
+  const DropoutOptions& dropouts = scenario.faults.dropouts;
 
   // The sensors as they physically are: the images come from scenario.camera, the inertial
   // samples from the mounted unit. The dataset records the nominal calibration, so injected
@@ -58,12 +54,19 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
   writer.SetMarkers(scenario.markers.map);
 
   const Clock::time_point render_start = Clock::now();
-  const std::vector<core::Timestamp_ns> frame_times = SampleTimes_ns(scenario.camera.rate_hz, scenario.duration_s);
+  const std::vector<core::Timestamp_ns>& frame_times = camera.frame_times_ns();
   for (size_t k = 0; k < frame_times.size(); ++k) {
+    // A dropped frame is not rendered at all: every frame has its own noise stream, so the
+    // others stay as they are.
+    const FrameDrop drop = camera.DropOf(k);
+    if (drop != FrameDrop::kKept) {
+      ++(drop == FrameDrop::kGap ? summary.frames_dropped_in_gaps : summary.frames_dropped_at_random);
+      continue;
+    }
     FrameRenderInfo info;
-    const cv::Mat image = renderer.RenderFrame(pose_at, core::NanosecondsToSeconds(frame_times[k]),
-                                               StreamSeed(seed, RandomStream::kImageNoise, k), &info);
+    const cv::Mat image = camera.Render(k, &info);
     writer.AddCameraFrame(RecordedCameraStamp_ns(frame_times[k], scenario.faults), image);
+    ++summary.frames;
     if (info.subframes > 1) ++summary.blurred_frames;
     summary.max_subframes = std::max(summary.max_subframes, info.subframes);
     summary.max_image_motion_px = std::max(summary.max_image_motion_px, info.image_motion_px);
@@ -71,20 +74,32 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
       LOG(INFO) << "rendered " << (k + 1) << " / " << frame_times.size() << " frames";
     }
   }
-  summary.frames = static_cast<int>(frame_times.size());
   summary.render_seconds = SecondsSince(render_start);
 
   Rng inertial_rng(StreamSeed(seed, RandomStream::kInertial, 0));
   const InertialSimulation inertial = SimulateInertialSensor(motion, mounted_unit, scenario.gravity_mps2,
                                                              scenario.duration_s, &inertial_rng);
-  for (const core::InertialSample& s : inertial.samples) writer.AddInertial(s);
-  summary.inertial_samples = static_cast<int>(inertial.samples.size());
+  // The streams are drawn whole and then thinned, so a gap changes no other sample.
+  for (const core::InertialSample& s : inertial.samples) {
+    if (InAnyGap(dropouts.imu_gaps, s.t_ns)) {
+      ++summary.inertial_samples_dropped;
+      continue;
+    }
+    writer.AddInertial(s);
+    ++summary.inertial_samples;
+  }
 
   Rng orientation_rng(StreamSeed(seed, RandomStream::kOrientation, 0));
   const std::vector<core::OrientationSample> orientation =
       SimulateOrientationSensor(motion, mounted_unit, scenario.duration_s, &orientation_rng);
-  for (const core::OrientationSample& s : orientation) writer.AddOrientation(s);
-  summary.orientation_samples = static_cast<int>(orientation.size());
+  for (const core::OrientationSample& s : orientation) {
+    if (InAnyGap(dropouts.orientation_gaps, s.t_ns)) {
+      ++summary.orientation_samples_dropped;
+      continue;
+    }
+    writer.AddOrientation(s);
+    ++summary.orientation_samples;
+  }
 
   const std::vector<core::EurocGroundTruthSample> truth =
       SimulateGroundTruth(motion, inertial.biases, scenario.ground_truth.rate_hz, scenario.duration_s);
@@ -98,6 +113,13 @@ SimulationSummary WriteSimulatedDataset(const Scenario& scenario, std::uint64_t 
          e.marker_id});
   }
   writer.Finish();
+  // The occluder's pose is ground truth too, at its rate.
+  if (camera.occluder() != nullptr) {
+    const OccluderTruth truth =
+        SampleOccluderTruth(camera.occluder()->path(), scenario.ground_truth.rate_hz, scenario.duration_s);
+    WriteOccluderTruth(dir, truth);
+    summary.occluder_samples = static_cast<int>(truth.samples.size());
+  }
   summary.total_seconds = SecondsSince(start);
   return summary;
 }

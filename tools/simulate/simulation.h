@@ -10,13 +10,18 @@
 namespace mimic::tools::simulate {
 
 struct SimulationSummary {
-  int frames = 0;
+  int frames = 0;                // written to the dataset
+  int frames_dropped_in_gaps = 0;   // faults.dropouts.camera_gaps
+  int frames_dropped_at_random = 0; // faults.dropouts.camera_drop_fraction
   int blurred_frames = 0;        // frames averaged from more than one sub-frame
   int max_subframes = 0;
   double max_image_motion_px = 0.0;
   int inertial_samples = 0;
   int orientation_samples = 0;
+  int inertial_samples_dropped = 0;     // faults.dropouts.imu_gaps
+  int orientation_samples_dropped = 0;  // faults.dropouts.orientation_gaps
   int ground_truth_samples = 0;
+  int occluder_samples = 0;  // rows of mav0/occluder0/data.csv (faults.occluder)
   double render_seconds = 0.0;   // wall time spent rendering and encoding frames
   double total_seconds = 0.0;
 };
