@@ -10,10 +10,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
 
+#include "tests/child_process.h"
 #include "tests/tools/simulate_fault_scenes.h"
 #include "tests/tools/simulate_test_files.h"
 #include "tools/simulate/motion.h"
@@ -173,6 +175,23 @@ TEST(SimulateFaultScenes, AnOccluderMustWalkInsideTheRoomClearOfBoxesAndTheUser)
               HasSubstr("key 'faults.occluder.waypoints'"));
   EXPECT_THAT(occluder(person, "      - {t_s: 0.5, x_m: 0.0, z_m: 1.3, speed_mps: 1.0}\n"),
               HasSubstr("unknown key 'faults.occluder.waypoints[0].speed_mps'"));
+}
+
+// mimic_simulate itself: exit status 2, the file and the key in the message, nothing written.
+TEST(SimulateFaultScenes, ABadFaultValueIsBadInputForTheTool) {
+  test::ScopedTempDir temp("simulate_fault_scenes_tool");
+  const std::string bad = temp.Join("bad_lights.yaml");
+  std::string text = test::ReadAll(test::kFaultsLights);
+  const std::string level = "level: 0.4";
+  ASSERT_NE(text.find(level), std::string::npos);
+  text.replace(text.find(level), level.size(), "level: 1.4");
+  std::ofstream(bad) << text;
+  const std::string out = temp.Join("out"), log = temp.Join("stderr.log");
+  test::ChildProcess child(test::BinaryPath("mimic_simulate"), {"--scenario", bad, "--out", out}, log);
+  ASSERT_TRUE(child.started());
+  EXPECT_EQ(child.Wait(60.0), 2);
+  EXPECT_THAT(test::ReadAll(log), HasSubstr(bad + ": key 'faults.light_change.level': value 1.4"));
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 // ---- The scenario files ------------------------------------------------------------------------
