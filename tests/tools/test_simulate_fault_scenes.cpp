@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "tests/child_process.h"
 #include "tests/tools/simulate_fault_scenes.h"
@@ -36,6 +37,14 @@ constexpr double kDegree = M_PI / 180.0;
 std::string ErrorWithFaults(const std::string& section_lines) {
   const std::string anchor = "duration_s: 4.0";
   return test::ScenarioErrorWith(kPaperRapid, anchor, anchor + "\nfaults:\n" + section_lines);
+}
+
+// Each of `values`, put between `before` and `after` in the section, is refused naming `key`.
+void ExpectEachRefused(const std::string& before, const std::vector<std::string>& values, const std::string& after,
+                       const std::string& key) {
+  for (const std::string& value : values) {
+    EXPECT_THAT(ErrorWithFaults(before + value + after), HasSubstr("key '" + key + "'")) << value;
+  }
 }
 
 // ---- The sections ------------------------------------------------------------------------------
@@ -86,11 +95,8 @@ TEST(SimulateFaultScenes, TheScenariosReadTheirSectionsInTheirUnits) {
 
 TEST(SimulateFaultScenes, BadValuesAreErrorsNamingTheKey) {
   // Light change: a level in (0, 1], durations not negative, inside the 4 s run.
-  for (const char* bad : {"0", "0.0", "-0.4", "1.5", ".nan"}) {
-    EXPECT_THAT(ErrorWithFaults(std::string("  light_change: {start_s: 0.5, level: ") + bad + "}\n"),
-                HasSubstr("key 'faults.light_change.level'"))
-        << bad;
-  }
+  ExpectEachRefused("  light_change: {start_s: 0.5, level: ", {"0", "0.0", "-0.4", "1.5", ".nan"}, "}\n",
+                    "faults.light_change.level");
   EXPECT_THAT(ErrorWithFaults("  light_change: {start_s: 0.5, level: 0.4}\n"),
               HasSubstr("key 'faults.light_change': the light change (start_s + 2 ramp_s + hold_s) ends at 5.5"));
   EXPECT_THAT(ErrorWithFaults("  light_change: {ramp_s: -1.0, level: 0.4}\n"),
@@ -101,19 +107,12 @@ TEST(SimulateFaultScenes, BadValuesAreErrorsNamingTheKey) {
               HasSubstr("key 'faults.light_change.start_s'"));
   EXPECT_THAT(ErrorWithFaults("  light_change: {start: 1.0}\n"), HasSubstr("unknown key 'faults.light_change.start'"));
   // Gain step: a positive gain up to 16, inside the run.
-  for (const char* bad : {"0", "-2.0", "17.0"}) {
-    EXPECT_THAT(ErrorWithFaults(std::string("  exposure_step: {t_s: 1.0, gain: ") + bad + "}\n"),
-                HasSubstr("key 'faults.exposure_step.gain'"))
-        << bad;
-  }
+  ExpectEachRefused("  exposure_step: {t_s: 1.0, gain: ", {"0", "-2.0", "17.0"}, "}\n", "faults.exposure_step.gain");
   EXPECT_THAT(ErrorWithFaults("  exposure_step: {t_s: 4.5, gain: 2.0}\n"),
               HasSubstr("key 'faults.exposure_step.t_s': the step at 4.5"));
   // Lens cover: a transmission in [0, 1), a duration not negative, inside the run.
-  for (const char* bad : {"1.0", "1.5", "-0.1"}) {
-    EXPECT_THAT(ErrorWithFaults(std::string("  lens_cover: {duration_s: 1.0, transmission: ") + bad + "}\n"),
-                HasSubstr("key 'faults.lens_cover.transmission'"))
-        << bad;
-  }
+  ExpectEachRefused("  lens_cover: {duration_s: 1.0, transmission: ", {"1.0", "1.5", "-0.1"}, "}\n",
+                    "faults.lens_cover.transmission");
   EXPECT_THAT(ErrorWithFaults("  lens_cover: {start_s: 1.0, duration_s: -2.0}\n"),
               HasSubstr("key 'faults.lens_cover.duration_s'"));
   EXPECT_THAT(ErrorWithFaults("  lens_cover: {start_s: 3.0, duration_s: 2.0}\n"),
@@ -134,11 +133,8 @@ TEST(SimulateFaultScenes, BadValuesAreErrorsNamingTheKey) {
               HasSubstr("key 'faults.dropouts.camera_gaps[1].start_s': gaps must be in time order and apart"));
   EXPECT_THAT(ErrorWithFaults("  dropouts:\n    camera_gaps:\n      - {start_s: 1.0}\n"),
               HasSubstr("key 'faults.dropouts.camera_gaps[0].duration_s'"));
-  for (const char* bad : {"1.0", "-0.1", "2"}) {
-    EXPECT_THAT(ErrorWithFaults(std::string("  dropouts: {camera_drop_fraction: ") + bad + "}\n"),
-                HasSubstr("key 'faults.dropouts.camera_drop_fraction'"))
-        << bad;
-  }
+  ExpectEachRefused("  dropouts: {camera_drop_fraction: ", {"1.0", "-0.1", "2"}, "}\n",
+                    "faults.dropouts.camera_drop_fraction");
   EXPECT_THAT(ErrorWithFaults("  dropouts: {camera_drop_rate: 0.1}\n"),
               HasSubstr("unknown key 'faults.dropouts.camera_drop_rate'"));
 }

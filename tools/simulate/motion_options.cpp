@@ -53,14 +53,7 @@ MotionOptions LoadMotionOptions(const ConfigNode& node) {
   m.p_BI_m = GetVector3(node, "p_BI_m", m.p_BI_m,
                         Range::Between(-kMaxShoulderOffset_m, kMaxShoulderOffset_m));
   if (node.Has("gait")) m.gait = LoadGait(node.Section("gait"));
-  const std::vector<ConfigNode> waypoints = node.Sequence("waypoints");
-  if (waypoints.empty()) node.Fail("waypoints", "needs at least one waypoint");
-  for (const ConfigNode& w : waypoints) {
-    m.waypoints.push_back(LoadWaypoint(w));
-    if (m.waypoints.size() > 1 && !(m.waypoints.back().t_s > m.waypoints[m.waypoints.size() - 2].t_s)) {
-      w.Fail("t_s", "waypoint times must increase strictly");
-    }
-  }
+  m.waypoints = LoadTimedWaypoints<WaypointOptions>(node, "waypoints", LoadWaypoint);
   return m;
 }
 

@@ -31,14 +31,7 @@ OccluderWaypointOptions LoadWaypoint(const ConfigNode& node) {
 OccluderOptions LoadOccluderOptions(const ConfigNode& node) {
   OccluderOptions o;
   o.size_m = GetVector3(node, "size_m", o.size_m, Range::Between(kMinSize_m, kMaxSize_m));
-  const std::vector<ConfigNode> waypoints = node.Sequence("waypoints");
-  if (waypoints.empty()) node.Fail("waypoints", "needs at least one waypoint");
-  for (const ConfigNode& w : waypoints) {
-    o.waypoints.push_back(LoadWaypoint(w));
-    if (o.waypoints.size() > 1 && !(o.waypoints.back().t_s > o.waypoints[o.waypoints.size() - 2].t_s)) {
-      w.Fail("t_s", "waypoint times must increase strictly");
-    }
-  }
+  o.waypoints = LoadTimedWaypoints<OccluderWaypointOptions>(node, "waypoints", LoadWaypoint);
   return o;
 }
 
