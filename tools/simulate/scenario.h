@@ -1,8 +1,8 @@
 #pragma once
 // A scenario file (configs/scenarios/*.yaml): everything one simulated dataset needs — the
 // scene, the camera and how it renders, the user's motion, the inertial unit, the ground
-// truth, the markers and any injected calibration faults. Loaded and validated once;
-// docs/simulator.md lists every key.
+// truth, the markers and any injected faults (calibration faults and fault scenes). Loaded and
+// validated once; docs/simulator.md lists every key.
 
 #include <cstdint>
 #include <string>
@@ -31,7 +31,7 @@ struct Scenario {
   InertialUnitOptions inertial_unit;
   GroundTruthOptions ground_truth;
   MarkerOptions markers;
-  // Calibration faults the dataset does not record (none by default).
+  // Calibration faults the dataset does not record, and fault scenes (none by default).
   FaultOptions faults;
   // True when the file held a `random:` section and everything else was drawn from it
   // (random_scenario.h).
@@ -40,7 +40,8 @@ struct Scenario {
 
 // Reads and validates the scenario; throws core::Error naming the file and the key on an
 // unknown key, a wrong type, a value out of range, or a scenario that contradicts itself (the
-// user leaving the room, a marker event where the interface is not over its marker).
+// user leaving the room, a marker event where the interface is not over its marker, a fault
+// outside the run or an occluder walking into a wall, a box or the user).
 //
 // A file with a `random:` section holds only `seed`, `random` and optionally `camera`: the
 // rest is drawn from the section's ranges with `draw_seed` (-1: the file's `seed`), and
