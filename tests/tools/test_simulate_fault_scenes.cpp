@@ -135,6 +135,15 @@ TEST(SimulateFaultScenes, BadValuesAreErrorsNamingTheKey) {
               HasSubstr("key 'faults.dropouts.camera_gaps[0].duration_s'"));
   ExpectEachRefused("  dropouts: {camera_drop_fraction: ", {"1.0", "-0.1", "2"}, "}\n",
                     "faults.dropouts.camera_drop_fraction");
+  // A camera gap must not take a marker event's frame (paper_markers': frame 1550 at 51.67 s).
+  const std::string anchor = "duration_s: 63.5";
+  const auto markers_with = [&anchor](const std::string& gap) {
+    return test::ScenarioErrorWith("configs/scenarios/paper_markers.yaml", anchor,
+                                   anchor + "\nfaults:\n  dropouts:\n    camera_gaps:\n      - " + gap + "\n");
+  };
+  EXPECT_THAT(markers_with("{start_s: 51.6, duration_s: 0.1}"),
+              HasSubstr("key 'faults.dropouts.camera_gaps': a gap drops frame 1550, a marker event's"));
+  EXPECT_EQ(markers_with("{start_s: 51.7, duration_s: 0.1}"), "no error");
   EXPECT_THAT(ErrorWithFaults("  dropouts: {camera_drop_rate: 0.1}\n"),
               HasSubstr("unknown key 'faults.dropouts.camera_drop_rate'"));
 }

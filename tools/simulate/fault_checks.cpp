@@ -13,6 +13,8 @@ namespace {
 
 using core::ConfigNode;
 
+constexpr double kHalf = 0.5;
+
 std::string Seconds(double t_s) { return std::to_string(t_s) + " s"; }
 
 // A fault that ends at end_s must end within the run.
@@ -41,15 +43,8 @@ Eigen::AlignedBox3d Bounds(const std::array<Eigen::Vector3d, kBoxCorners>& corne
 
 // A scene box's axis-aligned bounds (conservative for a turned box).
 Eigen::AlignedBox3d Bounds(const BoxOptions& b) {
-  const Eigen::Vector3d center = 0.5 * (b.min_W_m + b.max_W_m);
-  const Eigen::Vector3d half = 0.5 * (b.max_W_m - b.min_W_m);
   const Eigen::Matrix3d R_WL = Eigen::AngleAxisd(b.yaw_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  Eigen::AlignedBox3d box;
-  for (int i = 0; i < kBoxCorners; ++i) {
-    const Eigen::Vector3d sign((i & 1) ? 1.0 : -1.0, (i & 2) ? 1.0 : -1.0, (i & 4) ? 1.0 : -1.0);
-    box.extend(center + R_WL * sign.cwiseProduct(half));
-  }
-  return box;
+  return Bounds(BoxCorners_W(kHalf * (b.min_W_m + b.max_W_m), R_WL, kHalf * (b.max_W_m - b.min_W_m)));
 }
 
 // Open boxes overlap (touching faces do not).

@@ -12,6 +12,7 @@ namespace mimic::tools::simulate {
 namespace {
 
 constexpr double kHalf = 0.5;
+constexpr int kAxes = 3;
 
 const std::vector<OccluderWaypointOptions>& CheckedWaypoints(const OccluderOptions& options) {
   CHECK(options.enabled()) << "an occluder needs waypoints";
@@ -37,15 +38,20 @@ OccluderPose OccluderPath::PoseAt(double t_s) const {
   return pose;
 }
 
-std::array<Eigen::Vector3d, kBoxCorners> OccluderPath::Corners_W(double t_s) const {
-  const OccluderPose pose = PoseAt(t_s);
+std::array<Eigen::Vector3d, kBoxCorners> BoxCorners_W(const Eigen::Vector3d& center_W, const Eigen::Matrix3d& R_WB,
+                                                      const Eigen::Vector3d& half_m) {
   std::array<Eigen::Vector3d, kBoxCorners> corners;
   for (int i = 0; i < kBoxCorners; ++i) {
     // Bit a of i picks the max (1) or min (0) side of axis a.
     const Eigen::Vector3d sign((i & 1) ? 1.0 : -1.0, (i & 2) ? 1.0 : -1.0, (i & 4) ? 1.0 : -1.0);
-    corners[i] = pose.p_WO_m + pose.R_WO * sign.cwiseProduct(half_m_);
+    corners[i] = center_W + R_WB * sign.cwiseProduct(half_m);
   }
   return corners;
+}
+
+std::array<Eigen::Vector3d, kBoxCorners> OccluderPath::Corners_W(double t_s) const {
+  const OccluderPose pose = PoseAt(t_s);
+  return BoxCorners_W(pose.p_WO_m, pose.R_WO, half_m_);
 }
 
 bool OccluderPath::Contains(const Eigen::Vector3d& p_W, double margin_m, double t_s) const {
@@ -63,7 +69,7 @@ std::optional<std::pair<double, Eigen::Vector3d>> OccluderPath::CastRay(const Ei
   const Eigen::Vector3d d_O = pose.R_WO.transpose() * direction_W;
   // The slab method.
   double t_near = -std::numeric_limits<double>::infinity(), t_far = std::numeric_limits<double>::infinity();
-  for (int axis = 0; axis < 3; ++axis) {
+  for (int axis = 0; axis < kAxes; ++axis) {
     if (d_O[axis] == 0.0) {
       if (std::abs(o_O[axis]) > half_m_[axis]) return std::nullopt;
       continue;

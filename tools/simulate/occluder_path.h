@@ -21,6 +21,10 @@ struct OccluderPose {
 
 inline constexpr int kBoxCorners = 8;
 
+// The corners of a box with its centre at center_W, turned by R_WB, of half extents half_m.
+std::array<Eigen::Vector3d, kBoxCorners> BoxCorners_W(const Eigen::Vector3d& center_W, const Eigen::Matrix3d& R_WB,
+                                                      const Eigen::Vector3d& half_m);
+
 class OccluderPath {
  public:
   // `floor_y_m`: the room's floor, which the box stands on. options.enabled() must hold.
