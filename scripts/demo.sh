@@ -22,6 +22,19 @@ DATA="${MIMIC_DATA_DIR:-../shared/data}"
 BIN="${MIMIC_BIN:-build/bin}"
 mkdir -p "$OUT"
 
+# What `grep -o PATTERN FILE | sed SED_EXPR` finds, polled every 0.1 s at most TRIES times
+# while process PID lives; empty when nothing came: poll_for PATTERN SED_EXPR FILE PID TRIES
+poll_for() {
+  local found=""
+  for _ in $(seq 1 "$5"); do
+    found=$(grep -o "$1" "$3" 2>/dev/null | sed "$2" || true)
+    [ -n "$found" ] && break
+    kill -0 "$4" 2>/dev/null || break
+    sleep 0.1
+  done
+  echo "$found"
+}
+
 # A number from a flat summary.json: json_number FILE KEY
 json_number() { grep -o "\"$2\": *[-0-9.eE+]*" "$1" | head -1 | sed 's/.*: *//'; }
 
@@ -57,13 +70,7 @@ stop_all() {
 trap stop_all EXIT
 trap 'stop_all; exit 130' INT
 trap 'stop_all; exit 143' TERM
-PORT=""
-for _ in $(seq 1 100); do  # at most 10 s for "mimic_robot_sim listening on HOST:PORT"
-  PORT=$(grep -o 'listening on .*:[0-9]*' "$SIM_OUT" 2>/dev/null | sed 's/.*://' || true)
-  [ -n "$PORT" ] && break
-  kill -0 "$SIM_PID" 2>/dev/null || break
-  sleep 0.1
-done
+PORT=$(poll_for 'listening on .*:[0-9]*' 's/.*://' "$SIM_OUT" "$SIM_PID" 100)  # at most 10 s
 if [ -z "$PORT" ]; then
   echo "mimic_robot_sim did not start (see $OUT/robot_sim.log)" >&2
   exit 1
@@ -86,13 +93,7 @@ VIEW_FLAGS=(--headless --view_out "$VIEW_DIR")
   --realtime --robot "tcp://127.0.0.1:$PORT" "${VIEW_FLAGS[@]}" --web 127.0.0.1:0 \
   2> "$OUT/teleop.log" &
 TELEOP_PID=$!
-PAGE_URL=""
-for _ in $(seq 1 300); do  # at most 30 s for "operator page: http://HOST:PORT/"
-  PAGE_URL=$(grep -o 'operator page: http://[^ ]*' "$OUT/teleop.log" 2>/dev/null | sed 's/operator page: //' || true)
-  [ -n "$PAGE_URL" ] && break
-  kill -0 "$TELEOP_PID" 2>/dev/null || break
-  sleep 0.1
-done
+PAGE_URL=$(poll_for 'operator page: http://[^ ]*' 's/operator page: //' "$OUT/teleop.log" "$TELEOP_PID" 300)
 BROWSER_PID=""
 rm -f "$OUT/operator_page.png"
 if [ -n "$PAGE_URL" ] && command -v chromium > /dev/null; then
@@ -125,7 +126,7 @@ echo
 echo "-- the robot's path against the user's (Fig. 10)"
 "$BIN/mimic_robot_path" --state_csv "$STATE_CSV" --run "$RUN" --dataset "$OUT/paper_robot" \
   --plot "$OUT/robot_paths.png" | tee "$OUT/robot_paths.txt"
-end_m=$(grep -E "^robot " "$OUT/robot_paths.txt" | sed 's/.*end-start \([0-9.]*\) m.*/\1/')
+end_m=$(grep -E "^robot +start" "$OUT/robot_paths.txt" | sed 's/.*end-start \([0-9.]*\) m.*/\1/')
 if awk -v d="$end_m" 'BEGIN { exit !(d < 0.2) }'; then
   echo "the robot ends $end_m m from where it started: within 0.2 m (the acceptance)"
 else

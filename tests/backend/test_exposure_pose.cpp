@@ -114,20 +114,35 @@ TEST(ExposurePose, IsTheStatesPoseMovedOnByItsVelocityAndTurnRate) {
   EXPECT_EQ(blocks[1].variable, &state.q_WI());
 }
 
-TEST(ExposurePose, PointPredictionJacobiansMatchCentralDifferences) {
+// A point's prediction from the exposure pose against central differences of the same model
+// on perturbed states, over kTrials random scenes; `gyro_range_radps` > 0: the rotation from a
+// random gyro rate of that range per axis (filter.time_offset.rotation_from_gyro), 0: from
+// the state's ω̂. Returns the worst relative error.
+double CheckPointPredictionJacobians(unsigned seed, double gyro_range_radps) {
   const auto camera = test::EurocCamera();
-  std::mt19937 rng(11);
+  std::mt19937 rng(seed);
   double worst = 0.0;
   for (int trial = 0; trial < kTrials; ++trial) {
     const Eigen::VectorXd z0 = RandomSceneVector(*camera, &rng);
+    Eigen::Vector3d w_I_gyro = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d* gyro = nullptr;
+    if (gyro_range_radps > 0.0) {
+      w_I_gyro = Uniform3(&rng, gyro_range_radps);
+      gyro = &w_I_gyro;
+    }
     const Scene s = MakeScene(z0);
-    const ExposurePose exposure = ExposurePoseOf(*s.state, s.time_offset.get());
+    const ExposurePose exposure = ExposurePoseOf(*s.state, s.time_offset.get(), gyro);
     const auto prediction = PredictPointFeature(*s.state, *camera, *s.point, kSigmaPixel_px, &exposure);
-    ASSERT_TRUE(prediction.has_value());
+    if (!prediction) {
+      // The scene puts the point in view at the state's extrapolation; the gyro's rotation
+      // may turn it out.
+      EXPECT_NE(gyro, nullptr) << "trial " << trial;
+      continue;
+    }
     const Eigen::MatrixXd H = DenseJacobian(*s.state, prediction->H);
     const auto uv = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
       const Scene p = MakeScene(z);
-      const ExposurePose e = ExposurePoseOf(*p.state, p.time_offset.get());
+      const ExposurePose e = ExposurePoseOf(*p.state, p.time_offset.get(), gyro);
       return PredictPointFeature(*p.state, *camera, *p.point, kSigmaPixel_px, &e)->uv_px;
     };
     const Eigen::MatrixXd H_numeric = CentralDifferences(uv, z0, kStep);
@@ -138,7 +153,11 @@ TEST(ExposurePose, PointPredictionJacobiansMatchCentralDifferences) {
     // t_d is observable through the motion: its column is not zero.
     EXPECT_GT(H.col(kTimeOffsetRow).norm(), 0.0);
   }
-  RecordProperty("worst_relative_error", std::to_string(worst));
+  return worst;
+}
+
+TEST(ExposurePose, PointPredictionJacobiansMatchCentralDifferences) {
+  RecordProperty("worst_relative_error", std::to_string(CheckPointPredictionJacobians(11, 0.0)));
 }
 
 // With the gyro's mean rate over the interval (filter.time_offset.rotation_from_gyro) the
@@ -158,29 +177,7 @@ TEST(ExposurePose, GyroRotationIsTheMeasuredRateAppliedInTheInterfaceFrame) {
 }
 
 TEST(ExposurePose, GyroRotationJacobiansMatchCentralDifferences) {
-  const auto camera = test::EurocCamera();
-  std::mt19937 rng(12);
-  double worst = 0.0;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    const Eigen::VectorXd z0 = RandomSceneVector(*camera, &rng);
-    const Eigen::Vector3d w_I_gyro = Uniform3(&rng, 2.0);
-    const Scene s = MakeScene(z0);
-    const ExposurePose exposure = ExposurePoseOf(*s.state, s.time_offset.get(), &w_I_gyro);
-    const auto prediction = PredictPointFeature(*s.state, *camera, *s.point, kSigmaPixel_px, &exposure);
-    if (!prediction) continue;  // the gyro's rotation may turn the point out of view
-    const Eigen::MatrixXd H = DenseJacobian(*s.state, prediction->H);
-    const auto uv = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
-      const Scene p = MakeScene(z);
-      const ExposurePose e = ExposurePoseOf(*p.state, p.time_offset.get(), &w_I_gyro);
-      return PredictPointFeature(*p.state, *camera, *p.point, kSigmaPixel_px, &e)->uv_px;
-    };
-    const Eigen::MatrixXd H_numeric = CentralDifferences(uv, z0, kStep);
-    const double error = RelativeError(H, H_numeric);
-    worst = std::max(worst, error);
-    EXPECT_LT(error, kJacobianTolerance) << "trial " << trial << "\nanalytic\n" << H
-                                         << "\nnumeric\n" << H_numeric;
-  }
-  RecordProperty("worst_relative_error", std::to_string(worst));
+  RecordProperty("worst_relative_error", std::to_string(CheckPointPredictionJacobians(12, 2.0)));
 }
 
 // A new ray from the exposure pose: its mean and its correlation blocks with the state.
