@@ -64,6 +64,7 @@ TEST(RobotConfig, PaperFileHoldsTheLinkAndEqualsTheCodeDefaults) {
   EXPECT_EQ(p.tilt_max_rad, d.tilt_max_rad);
   EXPECT_EQ(p.p_W_WE_m, d.p_W_WE_m);
   EXPECT_EQ(p.max_target_abs_m, d.max_target_abs_m);
+  EXPECT_EQ(p.resume_after_fault_s, d.resume_after_fault_s);
   EXPECT_EQ(p.link.address, d.link.address);
   EXPECT_EQ(p.link.address, "tcp://127.0.0.1:7420");
   EXPECT_EQ(p.link.connect_timeout_s, d.link.connect_timeout_s);

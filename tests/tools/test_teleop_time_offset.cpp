@@ -5,8 +5,9 @@
 // scenario's fault, not an earlier run's output.
 //
 // Measured (Release, this test's 1-sample rendering, seed 1): t̂_d −35.1 ± 3.5 ms at 10 s,
-// −37.9 ± 1.9 ms at the end (with the rotation from the state's ω̂ instead of the gyro's it was
-// about −22 ± 3.6 and −32 ± 2.2 ms: 5 and 3.8 σ off, failing both). scripts/time_offset.sh
+// −37.9 ± 1.9 ms at the end (with the rotation from the state's ω̂ instead of the gyro's,
+// `rotation_from_gyro: false`, it is −22.1 ± 3.6 and −31.1 ± 2.2 ms: 5.0 and 4.0 σ off, and
+// the test fails). scripts/time_offset.sh
 // gives the 5-seed figures at 4 samples per pixel.
 
 #include <gtest/gtest.h>
